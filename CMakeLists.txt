@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(vergence VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Stereoscopic VR runtime with real device I/O")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/vergence.cmake)
+
+# ---- Dependencies: Debian 12 packages, installed by bootstrap.sh ---------------------------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_package(PNG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- The module DAG of ../shared/DESIGN.md ("Layout"), enforced at configure time ----------
+# A module may link only the modules listed here; vergence_module() refuses anything else,
+# and the ctest test `module_includes` checks that every #include follows the same table.
+vergence_allow(base)
+vergence_allow(stereo)
+vergence_allow(devices base)
+vergence_allow(runtime base stereo devices)
+vergence_allow(interaction base stereo devices runtime)
+vergence_allow(sims base stereo devices runtime interaction)
+
+add_subdirectory(base)
+add_subdirectory(stereo)
+add_subdirectory(devices)
+add_subdirectory(runtime)
+add_subdirectory(interaction)
+add_subdirectory(sims)
+add_subdirectory(runtime/app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

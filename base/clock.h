@@ -1,0 +1,42 @@
+// The one way Vergence reads time. SteadyClock is CLOCK_MONOTONIC; VirtualClock is advanced
+// by its owner (headless runs, replay, tests). Nothing outside base/ reads the OS clock.
+#pragma once
+
+#include "base/time.h"
+
+namespace vergence {
+
+class Clock {
+public:
+    virtual ~Clock() = default;
+    virtual Time now() const = 0;
+    // Blocks (or, for a virtual clock, jumps) until now() >= t. Returns at once if t is past.
+    virtual void sleep_until(Time t) = 0;
+};
+
+// CLOCK_MONOTONIC in nanoseconds.
+class SteadyClock final : public Clock {
+public:
+    Time now() const override;
+    void sleep_until(Time t) override;
+};
+
+// A clock that moves only when told to. sleep_until() jumps forward, so a loop paced by it
+// runs as fast as the machine allows while seeing exactly the times it would see live.
+class VirtualClock final : public Clock {
+public:
+    explicit VirtualClock(Time start = 0) : now_(start) {}
+    Time now() const override { return now_; }
+    void sleep_until(Time t) override;
+    void advance(Duration d);  // d >= 0
+    void set(Time t);          // t >= now(); time never runs backwards
+
+private:
+    Time now_;
+};
+
+// CPU time the calling thread has consumed (CLOCK_THREAD_CPUTIME_ID), for measurements that
+// must not count time spent waiting, such as CPU cost per frame. Not a timeline.
+Duration thread_cpu_time();
+
+}  // namespace vergence

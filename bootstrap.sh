@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Vergence set-up on Debian 12: installs what is missing (apt, idempotent), configures and
+# builds, then either runs the default demo or the whole test suite.
+#
+#   ./bootstrap.sh demo [vergence demo flags...]   build, then the helicopter demo
+#   ./bootstrap.sh test [--preset release|debug|asan]  build, then ctest
+#   ./bootstrap.sh build [--preset ...]            build only
+#
+# Safe to repeat: packages already installed are left alone and the build is incremental.
+set -euo pipefail
+
+cd "$(dirname "$0")"
+
+packages=(
+  # build
+  g++ cmake ninja-build pkg-config git
+  # libraries (docs/ARCHITECTURE.md says what each is for)
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
+  libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+  # tests: the window path under a virtual X server, typed keys
+  xvfb xauth xdotool
+)
+
+say() { printf 'bootstrap: %s\n' "$*" >&2; }
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { say "need root (or sudo) to install: ${missing[*]}"; exit 1; }
+    sudo=(sudo)
+  fi
+  say "installing: ${missing[*]}"
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  local preset=$1
+  [ -f "build/$preset/build.ninja" ] || cmake --preset "$preset" >&2
+  cmake --build --preset "$preset" >&2
+}
+
+command=${1:-}
+[ $# -gt 0 ] && shift
+preset=release
+if [ "${1:-}" = "--preset" ]; then
+  preset=${2:?--preset needs a name: release, debug or asan}
+  shift 2
+fi
+
+case "$command" in
+  demo)
+    install_missing
+    build "$preset"
+    # The default demo: the helicopter scene in anaglyph stereo, seen by a simulated head
+    # tracker orbiting slowly, the eye separation fitted to a 1 degree parallax budget.
+    # Headless (PNG frames and stats.json) when there is no display.
+    exec "build/$preset/bin/vergence" demo helicopter --stereo anaglyph --tracker sim:orbit \
+      --auto-parallax "$@"
+    ;;
+  test)
+    install_missing
+    build "$preset"
+    exec ctest --preset "$preset" --parallel 2 "$@"
+    ;;
+  build)
+    install_missing
+    build "$preset"
+    ;;
+  *)
+    echo "usage: ./bootstrap.sh demo [vergence demo flags] | test [--preset release|debug|asan] | build" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,1 @@
+vergence_module(devices SOURCES pose.cpp MODULES base LIBS glm::glm)

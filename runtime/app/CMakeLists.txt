@@ -1,0 +1,8 @@
+# The vergence executable: the CLI over every module (the top of the DAG).
+add_library(vergence_app STATIC options.cpp output_dir.cpp stats_report.cpp demo.cpp rig_command.cpp)
+target_link_libraries(vergence_app PUBLIC vergence_sims vergence_interaction vergence_runtime
+                      vergence_stereo vergence_devices vergence_base nlohmann_json::nlohmann_json
+                      PRIVATE vergence_warnings)
+add_executable(vergence main.cpp)
+target_link_libraries(vergence PRIVATE vergence_app CLI11::CLI11 vergence_warnings)
+set_target_properties(vergence PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

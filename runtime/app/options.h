@@ -1,0 +1,64 @@
+// What the vergence commands take, and the parsers for their composite values. Every parser
+// returns an Error whose message names the flag and the value, in one line.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "base/result.h"
+#include "stereo/output_mode.h"
+
+namespace vergence::app {
+
+enum class Display { automatic, headless, window };
+enum class ClockKind { automatic, virtual_clock, steady };
+
+struct DemoOptions {
+    std::string scene = "helicopter";
+    stereo::OutputMode mode = stereo::OutputMode::anaglyph;
+    double ipd_mm = 63.0;
+    std::optional<double> convergence_m;
+    std::optional<std::array<double, 3>> screen;  // W, H, D metres
+    std::string tracker = "sim:orbit";
+    stereo::Extent size{960, 540};  // each eye
+    std::int64_t frames = -1;       // -1: default (headless 180, window until closed)
+    double rate_hz = 90.0;
+    double update_rate_hz = 120.0;
+    Display display = Display::automatic;
+    ClockKind clock = ClockKind::automatic;
+    std::string out_dir;  // empty: vergence-out/<scene>
+    bool auto_parallax = false;
+    bool save_eyes = false;
+    bool write_frames = true;
+};
+
+struct RigOptions {
+    bool json = false;
+    double ipd_mm = 63.0;
+    std::optional<std::array<double, 3>> screen;
+    std::optional<std::array<double, 3>> head;
+    std::optional<double> convergence_m;
+    double near_m = 0.05, far_m = 100.0;
+    bool hmd = false;
+    std::optional<std::array<double, 4>> fov_deg;  // L, R, U, D
+};
+
+inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
+
+// "960x540"
+Result<stereo::Extent> parse_size(const std::string& flag, const std::string& text);
+// N comma-separated numbers: "0.6,0.34,0.65"
+template <std::size_t N>
+Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::string& text);
+Result<stereo::OutputMode> parse_mode(const std::string& text);
+
+int run_demo(const DemoOptions& options);
+int run_rig(const RigOptions& options);
+void list_demos();
+
+// The one-line error every command prints for bad input; returns the exit status 2.
+int fail(const std::string& message);
+
+}  // namespace vergence::app

@@ -1,0 +1,74 @@
+// The frame loop: fixed-step updates on one grid, frames paced to display slots on another.
+// Display slot k is at origin + k / display_rate; frame n is rendered while slot k-1 is shown
+// and is predicted to appear at slot k. Updates run at origin + s / update_rate for every s
+// whose time has come, with a clamp against the spiral of death. Times come from the Clock
+// the loop is given: a VirtualClock makes the loop deterministic and as fast as the machine.
+#pragma once
+
+#include <cstdint>
+
+#include "base/clock.h"
+
+namespace vergence::runtime {
+
+struct FrameLoopConfig {
+    double update_rate_hz = 120.0;
+    double display_rate_hz = 90.0;
+    // At most this many fixed steps per frame; a backlog beyond it is dropped (and counted)
+    // instead of making the next frame slower still.
+    int max_steps_per_frame = 12;
+    std::int64_t frame_count = 0;  // stop after this many frames; 0: until the client stops
+};
+
+struct FrameTiming {
+    std::int64_t index = 0;       // frame number, from 0
+    std::int64_t slot = 0;        // display slot the frame is for
+    Time slot_open = 0;           // when the frame began (the previous slot's vsync)
+    Time display_time = 0;        // predicted time the frame appears: latch poses here
+    std::int64_t dropped_slots = 0;  // slots skipped before this frame because it was late
+    int fixed_steps = 0;          // fixed updates run for this frame
+};
+
+// What the loop drives.
+class FrameClient {
+public:
+    virtual ~FrameClient() = default;
+    // One fixed update: step number s (from 1), at time t, dt seconds after the previous one.
+    virtual void fixed_update(std::int64_t step, Time t, double dt_s) = 0;
+    // Latch poses at timing.display_time, render, present.
+    virtual void frame(const FrameTiming& timing) = 0;
+    virtual bool running() const { return true; }
+};
+
+class FrameLoop {
+public:
+    FrameLoop(Clock& clock, const FrameLoopConfig& config);
+
+    // Runs frames until frame_count is reached or the client stops running.
+    void run(FrameClient& client);
+    // Runs one frame and returns its timing.
+    FrameTiming step(FrameClient& client);
+
+    const FrameLoopConfig& config() const { return config_; }
+    Time origin() const { return origin_; }
+    std::int64_t frames() const { return frames_; }
+    std::int64_t fixed_steps() const { return steps_; }
+    std::int64_t dropped_steps() const { return dropped_steps_; }
+    std::int64_t late_frames() const { return late_frames_; }
+    std::int64_t dropped_slots() const { return dropped_slots_; }
+    Time slot_time(std::int64_t k) const;
+
+private:
+    Clock& clock_;
+    FrameLoopConfig config_;
+    Time origin_;
+    std::int64_t frames_ = 0;
+    std::int64_t next_slot_ = 1;
+    std::int64_t steps_ = 0;         // fixed steps run
+    std::int64_t step_index_ = 0;    // last grid step accounted for (run or dropped)
+    std::int64_t dropped_steps_ = 0;
+    std::int64_t late_frames_ = 0;
+    std::int64_t dropped_slots_ = 0;
+};
+
+}  // namespace vergence::runtime

@@ -1,0 +1,48 @@
+// Where OpenGL 3.3 core contexts come from: EGL on Mesa's surfaceless platform (no display
+// server) or a GLFW window. The renderer is the same for both.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "base/result.h"
+#include "stereo/output_mode.h"
+
+namespace vergence::runtime {
+
+class GlContext {
+public:
+    virtual ~GlContext() = default;
+    virtual bool has_window() const = 0;
+    // The window's default framebuffer (0 without a window).
+    virtual stereo::Extent framebuffer_extent() const { return {}; }
+    virtual bool has_stereo_buffers() const { return false; }
+    virtual void poll_events() {}
+    virtual bool close_requested() const { return false; }
+    virtual void swap_buffers() {}
+    // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6"
+    virtual std::string description() const = 0;
+};
+
+// A context with no window: render into framebuffer objects only.
+Result<std::unique_ptr<GlContext>> create_headless_context();
+
+// Keys the runtime reacts to in a window (GLFW key codes are mapped onto these).
+enum class Key { ipd_down, ipd_up, convergence_near, convergence_far, next_mode, auto_parallax, quit };
+
+struct WindowOptions {
+    stereo::Extent size{960, 540};
+    std::string title = "Vergence";
+    bool quad_buffer = false;  // ask for a stereo (GL_BACK_LEFT/RIGHT) visual
+    std::function<void(Key)> on_key;
+};
+
+// True when a display server is reachable ($DISPLAY set).
+bool display_available();
+Result<std::unique_ptr<GlContext>> create_window_context(const WindowOptions& options);
+
+// Renderer, version and profile strings of the current context.
+std::string current_gl_description();
+
+}  // namespace vergence::runtime

@@ -1,0 +1,259 @@
+#include "runtime/render/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace vergence::runtime {
+namespace {
+
+constexpr const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_model;
+uniform mat3 u_normal_matrix;
+uniform mat4 u_view_projection;
+out vec3 v_world;
+out vec3 v_normal;
+out vec4 v_color;
+void main() {
+    vec4 w = u_model * vec4(a_position, 1.0);
+    v_world = w.xyz;
+    v_normal = u_normal_matrix * a_normal;
+    v_color = a_color;
+    gl_Position = u_view_projection * w;
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 330 core
+in vec3 v_world;
+in vec3 v_normal;
+in vec4 v_color;
+uniform vec3 u_eye;
+uniform vec3 u_ambient_light;
+uniform int u_directional_count;
+uniform vec3 u_directional_dir[4];
+uniform vec3 u_directional_color[4];
+uniform int u_point_count;
+uniform vec3 u_point_position[4];
+uniform vec3 u_point_color[4];
+uniform vec3 u_point_attenuation[4];
+uniform vec3 u_ambient;
+uniform vec3 u_diffuse;
+uniform vec3 u_specular;
+uniform vec3 u_emissive;
+uniform float u_shininess;
+uniform bool u_vertex_color;
+uniform int u_fog_mode;
+uniform vec3 u_fog_color;
+uniform vec3 u_fog_params;  // start, end, density
+out vec4 frag_color;
+
+vec3 blinn_phong(vec3 n, vec3 l, vec3 v, vec3 kd, vec3 light) {
+    float nl = max(dot(n, l), 0.0);
+    float s = nl > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), u_shininess) : 0.0;
+    return light * (kd * nl + u_specular * s);
+}
+
+void main() {
+    vec3 n = normalize(v_normal);
+    if (!gl_FrontFacing) n = -n;
+    vec3 to_eye = u_eye - v_world;
+    float dist = length(to_eye);
+    vec3 v = to_eye / max(dist, 1e-9);
+    vec3 kd = u_vertex_color ? v_color.rgb : u_diffuse;
+    vec3 ka = u_vertex_color ? v_color.rgb : u_ambient;
+    vec3 c = u_emissive + ka * u_ambient_light;
+    for (int i = 0; i < u_directional_count; ++i)
+        c += blinn_phong(n, u_directional_dir[i], v, kd, u_directional_color[i]);
+    for (int i = 0; i < u_point_count; ++i) {
+        vec3 d = u_point_position[i] - v_world;
+        float r = length(d);
+        vec3 a = u_point_attenuation[i];
+        float att = 1.0 / max(a.x + a.y * r + a.z * r * r, 1e-6);
+        c += att * blinn_phong(n, d / max(r, 1e-9), v, kd, u_point_color[i]);
+    }
+    if (u_fog_mode != 0) {
+        float f;
+        if (u_fog_mode == 1) f = (u_fog_params.y - dist) / (u_fog_params.y - u_fog_params.x);
+        else if (u_fog_mode == 2) f = exp(-u_fog_params.z * dist);
+        else f = exp(-(u_fog_params.z * dist) * (u_fog_params.z * dist));
+        c = mix(u_fog_color, c, clamp(f, 0.0, 1.0));
+    }
+    frag_color = vec4(c, 1.0);
+}
+)";
+
+using Plane = glm::dvec4;
+
+// Frustum planes of a view-projection matrix, pointing inwards (Gribb and Hartmann, "Fast
+// extraction of viewing frustum planes from the world-view-projection matrix", 2001).
+std::array<Plane, 6> frustum_planes(const glm::dmat4& m) {
+    auto row = [&](int r) { return glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]); };
+    const glm::dvec4 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    std::array<Plane, 6> p = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r3 + r2, r3 - r2};
+    for (auto& q : p) q /= glm::length(glm::dvec3(q));
+    return p;
+}
+
+bool outside(const std::array<Plane, 6>& planes, const BoundingSphere& s) {
+    for (const auto& p : planes)
+        if (glm::dot(glm::dvec3(p), s.centre) + p.w < -s.radius) return true;
+    return false;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Renderer>> Renderer::create() {
+    auto program = GlProgram::build("scene", kVertexShader, kFragmentShader);
+    if (!program) return program.error();
+    return std::unique_ptr<Renderer>(new Renderer(std::move(*program)));
+}
+
+Renderer::Renderer(GlProgram program) : program_(std::move(program)) {
+    const auto u = [&](const char* n) { return program_.uniform(n); };
+    u_ = {u("u_model"),           u("u_normal_matrix"),     u("u_view_projection"),
+          u("u_eye"),             u("u_ambient_light"),     u("u_directional_count"),
+          u("u_directional_dir"), u("u_directional_color"), u("u_point_count"),
+          u("u_point_position"),  u("u_point_color"),       u("u_point_attenuation"),
+          u("u_ambient"),         u("u_diffuse"),           u("u_specular"),
+          u("u_emissive"),        u("u_shininess"),         u("u_vertex_color"),
+          u("u_fog_mode"),        u("u_fog_color"),         u("u_fog_params")};
+}
+
+Renderer::~Renderer() {
+    for (auto& [_, m] : meshes_) {
+        glDeleteVertexArrays(1, &m.vao);
+        glDeleteBuffers(1, &m.vbo);
+        glDeleteBuffers(1, &m.ibo);
+    }
+}
+
+const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mesh) {
+    auto it = meshes_.find(mesh.get());
+    if (it != meshes_.end()) return it->second;
+    GpuMesh g;
+    g.mesh = mesh;
+    g.index_count = static_cast<GLsizei>(mesh->indices.size());
+    glGenVertexArrays(1, &g.vao);
+    glBindVertexArray(g.vao);
+    glGenBuffers(1, &g.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->vertices.size() * sizeof(Vertex)),
+                 mesh->vertices.data(), GL_STATIC_DRAW);
+    glGenBuffers(1, &g.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
+                 mesh->indices.data(), GL_STATIC_DRAW);
+    const auto stride = static_cast<GLsizei>(sizeof(Vertex));
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(offsetof(Vertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(offsetof(Vertex, color)));
+    glBindVertexArray(0);
+    return meshes_.emplace(mesh.get(), std::move(g)).first->second;
+}
+
+void Renderer::set_frame_uniforms(const Scene& scene, const EyeCamera& eye) {
+    const glm::mat4 vp(eye.projection * eye.view_from_world);
+    glUniformMatrix4fv(u_.view_projection, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform3fv(u_.eye, 1, glm::value_ptr(glm::vec3(eye.eye_world)));
+    glUniform3fv(u_.ambient_light, 1, glm::value_ptr(scene.ambient_light));
+
+    std::array<glm::vec3, kMaxDirectionalLights> dir{}, dcol{};
+    const int nd = std::min<int>(kMaxDirectionalLights, static_cast<int>(scene.directional_lights.size()));
+    for (int i = 0; i < nd; ++i) {
+        dir[i] = -glm::normalize(scene.directional_lights[i].direction);  // towards the light
+        dcol[i] = scene.directional_lights[i].color;
+    }
+    glUniform1i(u_.directional_count, nd);
+    glUniform3fv(u_.directional_dir, nd ? nd : 1, glm::value_ptr(dir[0]));
+    glUniform3fv(u_.directional_color, nd ? nd : 1, glm::value_ptr(dcol[0]));
+
+    std::array<glm::vec3, kMaxPointLights> pp{}, pc{}, pa{};
+    const int np = std::min<int>(kMaxPointLights, static_cast<int>(scene.point_lights.size()));
+    for (int i = 0; i < np; ++i) {
+        pp[i] = scene.point_lights[i].position;
+        pc[i] = scene.point_lights[i].color;
+        pa[i] = scene.point_lights[i].attenuation;
+    }
+    glUniform1i(u_.point_count, np);
+    glUniform3fv(u_.point_position, np ? np : 1, glm::value_ptr(pp[0]));
+    glUniform3fv(u_.point_color, np ? np : 1, glm::value_ptr(pc[0]));
+    glUniform3fv(u_.point_attenuation, np ? np : 1, glm::value_ptr(pa[0]));
+
+    glUniform1i(u_.fog_mode, static_cast<int>(scene.fog.mode));
+    glUniform3fv(u_.fog_color, 1, glm::value_ptr(scene.fog.color));
+    glUniform3f(u_.fog_params, scene.fog.start, scene.fog.end, scene.fog.density);
+}
+
+DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items, const EyeCamera& eye,
+                            const RenderTarget& target) {
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+    glViewport(0, 0, target.size().width, target.size().height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_BLEND);
+    glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glUseProgram(program_.id());
+    set_frame_uniforms(scene, eye);
+
+    const auto planes = frustum_planes(eye.projection * eye.view_from_world);
+    DrawCounts counts;
+    // Visible shapes front to back, so that llvmpipe's early depth test skips the shading of
+    // hidden fragments (the scene is opaque).
+    visible_.clear();
+    for (const DrawItem& item : items) {
+        if (outside(planes, item.bounds.sphere)) {
+            ++counts.culled;
+            continue;
+        }
+        const glm::dvec3 d = item.bounds.sphere.centre - eye.eye_world;
+        visible_.push_back({glm::dot(d, d), &item});
+    }
+    std::sort(visible_.begin(), visible_.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+
+    bool culling_faces = false;
+    glDisable(GL_CULL_FACE);
+    for (const auto& [_, item] : visible_) {
+        const GpuMesh& g = upload(item->shape->mesh());
+        const Material& m = item->shape->material();
+        if (m.two_sided == culling_faces) {
+            culling_faces = !m.two_sided;
+            if (culling_faces) glEnable(GL_CULL_FACE);
+            else glDisable(GL_CULL_FACE);
+        }
+        const glm::mat4 model(item->world);
+        const glm::mat3 normal(glm::transpose(glm::inverse(glm::dmat3(item->world))));
+        glUniformMatrix4fv(u_.model, 1, GL_FALSE, glm::value_ptr(model));
+        glUniformMatrix3fv(u_.normal_matrix, 1, GL_FALSE, glm::value_ptr(normal));
+        glUniform3fv(u_.ambient, 1, glm::value_ptr(m.ambient));
+        glUniform3fv(u_.diffuse, 1, glm::value_ptr(m.diffuse));
+        glUniform3fv(u_.specular, 1, glm::value_ptr(m.specular));
+        glUniform3fv(u_.emissive, 1, glm::value_ptr(m.emissive));
+        glUniform1f(u_.shininess, m.shininess);
+        glUniform1i(u_.vertex_color, m.vertex_color ? 1 : 0);
+        glBindVertexArray(g.vao);
+        glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+        ++counts.drawn;
+        counts.triangles += g.index_count / 3;
+        counts.triangles += g.index_count / 3;
+    }
+    glBindVertexArray(0);
+    return counts;
+}
+
+}  // namespace vergence::runtime

@@ -1,0 +1,123 @@
+// The scene graph, after Java 3D's: groups, transform groups, switches and shapes. Each node
+// keeps its world-space bounds (box and sphere), recomputed upward by Scene::update_bounds.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "runtime/scene/bounds.h"
+#include "runtime/scene/mesh.h"
+
+namespace vergence::runtime {
+
+// Surface appearance for Blinn-Phong lighting, colours in linear RGB.
+struct Material {
+    glm::vec3 ambient{0.2f};
+    glm::vec3 diffuse{0.8f};
+    glm::vec3 specular{0.0f};
+    glm::vec3 emissive{0.0f};
+    float shininess = 32.0f;       // Blinn-Phong exponent
+    bool vertex_color = false;     // use the mesh's vertex colours for ambient and diffuse
+    bool two_sided = false;        // light and draw back faces (open surfaces)
+};
+
+class Group;
+
+class Node {
+public:
+    enum class Kind { group, transform, switch_group, shape };
+
+    virtual ~Node() = default;
+    Node(const Node&) = delete;
+    Node& operator=(const Node&) = delete;
+
+    Kind kind() const { return kind_; }
+    const std::string& name() const { return name_; }
+    Group* parent() const { return parent_; }
+    // World-space bounds as of the last Scene::update_bounds().
+    const Bounds& world_bounds() const { return bounds_; }
+
+protected:
+    Node(Kind kind, std::string name) : kind_(kind), name_(std::move(name)) {}
+
+private:
+    friend class Group;
+    friend class Scene;
+    Kind kind_;
+    std::string name_;
+    Group* parent_ = nullptr;
+    Bounds bounds_;
+};
+
+class Group : public Node {
+public:
+    explicit Group(std::string name = {}) : Node(Kind::group, std::move(name)) {}
+
+    // Adds a child and returns it, typed, for further set-up.
+    template <class T>
+    T* add(std::unique_ptr<T> child) {
+        T* raw = child.get();
+        adopt(std::move(child));
+        return raw;
+    }
+    const std::vector<std::unique_ptr<Node>>& children() const { return children_; }
+
+protected:
+    Group(Kind kind, std::string name) : Node(kind, std::move(name)) {}
+
+private:
+    void adopt(std::unique_ptr<Node> child);
+    std::vector<std::unique_ptr<Node>> children_;
+};
+
+// A group whose children are placed by a local-to-parent matrix (Java 3D's TransformGroup).
+class Transform : public Group {
+public:
+    explicit Transform(std::string name = {}, const glm::dmat4& m = glm::dmat4(1.0))
+        : Group(Kind::transform, std::move(name)), matrix_(m) {}
+    const glm::dmat4& matrix() const { return matrix_; }
+    void set_matrix(const glm::dmat4& m) { matrix_ = m; }
+
+private:
+    glm::dmat4 matrix_;
+};
+
+// A group that shows none, all, or one of its children (Java 3D's Switch).
+class Switch : public Group {
+public:
+    static constexpr int kNone = -1;
+    static constexpr int kAll = -2;
+    explicit Switch(std::string name = {}, int which = kAll)
+        : Group(Kind::switch_group, std::move(name)), which_(which) {}
+    int which() const { return which_; }
+    void set_which(int which) { which_ = which; }
+    bool shows(std::size_t child) const {
+        return which_ == kAll || (which_ >= 0 && static_cast<std::size_t>(which_) == child);
+    }
+
+private:
+    int which_;
+};
+
+// A mesh with a material (Java 3D's Shape3D). Meshes may be shared between shapes.
+class Shape : public Node {
+public:
+    Shape(std::string name, std::shared_ptr<const Mesh> mesh, const Material& material);
+    const std::shared_ptr<const Mesh>& mesh() const { return mesh_; }
+    const Material& material() const { return material_; }
+    void set_material(const Material& m) { material_ = m; }
+    const Aabb& local_box() const { return local_box_; }
+    const BoundingSphere& local_sphere() const { return local_sphere_; }
+
+private:
+    std::shared_ptr<const Mesh> mesh_;
+    Material material_;
+    Aabb local_box_;
+    BoundingSphere local_sphere_;
+};
+
+}  // namespace vergence::runtime

@@ -1,0 +1,27 @@
+#include "sims/scenes/demo_scenes.h"
+
+#include <array>
+
+namespace vergence::sims {
+namespace {
+
+constexpr std::array<DemoInfo, 2> kDemos = {{
+    {"helicopter",
+     "the textbook's scene of elementary objects: a helicopter with spinning rotors "
+     "hovering over a helipad among trees",
+     &build_helicopter},
+    {"landscape", "the function surface z = x sin(7x) cos(4y) under exponential-squared fog",
+     &build_landscape},
+}};
+
+}  // namespace
+
+std::span<const DemoInfo> demo_scenes() { return kDemos; }
+
+const DemoInfo* find_demo(std::string_view name) {
+    for (const auto& d : kDemos)
+        if (d.name == name) return &d;
+    return nullptr;
+}
+
+}  // namespace vergence::sims

@@ -1,0 +1,32 @@
+// The demo scenes, each a small function that builds a scene graph, and where each puts
+// the viewer (the view platform that maps tracking space into the scene).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "runtime/scene/scene.h"
+#include "runtime/view_platform.h"
+
+namespace vergence::sims {
+
+struct DemoScene {
+    std::unique_ptr<runtime::Scene> scene;
+    runtime::ViewPlatform platform;
+};
+
+struct DemoInfo {
+    std::string_view name;
+    std::string_view description;
+    DemoScene (*build)();
+};
+
+std::span<const DemoInfo> demo_scenes();
+const DemoInfo* find_demo(std::string_view name);  // nullptr when unknown
+
+// The scenes themselves (sims/scenes/<name>.cpp).
+DemoScene build_helicopter();
+DemoScene build_landscape();
+
+}  // namespace vergence::sims

@@ -1,0 +1,3 @@
+vergence_module(stereo
+  SOURCES frustum.cpp rig.cpp parallax.cpp output_mode.cpp
+  LIBS glm::glm)

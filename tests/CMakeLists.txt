@@ -1,0 +1,55 @@
+# Tests mirror the modules: unit/<module>, integration/ (the CLI, rendering, the window),
+# bench/ (benchmarks, not run by ctest). Labels: render (needs an OpenGL context),
+# window (needs Xvfb), cli. Environment-bound tests skip with a reason, never pass silently.
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+set(VERGENCE_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+
+add_library(vergence_test_support STATIC support/process.cpp)
+target_include_directories(vergence_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(vergence_test_support PRIVATE
+  VERGENCE_BIN="$<TARGET_FILE:vergence>" VERGENCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VERGENCE_SCRATCH_DIR="${VERGENCE_SCRATCH}")
+target_link_libraries(vergence_test_support PRIVATE vergence_warnings)
+
+# vergence_test(<name> SOURCES ... LIBS ... [LABELS ...]): one gtest executable, each test
+# case registered with ctest.
+function(vergence_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} vergence_test_support GTest::gtest_main
+                        vergence_warnings)
+  add_dependencies(${name} vergence)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+vergence_test(unit_base SOURCES unit/base/clock_test.cpp LIBS vergence_base)
+vergence_test(unit_stereo
+  SOURCES unit/stereo/rig_test.cpp unit/stereo/parallax_test.cpp unit/stereo/output_mode_test.cpp
+  LIBS vergence_stereo)
+vergence_test(unit_runtime
+  SOURCES unit/runtime/frame_loop_test.cpp unit/runtime/alpha_test.cpp
+          unit/runtime/scene_test.cpp unit/runtime/shapes_test.cpp unit/runtime/stats_test.cpp
+  LIBS vergence_runtime)
+vergence_test(unit_sims SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp
+  LIBS vergence_sims)
+vergence_test(integration_render
+  SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp
+  LIBS vergence_sims LABELS render)
+vergence_test(integration_cli
+  SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
+  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS cli)
+
+add_test(NAME module_includes
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
+vergence_test(integration_window SOURCES integration/window_test.cpp
+  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS "render;window")
+
+add_executable(png_compare support/png_compare.cpp)
+target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
+
+add_subdirectory(bench)

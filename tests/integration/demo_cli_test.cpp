@@ -1,0 +1,107 @@
+// The headless demo end to end through the CLI: the frames and stats it writes, determinism
+// of its frame hashes, and the parallax budget's automatic mode.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/frame_stats.h"
+#include "runtime/render/image.h"
+#include "tests/support/process.h"
+
+namespace vergence::test {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json run_demo(const std::string& dir, std::vector<std::string> args,
+              const std::map<std::string, std::string>& env = {}) {
+    std::vector<std::string> argv = {vergence_binary(), "demo", "--headless", "--out", dir};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const auto r = run_process(argv, env);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(dir + "/stats.json");
+    return json::parse(in);
+}
+
+TEST(DemoCli, WritesFramesAndStats) {
+    const std::string dir = scratch_dir("demo_frames");
+    const json s = run_demo(dir, {"helicopter", "--stereo", "side-by-side", "--size", "160x90", "--frames", "7",
+                                  "--save-eyes"});
+    for (int i = 0; i < 7; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame_%05d.png", i);
+        auto img = runtime::read_png(dir + name);
+        ASSERT_TRUE(img) << img.error().message;
+        EXPECT_EQ(img->width, 320);  // side by side: twice the eye width
+        EXPECT_EQ(img->height, 90);
+        std::snprintf(name, sizeof name, "/left_%05d.png", i);
+        EXPECT_TRUE(fs::exists(dir + name));
+        std::snprintf(name, sizeof name, "/right_%05d.png", i);
+        EXPECT_TRUE(fs::exists(dir + name));
+    }
+    EXPECT_FALSE(fs::exists(dir + "/frame_00007.png"));
+    EXPECT_EQ(s["frames"], 7);
+    EXPECT_EQ(s["frame_hashes"].size(), 7u);
+    EXPECT_EQ(s["clock"], "virtual");
+    EXPECT_EQ(s["frame_size"][0], 320);
+    // Frame n is rendered at n / 90 s: floor(6 * 120 / 90) = 8 fixed steps by the last one.
+    EXPECT_EQ(s["fixed_steps"], 8);
+    for (const char* k : {"update_ms", "render_cpu_ms", "gpu_ms", "output_ms", "frame_ms", "interval_ms"})
+        for (const char* p : {"median", "p95", "p99"}) EXPECT_TRUE(s["summary"][k].contains(p)) << k << p;
+    // The frame hash is of the frame's pixels.
+    auto first = runtime::read_png(dir + "/frame_00000.png");
+    EXPECT_EQ(runtime::hash_hex(0).size(), s["frame_hashes"][0].get<std::string>().size());
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(runtime::image_hash(*first)));
+    EXPECT_EQ(s["frame_hashes"][0], hex);
+    // The rotor turns: consecutive frames differ.
+    EXPECT_NE(s["frame_hashes"][0], s["frame_hashes"][1]);
+}
+
+TEST(DemoCli, SameRunSamePixelsWhateverTheThreading) {
+    const std::vector<std::string> args = {"helicopter", "--size", "256x144", "--frames", "12", "--no-frames"};
+    const json a = run_demo(scratch_dir("det_a"), args);
+    const json b = run_demo(scratch_dir("det_b"), args);
+    const json c = run_demo(scratch_dir("det_c"), args, {{"LP_NUM_THREADS", "1"}, {"mesa_glthread", "false"}});
+    ASSERT_EQ(a["frame_hashes"].size(), 12u);
+    EXPECT_EQ(a["frame_hashes"], b["frame_hashes"]);
+    EXPECT_EQ(a["frame_hashes"], c["frame_hashes"]);
+    const json l = run_demo(scratch_dir("det_l"), {"landscape", "--size", "256x144", "--frames", "3", "--no-frames",
+                                                   "--tracker", "sim:wobble"});
+    const json l2 = run_demo(scratch_dir("det_l2"), {"landscape", "--size", "256x144", "--frames", "3",
+                                                     "--no-frames", "--tracker", "sim:wobble"});
+    EXPECT_EQ(l["frame_hashes"], l2["frame_hashes"]);
+}
+
+TEST(DemoCli, AutoParallaxFitsTheBudget) {
+    const std::vector<std::string> base = {"helicopter", "--size", "160x90", "--frames", "6", "--no-frames"};
+    const json plain = run_demo(scratch_dir("par_plain"), base);
+    std::vector<std::string> with_auto = base;
+    with_auto.push_back("--auto-parallax");
+    const json fitted = run_demo(scratch_dir("par_auto"), with_auto);
+    EXPECT_GT(plain["over_budget_frames"].get<int>(), 0);
+    EXPECT_EQ(fitted["over_budget_frames"].get<int>(), 0);
+    for (const auto& f : fitted["per_frame"]) {
+        EXPECT_LT(f["eye_separation_mm"].get<double>(), 63.0);
+        // At most 1 degree either way.
+        EXPECT_LE(f["parallax_far_deg"].get<double>(), 1.0 + 1e-6);
+        EXPECT_GE(f["parallax_near_deg"].get<double>(), -1.0 - 1e-6);
+    }
+    for (const auto& f : plain["per_frame"]) EXPECT_DOUBLE_EQ(f["eye_separation_mm"].get<double>(), 63.0);
+}
+
+TEST(DemoCli, MonoRendersOneEye) {
+    const json s = run_demo(scratch_dir("mono"), {"helicopter", "--stereo", "mono", "--size", "160x90",
+                                                  "--frames", "2", "--no-frames"});
+    const json st = run_demo(scratch_dir("stereo"), {"helicopter", "--stereo", "anaglyph", "--size", "160x90",
+                                                     "--frames", "2", "--no-frames"});
+    EXPECT_EQ(2 * s["per_frame"][0]["drawn"].get<int>() + 2 * s["per_frame"][0]["culled"].get<int>(),
+              st["per_frame"][0]["drawn"].get<int>() + st["per_frame"][0]["culled"].get<int>());
+}
+
+}  // namespace
+}  // namespace vergence::test

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "runtime/frame_loop.h"
+
+namespace vergence::runtime {
+namespace {
+
+struct Recorder : FrameClient {
+    std::vector<FrameTiming> frames;
+    std::vector<Time> step_times;
+    std::vector<Time> now_at_frame;
+    Clock* clock = nullptr;
+    Duration frame_cost = 0;  // how long each frame takes on a virtual clock
+    void fixed_update(std::int64_t, Time t, double) override { step_times.push_back(t); }
+    void frame(const FrameTiming& t) override {
+        frames.push_back(t);
+        now_at_frame.push_back(clock->now());
+        if (frame_cost) static_cast<VirtualClock*>(clock)->advance(frame_cost);
+    }
+};
+
+TEST(FrameLoop, VirtualDisplaySlotsAreExactlyOnePeriodApart) {
+    VirtualClock clock(1'000);
+    FrameLoopConfig cfg;  // 90 Hz display, 120 Hz updates
+    cfg.frame_count = 900;
+    FrameLoop loop(clock, cfg);
+    Recorder r;
+    r.clock = &clock;
+    loop.run(r);
+    ASSERT_EQ(r.frames.size(), 900u);
+    for (std::size_t n = 0; n < r.frames.size(); ++n) {
+        // Frame n is shown at slot n + 1: origin + round((n + 1) * 1e9 / 90).
+        const Time expected = 1'000 + static_cast<Time>(std::llround((n + 1) * 1e9 / 90.0));
+        ASSERT_EQ(r.frames[n].display_time, expected) << n;
+        ASSERT_EQ(r.frames[n].dropped_slots, 0);
+        // Rendering starts at the previous slot: the pose is predicted one period ahead.
+        ASSERT_EQ(r.frames[n].slot_open, n == 0 ? 1'000 : r.frames[n - 1].display_time);
+        ASSERT_EQ(r.now_at_frame[n], r.frames[n].slot_open);
+        if (n > 0) {
+            const Duration d = r.frames[n].display_time - r.frames[n - 1].display_time;
+            ASSERT_TRUE(d == 11'111'111 || d == 11'111'112) << d;
+        }
+    }
+    // Ten seconds of slots, exactly.
+    EXPECT_EQ(r.frames.back().display_time - 1'000, 10'000'000'000);
+    EXPECT_EQ(loop.late_frames(), 0);
+}
+
+TEST(FrameLoop, FixedStepCountIsExact) {
+    VirtualClock clock(0);
+    FrameLoopConfig cfg;
+    cfg.frame_count = 91;
+    FrameLoop loop(clock, cfg);
+    Recorder r;
+    r.clock = &clock;
+    loop.run(r);
+    // Frame n runs at n/90 s and brings the simulation to it: floor(n * 120 / 90) steps.
+    std::int64_t total = 0;
+    for (std::size_t n = 0; n < r.frames.size(); ++n) {
+        const std::int64_t due = (static_cast<std::int64_t>(n) * 4) / 3;
+        total += r.frames[n].fixed_steps;
+        ASSERT_EQ(total, due) << "after frame " << n;
+    }
+    EXPECT_EQ(loop.fixed_steps(), 120);  // frame 90 is at exactly one second
+    ASSERT_EQ(r.step_times.size(), 120u);
+    for (std::size_t s = 0; s < r.step_times.size(); ++s)
+        EXPECT_EQ(r.step_times[s], std::llround((s + 1) * 1e9 / 120.0));
+}
+
+TEST(FrameLoop, SlowFramesDropSlotsAndClampTheStepBacklog) {
+    VirtualClock clock(0);
+    FrameLoopConfig cfg;
+    cfg.frame_count = 2;
+    cfg.max_steps_per_frame = 12;
+    FrameLoop loop(clock, cfg);
+    Recorder r;
+    r.clock = &clock;
+    r.frame_cost = kNanosPerSecond;  // each frame takes a whole second
+    loop.run(r);
+    // Frame 0 targets slot 1 and finishes at 1 s: late. Frame 1 starts at 1 s = slot 90, so
+    // it targets slot 91; slots 2..90 are dropped. 120 steps are due; 12 run, 108 dropped.
+    EXPECT_EQ(r.frames[1].slot, 91);
+    EXPECT_EQ(r.frames[1].dropped_slots, 89);
+    EXPECT_EQ(r.frames[1].fixed_steps, 12);
+    EXPECT_EQ(loop.dropped_steps(), 108);
+    EXPECT_EQ(loop.late_frames(), 2);
+    // The steps that did run are the latest ones, up to now.
+    EXPECT_EQ(r.step_times.back(), kNanosPerSecond);
+}
+
+TEST(FrameLoop, StopsWhenTheClientStops) {
+    struct Stopper : Recorder {
+        bool running() const override { return frames.size() < 5; }
+    } r;
+    VirtualClock clock;
+    r.clock = &clock;
+    FrameLoop loop(clock, FrameLoopConfig{});
+    loop.run(r);
+    EXPECT_EQ(r.frames.size(), 5u);
+}
+
+}  // namespace
+}  // namespace vergence::runtime
