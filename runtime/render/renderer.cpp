@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -30,16 +32,16 @@ void main() {
 }
 )";
 
-constexpr const char* kFragmentShader = R"(#version 330 core
+// Compiled with N_DIR, N_POINT, FOG (0 none, 1 linear, 2 exp, 3 exp2), SPECULAR and
+// VERTEX_COLOR defined in front.
+constexpr const char* kFragmentShader = R"(
 in vec3 v_world;
 in vec3 v_normal;
 in vec4 v_color;
 uniform vec3 u_eye;
 uniform vec3 u_ambient_light;
-uniform int u_directional_count;
 uniform vec3 u_directional_dir[4];
 uniform vec3 u_directional_color[4];
-uniform int u_point_count;
 uniform vec3 u_point_position[4];
 uniform vec3 u_point_color[4];
 uniform vec3 u_point_attenuation[4];
@@ -48,16 +50,18 @@ uniform vec3 u_diffuse;
 uniform vec3 u_specular;
 uniform vec3 u_emissive;
 uniform float u_shininess;
-uniform bool u_vertex_color;
-uniform int u_fog_mode;
 uniform vec3 u_fog_color;
 uniform vec3 u_fog_params;  // start, end, density
 out vec4 frag_color;
 
 vec3 blinn_phong(vec3 n, vec3 l, vec3 v, vec3 kd, vec3 light) {
     float nl = max(dot(n, l), 0.0);
+    vec3 c = kd * nl;
+#if SPECULAR
     float s = nl > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), u_shininess) : 0.0;
-    return light * (kd * nl + u_specular * s);
+    c += u_specular * s;
+#endif
+    return light * c;
 }
 
 void main() {
@@ -66,28 +70,55 @@ void main() {
     vec3 to_eye = u_eye - v_world;
     float dist = length(to_eye);
     vec3 v = to_eye / max(dist, 1e-9);
-    vec3 kd = u_vertex_color ? v_color.rgb : u_diffuse;
-    vec3 ka = u_vertex_color ? v_color.rgb : u_ambient;
+#if VERTEX_COLOR
+    vec3 kd = v_color.rgb;
+    vec3 ka = v_color.rgb;
+#else
+    vec3 kd = u_diffuse;
+    vec3 ka = u_ambient;
+#endif
     vec3 c = u_emissive + ka * u_ambient_light;
-    for (int i = 0; i < u_directional_count; ++i)
+#if N_DIR > 0
+    for (int i = 0; i < N_DIR; ++i)
         c += blinn_phong(n, u_directional_dir[i], v, kd, u_directional_color[i]);
-    for (int i = 0; i < u_point_count; ++i) {
+#endif
+#if N_POINT > 0
+    for (int i = 0; i < N_POINT; ++i) {
         vec3 d = u_point_position[i] - v_world;
         float r = length(d);
         vec3 a = u_point_attenuation[i];
         float att = 1.0 / max(a.x + a.y * r + a.z * r * r, 1e-6);
         c += att * blinn_phong(n, d / max(r, 1e-9), v, kd, u_point_color[i]);
     }
-    if (u_fog_mode != 0) {
-        float f;
-        if (u_fog_mode == 1) f = (u_fog_params.y - dist) / (u_fog_params.y - u_fog_params.x);
-        else if (u_fog_mode == 2) f = exp(-u_fog_params.z * dist);
-        else f = exp(-(u_fog_params.z * dist) * (u_fog_params.z * dist));
-        c = mix(u_fog_color, c, clamp(f, 0.0, 1.0));
-    }
+#endif
+#if FOG == 1
+    c = mix(u_fog_color, c, clamp((u_fog_params.y - dist) / (u_fog_params.y - u_fog_params.x), 0.0, 1.0));
+#elif FOG == 2
+    c = mix(u_fog_color, c, clamp(exp(-u_fog_params.z * dist), 0.0, 1.0));
+#elif FOG == 3
+    c = mix(u_fog_color, c, clamp(exp(-(u_fog_params.z * dist) * (u_fog_params.z * dist)), 0.0, 1.0));
+#endif
     frag_color = vec4(c, 1.0);
 }
 )";
+
+// A variant key: 3 bits each for the light counts, 2 for the fog mode, 1 each for specular
+// and vertex colour.
+std::uint32_t variant_key(const Scene& scene, const Material& m) {
+    const auto nd = static_cast<std::uint32_t>(std::min<std::size_t>(scene.directional_lights.size(),
+                                                                     kMaxDirectionalLights));
+    const auto np = static_cast<std::uint32_t>(std::min<std::size_t>(scene.point_lights.size(), kMaxPointLights));
+    const bool specular = m.specular != glm::vec3(0.0f);
+    return nd | np << 3 | static_cast<std::uint32_t>(scene.fog.mode) << 6 | (specular ? 1u : 0u) << 8 |
+           (m.vertex_color ? 1u : 0u) << 9;
+}
+
+std::string variant_source(std::uint32_t key) {
+    return "#version 330 core\n#define N_DIR " + std::to_string(key & 7) + "\n#define N_POINT " +
+           std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) +
+           "\n#define SPECULAR " + std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " +
+           std::to_string(key >> 9 & 1) + "\n" + kFragmentShader;
+}
 
 using Plane = glm::dvec4;
 
@@ -110,20 +141,35 @@ bool outside(const std::array<Plane, 6>& planes, const BoundingSphere& s) {
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create() {
-    auto program = GlProgram::build("scene", kVertexShader, kFragmentShader);
-    if (!program) return program.error();
-    return std::unique_ptr<Renderer>(new Renderer(std::move(*program)));
+    std::unique_ptr<Renderer> r(new Renderer());
+    // Compile the richest variant now, so that a shader error shows at start-up.
+    auto p = r->program_for(kMaxDirectionalLights | kMaxPointLights << 3 | 3u << 6 | 1u << 8 | 1u << 9);
+    if (!p) return p.error();
+    return r;
 }
 
-Renderer::Renderer(GlProgram program) : program_(std::move(program)) {
-    const auto u = [&](const char* n) { return program_.uniform(n); };
-    u_ = {u("u_model"),           u("u_normal_matrix"),     u("u_view_projection"),
-          u("u_eye"),             u("u_ambient_light"),     u("u_directional_count"),
-          u("u_directional_dir"), u("u_directional_color"), u("u_point_count"),
-          u("u_point_position"),  u("u_point_color"),       u("u_point_attenuation"),
-          u("u_ambient"),         u("u_diffuse"),           u("u_specular"),
-          u("u_emissive"),        u("u_shininess"),         u("u_vertex_color"),
-          u("u_fog_mode"),        u("u_fog_color"),         u("u_fog_params")};
+Status Renderer::prepare(const Scene& scene, std::span<const DrawItem> items) {
+    for (const DrawItem& item : items)
+        if (auto p = program_for(variant_key(scene, item.shape->material())); !p) return p.error();
+    return {};
+}
+
+Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
+    auto it = programs_.find(key);
+    if (it != programs_.end()) return it->second.get();
+    const std::string fs = variant_source(key);
+    auto program = GlProgram::build("scene", kVertexShader, fs.c_str());
+    if (!program) return program.error();
+    auto p = std::make_unique<Program>();
+    p->program = std::move(*program);
+    const auto u = [&](const char* n) { return p->program.uniform(n); };
+    p->u = {u("u_model"),           u("u_normal_matrix"),     u("u_view_projection"),
+            u("u_eye"),             u("u_ambient_light"),     u("u_directional_dir"),
+            u("u_directional_color"), u("u_point_position"),  u("u_point_color"),
+            u("u_point_attenuation"), u("u_ambient"),         u("u_diffuse"),
+            u("u_specular"),        u("u_emissive"),          u("u_shininess"),
+            u("u_fog_color"),       u("u_fog_params")};
+    return programs_.emplace(key, std::move(p)).first->second.get();
 }
 
 Renderer::~Renderer() {
@@ -165,11 +211,12 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
     return meshes_.emplace(mesh.get(), std::move(g)).first->second;
 }
 
-void Renderer::set_frame_uniforms(const Scene& scene, const EyeCamera& eye) {
+void Renderer::set_frame_uniforms(Program& p, const Scene& scene, const EyeCamera& eye) {
+    const Uniforms& u = p.u;
     const glm::mat4 vp(eye.projection * eye.view_from_world);
-    glUniformMatrix4fv(u_.view_projection, 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform3fv(u_.eye, 1, glm::value_ptr(glm::vec3(eye.eye_world)));
-    glUniform3fv(u_.ambient_light, 1, glm::value_ptr(scene.ambient_light));
+    glUniformMatrix4fv(u.view_projection, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform3fv(u.eye, 1, glm::value_ptr(glm::vec3(eye.eye_world)));
+    glUniform3fv(u.ambient_light, 1, glm::value_ptr(scene.ambient_light));
 
     std::array<glm::vec3, kMaxDirectionalLights> dir{}, dcol{};
     const int nd = std::min<int>(kMaxDirectionalLights, static_cast<int>(scene.directional_lights.size()));
@@ -177,10 +224,10 @@ void Renderer::set_frame_uniforms(const Scene& scene, const EyeCamera& eye) {
         dir[i] = -glm::normalize(scene.directional_lights[i].direction);  // towards the light
         dcol[i] = scene.directional_lights[i].color;
     }
-    glUniform1i(u_.directional_count, nd);
-    glUniform3fv(u_.directional_dir, nd ? nd : 1, glm::value_ptr(dir[0]));
-    glUniform3fv(u_.directional_color, nd ? nd : 1, glm::value_ptr(dcol[0]));
-
+    if (nd) {
+        glUniform3fv(u.directional_dir, nd, glm::value_ptr(dir[0]));
+        glUniform3fv(u.directional_color, nd, glm::value_ptr(dcol[0]));
+    }
     std::array<glm::vec3, kMaxPointLights> pp{}, pc{}, pa{};
     const int np = std::min<int>(kMaxPointLights, static_cast<int>(scene.point_lights.size()));
     for (int i = 0; i < np; ++i) {
@@ -188,14 +235,14 @@ void Renderer::set_frame_uniforms(const Scene& scene, const EyeCamera& eye) {
         pc[i] = scene.point_lights[i].color;
         pa[i] = scene.point_lights[i].attenuation;
     }
-    glUniform1i(u_.point_count, np);
-    glUniform3fv(u_.point_position, np ? np : 1, glm::value_ptr(pp[0]));
-    glUniform3fv(u_.point_color, np ? np : 1, glm::value_ptr(pc[0]));
-    glUniform3fv(u_.point_attenuation, np ? np : 1, glm::value_ptr(pa[0]));
-
-    glUniform1i(u_.fog_mode, static_cast<int>(scene.fog.mode));
-    glUniform3fv(u_.fog_color, 1, glm::value_ptr(scene.fog.color));
-    glUniform3f(u_.fog_params, scene.fog.start, scene.fog.end, scene.fog.density);
+    if (np) {
+        glUniform3fv(u.point_position, np, glm::value_ptr(pp[0]));
+        glUniform3fv(u.point_color, np, glm::value_ptr(pc[0]));
+        glUniform3fv(u.point_attenuation, np, glm::value_ptr(pa[0]));
+    }
+    glUniform3fv(u.fog_color, 1, glm::value_ptr(scene.fog.color));
+    glUniform3f(u.fog_params, scene.fog.start, scene.fog.end, scene.fog.density);
+    p.frame_serial = serial_;
 }
 
 DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items, const EyeCamera& eye,
@@ -207,8 +254,8 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
     glDisable(GL_BLEND);
     glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glUseProgram(program_.id());
-    set_frame_uniforms(scene, eye);
+    ++serial_;
+    Program* current = nullptr;
 
     const auto planes = frustum_planes(eye.projection * eye.view_from_world);
     DrawCounts counts;
@@ -236,16 +283,23 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
             if (culling_faces) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
         }
+        auto program = program_for(variant_key(scene, m));
+        if (!program) throw std::runtime_error(program.error().message);  // a bug in our source
+        if (*program != current) {
+            current = *program;
+            glUseProgram(current->program.id());
+            if (current->frame_serial != serial_) set_frame_uniforms(*current, scene, eye);
+        }
+        const Uniforms& u = current->u;
         const glm::mat4 model(item->world);
         const glm::mat3 normal(glm::transpose(glm::inverse(glm::dmat3(item->world))));
-        glUniformMatrix4fv(u_.model, 1, GL_FALSE, glm::value_ptr(model));
-        glUniformMatrix3fv(u_.normal_matrix, 1, GL_FALSE, glm::value_ptr(normal));
-        glUniform3fv(u_.ambient, 1, glm::value_ptr(m.ambient));
-        glUniform3fv(u_.diffuse, 1, glm::value_ptr(m.diffuse));
-        glUniform3fv(u_.specular, 1, glm::value_ptr(m.specular));
-        glUniform3fv(u_.emissive, 1, glm::value_ptr(m.emissive));
-        glUniform1f(u_.shininess, m.shininess);
-        glUniform1i(u_.vertex_color, m.vertex_color ? 1 : 0);
+        glUniformMatrix4fv(u.model, 1, GL_FALSE, glm::value_ptr(model));
+        glUniformMatrix3fv(u.normal_matrix, 1, GL_FALSE, glm::value_ptr(normal));
+        glUniform3fv(u.ambient, 1, glm::value_ptr(m.ambient));
+        glUniform3fv(u.diffuse, 1, glm::value_ptr(m.diffuse));
+        glUniform3fv(u.specular, 1, glm::value_ptr(m.specular));
+        glUniform3fv(u.emissive, 1, glm::value_ptr(m.emissive));
+        glUniform1f(u.shininess, m.shininess);
         glBindVertexArray(g.vao);
         glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
         ++counts.drawn;

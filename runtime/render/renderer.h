@@ -1,9 +1,12 @@
 // Draws a scene for one eye into its framebuffer: Blinn-Phong lighting with directional and
 // point lights, materials or per-vertex colour, and fog on the radial eye distance, all in
 // world space. Shapes outside the eye's frustum are culled by their bounding spheres.
-// Needs a current OpenGL 3.3 core context for its whole life.
+// Each combination of light counts, fog mode, specular and vertex colour gets its own
+// compiled program: a software rasterizer pays for every branch and loop it cannot resolve
+// at compile time. Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <unordered_map>
@@ -36,6 +39,10 @@ public:
     static Result<std::unique_ptr<Renderer>> create();
     ~Renderer();
 
+    // Compiles the programs the scene's shapes need, so that the first frame does not wait
+    // for them. Optional: render() compiles what it lacks.
+    Status prepare(const Scene& scene, std::span<const DrawItem> items);
+
     DrawCounts render(const Scene& scene, std::span<const DrawItem> items, const EyeCamera& eye,
                       const RenderTarget& target);
 
@@ -47,17 +54,24 @@ private:
     };
     struct Uniforms {
         GLint model, normal_matrix, view_projection, eye, ambient_light;
-        GLint directional_count, directional_dir, directional_color;
-        GLint point_count, point_position, point_color, point_attenuation;
-        GLint ambient, diffuse, specular, emissive, shininess, vertex_color;
-        GLint fog_mode, fog_color, fog_params;
+        GLint directional_dir, directional_color;
+        GLint point_position, point_color, point_attenuation;
+        GLint ambient, diffuse, specular, emissive, shininess;
+        GLint fog_color, fog_params;
     };
-    explicit Renderer(GlProgram program);
+    struct Program {
+        GlProgram program;
+        Uniforms u{};
+        std::uint64_t frame_serial = 0;  // the eye pass whose uniforms it holds
+    };
+    Renderer() = default;
     const GpuMesh& upload(const std::shared_ptr<const Mesh>& mesh);
-    void set_frame_uniforms(const Scene& scene, const EyeCamera& eye);
+    // The program for a variant key, compiled on first use.
+    Result<Program*> program_for(std::uint32_t key);
+    void set_frame_uniforms(Program& p, const Scene& scene, const EyeCamera& eye);
 
-    GlProgram program_;
-    Uniforms u_{};
+    std::unordered_map<std::uint32_t, std::unique_ptr<Program>> programs_;
+    std::uint64_t serial_ = 0;
     std::unordered_map<const Mesh*, GpuMesh> meshes_;
     std::vector<std::pair<double, const DrawItem*>> visible_;  // reused each eye
 };
