@@ -12,6 +12,23 @@ constexpr double kTau = 2.0 * std::numbers::pi;
 glm::dquat about_y(double a) { return glm::angleAxis(a, glm::dvec3(0, 1, 0)); }
 glm::dquat about_x(double a) { return glm::angleAxis(a, glm::dvec3(1, 0, 0)); }
 
+// q = Ry(yaw) Rx(pitch): a head turned by yaw and then tilted by pitch, y up. Its body rate:
+// the yaw rate about world y seen from the pitched head, plus the pitch rate about body x:
+// (pitch', yaw' cos(pitch), -yaw' sin(pitch)).
+void set_yaw_pitch(double yaw, double pitch, double yaw_rate, double pitch_rate, devices::Pose& p) {
+    p.orientation = about_y(yaw) * about_x(pitch);
+    p.angular_velocity = {pitch_rate, yaw_rate * std::cos(pitch), -yaw_rate * std::sin(pitch)};
+}
+
+// The head looking along the unit vector f, whose rate of change is df: yaw = atan2(-f.x,
+// -f.z) and pitch = asin(f.y), differentiated.
+void look_along(const glm::dvec3& f, const glm::dvec3& df, devices::Pose& p) {
+    const double h2 = f.x * f.x + f.z * f.z;
+    const double yaw_rate = h2 > 1e-18 ? (f.z * df.x - f.x * df.z) / h2 : 0.0;
+    const double pitch_rate = h2 > 1e-18 ? df.y / std::sqrt(h2) : 0.0;
+    set_yaw_pitch(std::atan2(-f.x, -f.z), std::asin(std::clamp(f.y, -1.0, 1.0)), yaw_rate, pitch_rate, p);
+}
+
 }  // namespace
 
 SimulatedTracker SimulatedTracker::still(const glm::dvec3& position, const glm::dquat& orientation) {
@@ -50,12 +67,22 @@ Result<SimulatedTracker> SimulatedTracker::path(std::vector<Keyframe> keys) {
 
 devices::Pose SimulatedTracker::orbit_pose(double t) const {
     const OrbitMotion& m = orbit_;
-    const double w = kTau / m.period_s, a = m.phase_rad + w * t;
+    const glm::dvec3 a = glm::normalize(m.axis);
+    // In-plane basis: e2 towards +z (or +y when the axis is z), e1 = a x e2.
+    glm::dvec3 e2 = glm::dvec3(0, 0, 1) - a.z * a;
+    if (glm::length(e2) < 1e-9) e2 = glm::dvec3(0, 1, 0) - a.y * a;
+    e2 = glm::normalize(e2);
+    const glm::dvec3 e1 = glm::cross(a, e2);
+    const double w = kTau / m.period_s, th = m.phase_rad + w * t;
     devices::Pose p;
-    p.position = m.centre + glm::dvec3(m.radius_m * std::sin(a), m.height_m, m.radius_m * std::cos(a));
-    p.orientation = about_y(a);
-    p.linear_velocity = {m.radius_m * w * std::cos(a), 0, -m.radius_m * w * std::sin(a)};
-    p.angular_velocity = {0, w, 0};  // yaw only: body y is world y
+    p.position = m.centre + m.radius_m * (std::sin(th) * e1 + std::cos(th) * e2);
+    p.linear_velocity = m.radius_m * w * (std::cos(th) * e1 - std::sin(th) * e2);
+    // Looking at the target: f = d / |d| with d = target - position, so
+    // df/dt = (d' - f (f . d')) / |d| and d' = -velocity.
+    const glm::dvec3 d = m.look_at.value_or(m.centre) - p.position;
+    const double len = glm::length(d);
+    const glm::dvec3 f = d / len, dd = -p.linear_velocity;
+    look_along(f, (dd - f * glm::dot(f, dd)) / len, p);
     return p;
 }
 
@@ -70,10 +97,7 @@ devices::Pose SimulatedTracker::wobble_pose(double t) const {
                                      0.5 * m.amplitude_m * std::sin(2 * w * t), 0);
     p.linear_velocity = {m.amplitude_m * w * std::cos(w * t),
                          m.amplitude_m * w * std::cos(2 * w * t), 0};
-    // q = Ry(yaw) Rx(pitch). In the body frame the yaw rate about world y appears rotated
-    // back by the pitch: w_body = (pitch', yaw' cos(pitch), -yaw' sin(pitch)).
-    p.orientation = about_y(yaw) * about_x(pitch);
-    p.angular_velocity = {pitch_rate, yaw_rate * std::cos(pitch), -yaw_rate * std::sin(pitch)};
+    set_yaw_pitch(yaw, pitch, yaw_rate, pitch_rate, p);
     return p;
 }
 

@@ -3,6 +3,7 @@
 // Motion times count from the tracker's epoch; keyframe times are on the timeline.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -13,14 +14,18 @@
 
 namespace vergence::sims {
 
-// Circles `centre` in the horizontal plane at `radius`, facing it. At phase 0 the head is at
-// centre + (0, height, radius) looking down -z; the angle grows anticlockwise seen from above.
+// Circles `centre` at `radius` in the plane normal to `axis`, looking at `look_at` with y up
+// (unless the head looks straight up or down). With the default vertical axis the circle is
+// horizontal and starts at centre + (0, 0, radius), going anticlockwise seen from above;
+// with axis +z it lies parallel to a screen and starts at the top, going anticlockwise as a
+// viewer in front sees it.
 struct OrbitMotion {
     glm::dvec3 centre{0.0};
+    glm::dvec3 axis{0.0, 1.0, 0.0};
     double radius_m = 0.65;
-    double height_m = 0.0;
     double period_s = 40.0;
     double phase_rad = 0.0;
+    std::optional<glm::dvec3> look_at;  // default: the centre
 };
 
 // Sways around `base`: x = A sin(wt), y = A/2 sin(2wt), with yaw Y sin(wt) and pitch

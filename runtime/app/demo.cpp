@@ -37,8 +37,15 @@ Result<std::unique_ptr<sims::SimulatedTracker>> make_tracker(const std::string& 
     if (spec == "sim:still")
         return std::make_unique<SimulatedTracker>(SimulatedTracker::still({0, 0, screen_distance}));
     if (spec == "sim:orbit") {
+        // The head circles 15 cm around its place in front of the screen, parallel to it,
+        // once every 12 s, always looking at the screen's centre: motion parallax through the
+        // screen as a window.
         sims::OrbitMotion m;
-        m.radius_m = screen_distance;  // around the screen centre, starting straight in front
+        m.centre = {0, 0, screen_distance};
+        m.axis = {0, 0, 1};
+        m.radius_m = 0.15;
+        m.period_s = 12.0;
+        m.look_at = glm::dvec3(0.0);
         return std::make_unique<SimulatedTracker>(SimulatedTracker::orbit(m));
     }
     if (spec == "sim:wobble") {
@@ -389,7 +396,16 @@ int run_demo(const DemoOptions& o) {
     runtime::FrameLoop loop(timeline, cfg);
     (*tracker)->set_epoch(loop.origin());
 
-    DemoClient client(o, info->build(), std::move(*tracker), std::move(rig), *gl, std::move(*renderer),
+    sims::DemoScene demo = info->build();
+    {
+        std::vector<runtime::DrawItem> items;
+        demo.scene->collect(items);
+        if (auto s = (*renderer)->prepare(*demo.scene, items); !s) {
+            if (out) out->abandon();
+            return fail(s.error().message);
+        }
+    }
+    DemoClient client(o, std::move(demo), std::move(*tracker), std::move(rig), *gl, std::move(*renderer),
                       std::move(*compositor), out, stopwatch, frames, loop.origin());
     client_ptr = &client;
     loop.run(client);

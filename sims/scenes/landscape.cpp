@@ -31,7 +31,7 @@ DemoScene build_landscape() {
     scene->directional_lights = {{{-0.5f, -1.0f, -0.3f}, {0.95f, 0.92f, 0.85f}}};
     scene->fog.mode = runtime::FogMode::exp2;
     scene->fog.color = haze;
-    scene->fog.density = 0.06f;
+    scene->fog.density = 0.035f;
 
     runtime::FunctionSurface s;
     s.f = [](double x, double y) { return x * std::sin(7 * x) * std::cos(4 * y); };
@@ -56,9 +56,10 @@ DemoScene build_landscape() {
 
     DemoScene demo;
     demo.scene = std::move(scene);
-    demo.platform.origin = {0.0, 2.5, 4.0};
-    demo.platform.orientation = glm::angleAxis(-30.0 * std::numbers::pi / 180.0, glm::dvec3(1, 0, 0));
-    demo.platform.world_units_per_metre = 16.0;
+    // Seen from above at 35 degrees, the screen plane through the surface's front half.
+    demo.platform.origin = {0.0, 1.0, 2.0};
+    demo.platform.orientation = glm::angleAxis(-35.0 * std::numbers::pi / 180.0, glm::dvec3(1, 0, 0));
+    demo.platform.world_units_per_metre = 24.0;
     return demo;
 }
 

@@ -36,22 +36,44 @@ TEST(SimulatedTracker, OrbitCirclesTheCentreFacingIt) {
     m.centre = {0.1, 0.2, -0.3};
     m.radius_m = 0.5;
     m.period_s = 8;
-    m.height_m = 0.05;
     const auto tr = SimulatedTracker::orbit(m);
     for (double s : {0.0, 1.0, 2.0, 3.3, 7.9}) {
         const auto p = tr.at(from_seconds(s)).pose;
-        const glm::dvec3 flat{p.position.x - m.centre.x, 0, p.position.z - m.centre.z};
-        EXPECT_NEAR(glm::length(flat), 0.5, 1e-12);
-        EXPECT_NEAR(p.position.y, 0.25, 1e-12);
-        // The head's forward (-z) points at the centre, horizontally.
+        const glm::dvec3 r = p.position - m.centre;
+        EXPECT_NEAR(glm::length(r), 0.5, 1e-12);
+        EXPECT_NEAR(r.y, 0.0, 1e-12);  // a horizontal circle
+        // The head's forward (-z) points at the centre, its x axis stays horizontal.
         const glm::dvec3 fwd = p.orientation * glm::dvec3(0, 0, -1);
-        EXPECT_NEAR(glm::dot(fwd, -glm::normalize(flat)), 1.0, 1e-12);
+        EXPECT_NEAR(glm::dot(fwd, -glm::normalize(r)), 1.0, 1e-12);
+        EXPECT_NEAR((p.orientation * glm::dvec3(1, 0, 0)).y, 0.0, 1e-12);
         check_velocities(tr, from_seconds(s) + 1);
     }
     // A quarter period later it has gone a quarter turn, anticlockwise from above (+z to +x).
     EXPECT_NEAR(tr.at(from_seconds(2)).pose.position.x, 0.6, 1e-12);
     EXPECT_EQ(tr.at(0).origin, devices::PoseOrigin::exact);
     EXPECT_EQ(tr.at(0).pose.validity, devices::kPoseAllValid);
+}
+
+TEST(SimulatedTracker, OrbitParallelToAScreenLooksAtItsCentre) {
+    // The demo's motion: 15 cm around (0, 0, 0.65) in the x-y plane, looking at the origin.
+    OrbitMotion m;
+    m.centre = {0, 0, 0.65};
+    m.axis = {0, 0, 1};
+    m.radius_m = 0.15;
+    m.period_s = 12;
+    m.look_at = glm::dvec3(0.0);
+    auto tr = SimulatedTracker::orbit(m);
+    tr.set_epoch(from_seconds(100));
+    // At its epoch the head is at the top of the circle; a quarter turn later on the left.
+    EXPECT_NEAR(tr.at(from_seconds(100)).pose.position.y, 0.15, 1e-12);
+    EXPECT_NEAR(tr.at(from_seconds(103)).pose.position.x, -0.15, 1e-12);
+    for (double s : {100.2, 101.0, 103.0, 107.7}) {
+        const auto p = tr.at(from_seconds(s)).pose;
+        EXPECT_NEAR(p.position.z, 0.65, 1e-12);
+        const glm::dvec3 fwd = p.orientation * glm::dvec3(0, 0, -1);
+        EXPECT_NEAR(glm::dot(fwd, glm::normalize(-p.position)), 1.0, 1e-12);
+        check_velocities(tr, from_seconds(s));
+    }
 }
 
 TEST(SimulatedTracker, WobbleVelocitiesMatchItsMotion) {
