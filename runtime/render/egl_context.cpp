@@ -18,10 +18,12 @@ std::string egl_error(const char* what) {
 class EglContext final : public GlContext {
 public:
     EglContext(EGLDisplay display, EGLContext context) : display_(display), context_(context) {}
+    // The display stays initialized for the process: terminating it unloads Mesa's driver,
+    // and the next context would load it again (and LeakSanitizer then sees the driver's
+    // per-load allocations as leaks from an unmapped library).
     ~EglContext() override {
         eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display_, context_);
-        eglTerminate(display_);
     }
     bool has_window() const override { return false; }
     std::string description() const override {

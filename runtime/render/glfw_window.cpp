@@ -23,10 +23,9 @@ public:
         glfwSetWindowUserPointer(window_, this);
         glfwSetKeyCallback(window_, &GlfwContext::key_callback);
     }
-    ~GlfwContext() override {
-        glfwDestroyWindow(window_);
-        glfwTerminate();
-    }
+    // GLFW stays initialized for the process, as the EGL display does: glfwTerminate would
+    // unload Mesa's driver, which then leaves two of its allocations behind unreachable.
+    ~GlfwContext() override { glfwDestroyWindow(window_); }
     bool has_window() const override { return true; }
     bool has_stereo_buffers() const override { return stereo_; }
     stereo::Extent framebuffer_extent() const override {
