@@ -1,1 +1,7 @@
 # Benchmarks (docs/PERFORMANCE.md): built with the project, run by hand, never by ctest.
+add_executable(frame_bench frame_bench.cpp)
+target_link_libraries(frame_bench PRIVATE vergence_runtime vergence_test_support nlohmann_json::nlohmann_json
+                      vergence_warnings)
+add_dependencies(frame_bench vergence)
+add_executable(cpu_bench cpu_bench.cpp)
+target_link_libraries(cpu_bench PRIVATE vergence_sims benchmark::benchmark vergence_warnings)
