@@ -168,7 +168,8 @@ public:
         }
         if (need.right) {
             render_eye(eyes.right, right_target_);
-            (first ? second : first) = right_target_.get();
+            if (first) second = right_target_.get();
+            else first = right_target_.get();
         }
         GLuint output_fbo = 0;
         stereo::Extent output_size = frame_size;
@@ -192,8 +193,10 @@ public:
 
         // Read back and write what the user asked for.
         if (!gl_.has_window() || out_) {
-            runtime::read_pixels(output_fbo, output_size, frame_image_,
-                                 gl_.has_window() ? GL_BACK : GL_COLOR_ATTACHMENT0);
+            const GLenum buffer = !gl_.has_window() ? GL_COLOR_ATTACHMENT0
+                                  : mode_ == OutputMode::quad_buffer ? GL_BACK_LEFT
+                                                                     : GL_BACK;
+            runtime::read_pixels(output_fbo, output_size, frame_image_, buffer);
             rec.hash = runtime::image_hash(frame_image_);
             if (out_ && o_.write_frames) {
                 write(runtime::write_png(out_->file(numbered("frame", timing.index)), frame_image_));
