@@ -32,11 +32,16 @@ std::string_view eye_name(EyeName e) {
     return "?";
 }
 
-StereoRig StereoRig::for_screen(const Screen& screen) {
-    if (!(screen.width_m() > 0) || !(screen.height_m() > 0))
-        throw std::invalid_argument("StereoRig: degenerate screen");
+StereoRig StereoRig::for_screen(const Screen& screen) { return for_screens({screen}); }
+
+StereoRig StereoRig::for_screens(std::vector<Screen> screens) {
+    if (screens.empty()) throw std::invalid_argument("StereoRig: no screens");
+    for (const Screen& s : screens)
+        if (!(s.width_m() > 0) || !(s.height_m() > 0) ||
+            !(glm::length(glm::cross(s.right(), s.up())) > 0.999))
+            throw std::invalid_argument("StereoRig: a screen is not a rectangle");
     StereoRig rig;
-    rig.screen_ = screen;
+    rig.screens_ = std::move(screens);
     return rig;
 }
 
@@ -78,10 +83,11 @@ void StereoRig::set_hmd_eye_offsets(const glm::dvec3& left_m, const glm::dvec3& 
 // Kooima (2008), section "Generalized perspective projection": the frustum window is the
 // screen rectangle seen from the eye, scaled onto the near plane; the view rotates tracking
 // space into the screen's basis and moves the eye to the origin.
-Eye StereoRig::screen_eye(EyeName name, const glm::dvec3& pe, const glm::dvec3& centre_eye) const {
-    const glm::dvec3 vr = screen_.right(), vu = screen_.up(), vn = screen_.normal();
-    const glm::dvec3 va = screen_.lower_left - pe, vb = screen_.lower_right - pe,
-                     vc = screen_.upper_left - pe;
+Eye StereoRig::screen_eye(const Screen& screen, EyeName name, const glm::dvec3& pe,
+                          const glm::dvec3& centre_eye) const {
+    const glm::dvec3 vr = screen.right(), vu = screen.up(), vn = screen.normal();
+    const glm::dvec3 va = screen.lower_left - pe, vb = screen.lower_right - pe,
+                     vc = screen.upper_left - pe;
     Eye eye;
     eye.name = name;
     eye.position = pe;
@@ -96,7 +102,7 @@ Eye StereoRig::screen_eye(EyeName name, const glm::dvec3& pe, const glm::dvec3& 
         // shift this eye's image on the screen by -o (1 - D/F), where o is the eye's offset
         // from the centre eye; on the near plane that is a window shift of o (1 - D/F) n / d.
         // For a centred head this is three.js StereoCamera's (ipd/2) near / focus.
-        const double dc = std::max(screen_.distance(centre_eye), 1e-6);
+        const double dc = std::max(screen.distance(centre_eye), 1e-6);
         const glm::dvec3 o = pe - centre_eye;
         const double k = (1.0 - dc / *convergence_m_) * scale;
         const double sx = glm::dot(o, vr) * k, sy = glm::dot(o, vu) * k;
@@ -139,7 +145,8 @@ Eye StereoRig::hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& 
     return eye;
 }
 
-EyeViews StereoRig::eyes(const glm::dvec3& head_position, const glm::dquat& head_orientation) const {
+EyeViews StereoRig::eyes(const glm::dvec3& head_position, const glm::dquat& head_orientation,
+                         std::size_t screen_index) const {
     const glm::dquat q = glm::normalize(head_orientation);
     const double half = eye_separation() / 2;
     EyeViews out;
@@ -159,10 +166,11 @@ EyeViews StereoRig::eyes(const glm::dvec3& head_position, const glm::dquat& head
         if (hmd_offsets_[0]) out.eye_separation_m = glm::length(ro - lo);
         return out;
     }
+    const Screen& screen = screens_.at(screen_index);
     const glm::dvec3 x_axis = q * glm::dvec3(1, 0, 0);
-    out.left = screen_eye(EyeName::left, head_position - half * x_axis, head_position);
-    out.right = screen_eye(EyeName::right, head_position + half * x_axis, head_position);
-    out.centre = screen_eye(EyeName::centre, head_position, head_position);
+    out.left = screen_eye(screen, EyeName::left, head_position - half * x_axis, head_position);
+    out.right = screen_eye(screen, EyeName::right, head_position + half * x_axis, head_position);
+    out.centre = screen_eye(screen, EyeName::centre, head_position, head_position);
     return out;
 }
 

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
@@ -57,6 +58,9 @@ class StereoRig {
 public:
     // A rig for one screen (a monitor, a projection wall, a head-tracked display).
     static StereoRig for_screen(const Screen& screen);
+    // A rig for several screens seen from one head (CAVE walls, a multi-monitor desk): each
+    // screen gets its own pair of eyes through eyes(..., screen_index).
+    static StereoRig for_screens(std::vector<Screen> screens);
     // A head-mounted display: each eye's field of view (OpenXR angles) and its offset from
     // the head origin in head coordinates. Offsets default to -+ipd/2 along x.
     static StereoRig for_hmd(const FovAngles& left_fov, const FovAngles& right_fov);
@@ -78,19 +82,23 @@ public:
     void set_hmd_eye_offsets(const glm::dvec3& left_m, const glm::dvec3& right_m);
 
     bool is_hmd() const { return hmd_; }
-    const Screen& screen() const { return screen_; }
+    std::size_t screen_count() const { return screens_.size(); }
+    const Screen& screen(std::size_t index = 0) const { return screens_.at(index); }
 
-    // Left, right and centre eye for a head pose in tracking space. The head position is the
-    // centre (cyclopean) eye; the eyes sit at +-separation/2 along the head's x axis.
-    EyeViews eyes(const glm::dvec3& head_position, const glm::dquat& head_orientation) const;
+    // Left, right and centre eye for a head pose in tracking space, for one screen (an HMD
+    // has none: the index is ignored). The head position is the centre (cyclopean) eye; the
+    // eyes sit at +-separation/2 along the head's x axis.
+    EyeViews eyes(const glm::dvec3& head_position, const glm::dquat& head_orientation,
+                  std::size_t screen_index = 0) const;
 
 private:
-    Eye screen_eye(EyeName name, const glm::dvec3& pe, const glm::dvec3& centre_eye) const;
+    Eye screen_eye(const Screen& screen, EyeName name, const glm::dvec3& pe,
+                   const glm::dvec3& centre_eye) const;
     Eye hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& fov,
                 const glm::dvec3& head, const glm::dquat& orientation) const;
 
     bool hmd_ = false;
-    Screen screen_;
+    std::vector<Screen> screens_;
     FovAngles fov_[2];
     std::optional<glm::dvec3> hmd_offsets_[2];
     double ipd_m_ = kDefaultIpdM;

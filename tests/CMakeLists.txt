@@ -37,7 +37,7 @@ vergence_test(unit_runtime
 vergence_test(unit_sims SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp
   LIBS vergence_sims)
 vergence_test(integration_render
-  SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp
+  SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
   LIBS vergence_sims LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp

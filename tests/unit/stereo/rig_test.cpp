@@ -146,6 +146,31 @@ TEST(ScreenRig, ConvergenceMovesZeroParallaxToF) {
     }
 }
 
+TEST(ScreenRig, SeveralScreensSeenFromOneHead) {
+    // The front and left walls of a 3 m CAVE; a point on their shared edge projects onto the
+    // same edge of both walls' windows (x = right edge of the left wall, left edge of the front).
+    const Screen front{{-1.5, 0, -1.5}, {1.5, 0, -1.5}, {-1.5, 3, -1.5}};
+    const Screen left{{-1.5, 0, 1.5}, {-1.5, 0, -1.5}, {-1.5, 3, 1.5}};
+    StereoRig rig = StereoRig::for_screens({front, left});
+    rig.set_ipd(kIpd);
+    rig.set_clip(0.1, 20);
+    ASSERT_EQ(rig.screen_count(), 2u);
+    const glm::dvec3 head{0.2, 1.6, 0.1};
+    const glm::dvec3 corner{-1.5, 1.0, -1.5};
+    for (auto name : {EyeName::left, EyeName::right}) {
+        const EyeViews f = rig.eyes(head, kIdentity, 0), l = rig.eyes(head, kIdentity, 1);
+        const Eye& ef = name == EyeName::left ? f.left : f.right;
+        const Eye& el = name == EyeName::left ? l.left : l.right;
+        const glm::dvec4 cf = ef.projection * ef.view * glm::dvec4(corner, 1);
+        const glm::dvec4 cl = el.projection * el.view * glm::dvec4(corner, 1);
+        EXPECT_NEAR(cf.x / cf.w, -1.0, 1e-12);  // left edge of the front wall's image
+        EXPECT_NEAR(cl.x / cl.w, 1.0, 1e-12);   // right edge of the left wall's image
+        EXPECT_NEAR(cf.y / cf.w, cl.y / cl.w, 1e-12);
+        EXPECT_EQ(ef.position, el.position);    // the same eyes, two windows
+    }
+    EXPECT_THROW(StereoRig::for_screens({}), std::invalid_argument);
+}
+
 TEST(ScreenRig, HeadRollTiltsTheEyeAxisButKeepsParallelViews) {
     // Rolled 90 degrees the eyes sit one above the other: all parallax becomes vertical.
     const glm::dquat roll = glm::angleAxis(std::numbers::pi / 2, glm::dvec3(0, 0, 1));
