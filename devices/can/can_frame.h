@@ -1,0 +1,58 @@
+// CAN frames as SocketCAN carries them (linux/can.h): 11- or 29-bit identifiers, remote and
+// error frames, CAN FD with bit-rate switch and error-state indicator, up to 64 data bytes.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "base/result.h"
+#include "base/time.h"
+
+namespace vergence::devices {
+
+struct CanFrame {
+    Time arrival = 0;       // runtime timeline
+    std::uint32_t id = 0;   // without flag bits; for error frames the error class bits
+    bool extended = false;  // 29-bit identifier
+    bool rtr = false;       // remote transmission request (classic only)
+    bool error = false;     // error frame (CAN_ERR_FLAG)
+    bool fd = false;        // CAN FD frame
+    bool brs = false;       // FD: bit-rate switch
+    bool esi = false;       // FD: error-state indicator
+    std::uint8_t len = 0;   // data length in bytes (0..8, FD 0..64); for RTR the requested DLC
+    std::array<std::uint8_t, 64> data{};
+
+    std::span<const std::uint8_t> bytes() const { return {data.data(), rtr ? 0u : len}; }
+    bool operator==(const CanFrame& o) const;
+};
+
+// SocketCAN's filter: a frame passes when (frame_id & mask) == (id & mask), where the ids
+// carry the EFF/RTR flag bits as in struct can_filter; `inverted` is CAN_INV_FILTER.
+struct CanFilter {
+    std::uint32_t id = 0, mask = 0;
+    bool inverted = false;
+};
+
+// The frame's identifier with SocketCAN's flag bits (CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG).
+std::uint32_t can_id_with_flags(const CanFrame& f);
+bool filters_pass(std::span<const CanFilter> filters, const CanFrame& f);
+// The FD lengths a DLC can encode: 0..8, 12, 16, 20, 24, 32, 48, 64.
+bool valid_fd_length(std::size_t len);
+
+class CanTransport {
+public:
+    virtual ~CanTransport() = default;
+    virtual const std::string& interface_name() const = 0;
+    // The next frame that passes the filters, waiting at most `timeout`; nullopt when none.
+    // An error means the interface is gone.
+    virtual Result<std::optional<CanFrame>> read(Duration timeout) = 0;
+    virtual Status write(const CanFrame& frame) = 0;
+    // Empty: receive everything.
+    virtual Status set_filters(std::span<const CanFilter> filters) = 0;
+};
+
+}  // namespace vergence::devices

@@ -1,0 +1,83 @@
+#include "devices/device.h"
+
+namespace vergence::devices {
+
+std::string_view channel_kind_name(ChannelKind k) {
+    switch (k) {
+        case ChannelKind::pose: return "pose";
+        case ChannelKind::button: return "button";
+        case ChannelKind::axis: return "axis";
+        case ChannelKind::imu: return "imu";
+        case ChannelKind::raw: return "raw";
+    }
+    return "?";
+}
+
+std::string_view transport_kind_name(TransportKind k) {
+    switch (k) {
+        case TransportKind::hid: return "hid";
+        case TransportKind::usb: return "usb";
+        case TransportKind::can: return "can";
+        case TransportKind::pose: return "pose";
+    }
+    return "?";
+}
+
+TransportKind Transport::kind() const {
+    if (usb) return TransportKind::usb;
+    if (can) return TransportKind::can;
+    if (pose) return TransportKind::pose;
+    return TransportKind::hid;
+}
+
+Device::Device(DeviceDescriptor descriptor, std::string driver, std::vector<ChannelInfo> channels,
+               std::size_t ring_capacity)
+    : descriptor_(std::move(descriptor)), driver_(std::move(driver)), channels_(std::move(channels)),
+      ring_(ring_capacity) {}
+
+void Device::emit(const Sample& s) {
+    if (ring_.push(s)) emitted_.fetch_add(1, std::memory_order_relaxed);
+}
+
+int Device::channel_index(std::string_view name) const {
+    for (std::size_t i = 0; i < channels_.size(); ++i)
+        if (channels_[i].name == name) return static_cast<int>(i);
+    return -1;
+}
+
+bool ProbeKey::matches(const DeviceDescriptor& d) const {
+    return d.transport == transport && (!vendor || *vendor == d.vendor) && (!product || *product == d.product) &&
+           (!usage_page || *usage_page == d.usage_page) && (!usage || *usage == d.usage);
+}
+
+int ProbeKey::specificity() const {
+    return (vendor ? 8 : 0) + (product ? 4 : 0) + (usage_page ? 2 : 0) + (usage ? 1 : 0);
+}
+
+}  // namespace vergence::devices
+
+namespace vergence::devices {
+
+std::string_view usb_transfer_type_name(UsbTransferType t) {
+    switch (t) {
+        case UsbTransferType::control: return "control";
+        case UsbTransferType::interrupt: return "interrupt";
+        case UsbTransferType::bulk: return "bulk";
+    }
+    return "?";
+}
+
+std::string_view usb_status_name(UsbStatus s) {
+    switch (s) {
+        case UsbStatus::completed: return "completed";
+        case UsbStatus::timed_out: return "timed-out";
+        case UsbStatus::stalled: return "stalled";
+        case UsbStatus::no_device: return "no-device";
+        case UsbStatus::overflow: return "overflow";
+        case UsbStatus::error: return "error";
+        case UsbStatus::cancelled: return "cancelled";
+    }
+    return "?";
+}
+
+}  // namespace vergence::devices

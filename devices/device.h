@@ -1,0 +1,123 @@
+// The device model: what a device is (its descriptor), what reaches it (a transport), what
+// makes sense of it (a driver, chosen through the hub's probe table), and what it produces
+// (samples on channels, pushed into its ring by whichever thread reads it).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/result.h"
+#include "devices/can/can_frame.h"
+#include "devices/hid/hid_transport.h"
+#include "devices/pose_stream.h"
+#include "devices/sample.h"
+#include "devices/spsc_ring.h"
+#include "devices/usb/usb_transport.h"
+
+namespace vergence::devices {
+
+enum class TransportKind : std::uint8_t { hid, usb, can, pose };
+std::string_view transport_kind_name(TransportKind k);
+
+// What enumeration and hotplug report about a device, before any driver has it.
+struct DeviceDescriptor {
+    std::string path;     // bus path: /dev/hidraw3, vcan0, sim:controller, replay:DIR/head.tum
+    std::string serial;
+    std::string name;
+    std::string role;     // what the application uses it for: "head", "controller" (may be empty)
+    std::string source;   // the DeviceSource that found it
+    TransportKind transport = TransportKind::hid;
+    std::uint16_t bus = 0;                    // HID: Linux BUS_* type
+    std::uint16_t vendor = 0, product = 0;
+    std::uint16_t usage_page = 0, usage = 0;  // HID: the top-level application collection
+};
+
+// The one transport a device is reached through (exactly one member is set).
+struct Transport {
+    std::unique_ptr<HidTransport> hid;
+    std::unique_ptr<UsbTransport> usb;
+    std::unique_ptr<CanTransport> can;
+    std::unique_ptr<PoseStream> pose;
+    TransportKind kind() const;
+};
+
+// One opened device, owned by the hub. read_input() runs on the device's reader thread (or,
+// with a virtual clock, on the frame loop's thread); it parses what the transport delivers
+// and emits samples into the ring.
+class Device {
+public:
+    Device(DeviceDescriptor descriptor, std::string driver, std::vector<ChannelInfo> channels,
+           std::size_t ring_capacity = 1024);
+    virtual ~Device() = default;
+    Device(const Device&) = delete;
+    Device& operator=(const Device&) = delete;
+
+    const DeviceDescriptor& descriptor() const { return descriptor_; }
+    const std::string& driver() const { return driver_; }
+    const std::vector<ChannelInfo>& channels() const { return channels_; }
+
+    // Reads and parses one batch of input, waiting at most `timeout` for it. True when input
+    // came, false on timeout, an error when the device is gone.
+    virtual Result<bool> read_input(Duration timeout) = 0;
+
+    SpscRing<Sample>& ring() { return ring_; }
+    std::uint64_t emitted() const { return emitted_.load(std::memory_order_relaxed); }
+
+protected:
+    // Pushes a sample (counting it, or counting the overflow when the ring is full).
+    void emit(const Sample& s);
+    int channel_index(std::string_view name) const;  // -1 when absent
+
+private:
+    DeviceDescriptor descriptor_;
+    std::string driver_;
+    std::vector<ChannelInfo> channels_;
+    SpscRing<Sample> ring_;
+    std::atomic<std::uint64_t> emitted_{0};
+};
+
+// One row of the probe table: which descriptors a driver takes. Unset fields match anything;
+// among matching rows the most specific wins.
+struct ProbeKey {
+    TransportKind transport = TransportKind::hid;
+    std::optional<std::uint16_t> vendor, product, usage_page, usage;
+    bool matches(const DeviceDescriptor& d) const;
+    int specificity() const;
+};
+
+class Driver {
+public:
+    virtual ~Driver() = default;
+    virtual std::string_view name() const = 0;
+    virtual std::vector<ProbeKey> probes() const = 0;
+    virtual Result<std::unique_ptr<Device>> open(const DeviceDescriptor& d, Transport transport) = 0;
+};
+
+struct HotplugEvent {
+    enum class Kind { added, removed } kind = Kind::added;
+    DeviceDescriptor device;
+};
+
+// Finds devices and reports them coming and going: a simulated bus, a recorded session, a
+// udev monitor. The first poll reports every device already present as added.
+class DeviceSource {
+public:
+    virtual ~DeviceSource() = default;
+    virtual std::string_view name() const = 0;
+    virtual std::vector<HotplugEvent> poll(Time now) = 0;
+    virtual Result<Transport> open(const DeviceDescriptor& d) = 0;
+};
+
+// Sees every transport the hub opens before a driver gets it; the recorder wraps them.
+class TransportTap {
+public:
+    virtual ~TransportTap() = default;
+    virtual Transport wrap(const DeviceDescriptor& d, Transport t) = 0;
+};
+
+}  // namespace vergence::devices
