@@ -6,6 +6,11 @@ option(VERGENCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 add_library(vergence_warnings INTERFACE)
 target_compile_options(vergence_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor $<$<BOOL:${VERGENCE_WERROR}>:-Werror>)
+# g++ 12 at -O3 warns falsely about std::string concatenation (GCC bug 105329, -Wrestrict
+# inside char_traits.h).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(vergence_warnings INTERFACE -Wno-restrict)
+endif()
 
 if(VERGENCE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

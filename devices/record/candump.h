@@ -1,0 +1,50 @@
+// can-utils' candump log format (written by `candump -l`, read by canplayer, log2long and
+// python-can), one frame per line:
+//     (1436509052.249713) vcan0 123#DEADBEEF        classic, 11-bit id
+//     (1436509052.249713) vcan0 1F334455#11.22.33   29-bit id, bytes may be '.'-separated
+//     (1436509052.249713) vcan0 123#R               remote request (123#R5: with a length)
+//     (1436509052.249713) vcan0 20000080#0000...    error frame (CAN_ERR_FLAG in the id)
+//     (1436509052.249713) vcan0 123##1112233        CAN FD: '##', a flags nibble (1 BRS,
+//                                                   2 ESI), then up to 64 bytes
+// Timestamps have six (or nine) decimals. This writer uses six, as candump does, and
+// counts seconds from the start of the recording.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "base/result.h"
+#include "devices/can/can_frame.h"
+#include "devices/record/text_lines.h"
+
+namespace vergence::devices::record {
+
+struct CanLogEntry {
+    Duration t = 0;  // the timestamp in nanoseconds (as written: since the epoch or the start)
+    std::string interface;
+    CanFrame frame;
+};
+
+struct CanLog {
+    std::vector<CanLogEntry> entries;
+    std::vector<std::string> warnings;
+};
+
+// One frame in candump's notation: "123#DEADBEEF", "123##1AA", "123#R".
+std::string format_can_frame(const CanFrame& f);
+Result<CanFrame> parse_can_frame(std::string_view text);
+
+Result<CanLog> parse_candump(std::string_view text, const std::string& origin);
+Result<CanLog> read_candump(const std::string& path);
+
+class CandumpWriter {
+public:
+    static Result<CandumpWriter> create(const std::string& path);
+    Status write(Duration since_start, const std::string& interface, const CanFrame& f);
+
+private:
+    explicit CandumpWriter(LineWriter w) : out_(std::move(w)) {}
+    LineWriter out_;
+};
+
+}  // namespace vergence::devices::record

@@ -1,0 +1,185 @@
+#include "devices/record/hid_recorder.h"
+
+#include <charconv>
+#include <cstdio>
+#include <sstream>
+
+namespace vergence::devices::record {
+namespace {
+
+std::vector<std::string_view> words(std::string_view s) {
+    std::vector<std::string_view> out;
+    std::size_t i = 0;
+    while (i < s.size()) {
+        while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+        const std::size_t j = s.find_first_of(" \t", i);
+        if (i < s.size()) out.push_back(s.substr(i, j == std::string_view::npos ? std::string_view::npos : j - i));
+        if (j == std::string_view::npos) break;
+        i = j;
+    }
+    return out;
+}
+
+template <class T>
+bool decimal(std::string_view s, T& out) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size();
+}
+
+// "len b0 b1 ..." -> bytes, checking the length.
+Result<std::vector<std::uint8_t>> counted_bytes(const std::vector<std::string_view>& w, std::size_t first,
+                                                const std::string& at) {
+    std::size_t len = 0;
+    if (first >= w.size() || !decimal(w[first], len)) return Error{at + "expected a byte count"};
+    if (w.size() - first - 1 != len)
+        return Error{at + "the count says " + std::to_string(len) + " bytes but " + std::to_string(w.size() - first - 1) +
+                     " follow"};
+    std::vector<std::uint8_t> out(len);
+    for (std::size_t k = 0; k < len; ++k)
+        if (!parse_hex_byte(w[first + 1 + k], out[k]))
+            return Error{at + "'" + std::string(w[first + 1 + k]) + "' is not a hex byte"};
+    return out;
+}
+
+}  // namespace
+
+HidRecordedDevice* HidRecording::find(int index) {
+    for (auto& d : devices)
+        if (d.index == index) return &d;
+    return nullptr;
+}
+
+Result<HidRecording> parse_hid_recording(std::string_view text, const std::string& origin) {
+    HidRecording rec;
+    int current = 0;
+    Duration last_t = -1;
+    auto device = [&](int index) -> HidRecordedDevice& {
+        if (HidRecordedDevice* d = rec.find(index)) return *d;
+        rec.devices.push_back({});
+        rec.devices.back().index = index;
+        return rec.devices.back();
+    };
+    for (const Line& line : split_lines(text)) {
+        const std::string at = where(origin, line.number);
+        std::string_view l = line.text;
+        constexpr std::string_view kFeature = "# vergence feature: ";
+        if (l.starts_with(kFeature)) {
+            auto bytes = counted_bytes(words(l.substr(kFeature.size())), 0, at);
+            if (bytes && !bytes->empty()) device(current).features[(*bytes)[0]] = std::move(*bytes);
+            continue;
+        }
+        if (l.empty() || l.front() == '#') continue;
+        auto fail = [&](Error e) -> Result<HidRecording> {
+            if (line.unterminated) {  // a recording killed mid-write: keep what came before
+                rec.warnings.push_back(e.message + " (the last line is cut short; it was dropped)");
+                return std::move(rec);
+            }
+            return e;
+        };
+        if (l.size() < 2 || l[1] != ':') return fail(Error{at + "expected a line like 'E: ...', got '" + std::string(l) + "'"});
+        const char tag = l[0];
+        const std::string_view body = l.size() > 2 ? l.substr(l[2] == ' ' ? 3 : 2) : std::string_view{};
+        const auto w = words(body);
+        switch (tag) {
+            case 'D': {
+                if (w.size() != 1 || !decimal(w[0], current) || current < 0)
+                    return fail(Error{at + "expected 'D: <device number>'"});
+                device(current);
+                break;
+            }
+            case 'R': {
+                auto bytes = counted_bytes(w, 0, at);
+                if (!bytes) return fail(bytes.error());
+                device(current).descriptor = std::move(*bytes);
+                break;
+            }
+            case 'N': device(current).info.name = std::string(body); break;
+            case 'P': device(current).info.phys = std::string(body); break;
+            case 'I': {
+                std::uint32_t bus = 0, vid = 0, pid = 0;
+                if (w.size() != 3 || !parse_hex(w[0], bus) || !parse_hex(w[1], vid) || !parse_hex(w[2], pid) ||
+                    vid > 0xFFFF || pid > 0xFFFF)
+                    return fail(Error{at + "expected 'I: <bus> <vendor> <product>' in hex"});
+                HidDeviceInfo& info = device(current).info;
+                info.bus = static_cast<std::uint16_t>(bus);
+                info.vendor = static_cast<std::uint16_t>(vid);
+                info.product = static_cast<std::uint16_t>(pid);
+                break;
+            }
+            case 'E': {
+                if (w.empty()) return fail(Error{at + "expected 'E: <seconds>.<microseconds> <count> <bytes>'"});
+                const auto dot = w[0].find('.');
+                std::int64_t sec = 0, usec = 0;
+                if (dot == std::string_view::npos || !decimal(w[0].substr(0, dot), sec) ||
+                    w[0].size() - dot - 1 != 6 || !decimal(w[0].substr(dot + 1), usec) || sec < 0)
+                    return fail(Error{at + "the time '" + std::string(w[0]) + "' is not <seconds>.<6 digits>"});
+                const Duration t = sec * kNanosPerSecond + usec * 1000;
+                if (t < last_t)
+                    return fail(Error{at + "time " + std::string(w[0]) + " is earlier than the event before it"});
+                auto bytes = counted_bytes(w, 1, at);
+                if (!bytes) return fail(bytes.error());
+                last_t = t;
+                device(current).events.push_back({t, std::move(*bytes)});
+                break;
+            }
+            default:
+                return fail(Error{at + "unknown line type '" + std::string(1, tag) + ":'"});
+        }
+    }
+    for (const auto& d : rec.devices)
+        if (d.descriptor.empty())
+            return Error{origin + ": device " + std::to_string(d.index) + " has no report descriptor (R: line)"};
+    if (rec.devices.empty()) return Error{origin + ": no device in the recording (no R: line)"};
+    return rec;
+}
+
+Result<HidRecording> read_hid_recording(const std::string& path) {
+    auto text = read_file(path);
+    if (!text) return text.error();
+    return parse_hid_recording(*text, path);
+}
+
+std::string format_hid_event(Duration t, std::span<const std::uint8_t> data) {
+    char head[48];
+    std::snprintf(head, sizeof head, "%06lld.%06lld %zu", static_cast<long long>(t / kNanosPerSecond),
+                  static_cast<long long>(t % kNanosPerSecond / 1000), data.size());
+    std::string out = head;
+    for (std::uint8_t b : data) {
+        out += ' ';
+        append_hex_byte(out, b);
+    }
+    return out;
+}
+
+Result<HidRecorderWriter> HidRecorderWriter::create(const std::string& path, const HidDeviceInfo& info,
+                                                    std::span<const std::uint8_t> descriptor) {
+    auto w = LineWriter::create(path);
+    if (!w) return w.error();
+    HidRecorderWriter out(std::move(*w));
+    std::string r = "R: " + std::to_string(descriptor.size());
+    for (std::uint8_t b : descriptor) {
+        r += ' ';
+        append_hex_byte(r, b);
+    }
+    char id[48];
+    std::snprintf(id, sizeof id, "I: %x %04x %04x", info.bus, info.vendor, info.product);
+    for (const std::string& line : {"# " + info.name, std::string("# recorded by vergence"), r, "N: " + info.name,
+                                    "P: " + info.phys, std::string(id)})
+        if (auto s = out.out_.write(line); !s) return s.error();
+    return out;
+}
+
+Status HidRecorderWriter::feature(std::span<const std::uint8_t> report) {
+    std::string line = "# vergence feature: " + std::to_string(report.size());
+    for (std::uint8_t b : report) {
+        line += ' ';
+        append_hex_byte(line, b);
+    }
+    return out_.write(line);
+}
+
+Status HidRecorderWriter::event(Duration t, std::span<const std::uint8_t> data) {
+    return out_.write("E: " + format_hid_event(t, data));
+}
+
+}  // namespace vergence::devices::record

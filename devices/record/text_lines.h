@@ -1,0 +1,49 @@
+// Line-oriented text files for recordings: a writer that flushes every record, so that a
+// killed recording loses at most the record being written, and a reader that hands out
+// numbered lines and knows whether the last one was cut short.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/result.h"
+
+namespace vergence::devices::record {
+
+class LineWriter {
+public:
+    static Result<LineWriter> create(const std::string& path);
+    // Writes `line` and a newline, then flushes to the kernel.
+    Status write(std::string_view line);
+    const std::string& path() const { return path_; }
+
+private:
+    struct Closer {
+        void operator()(std::FILE* f) const { std::fclose(f); }
+    };
+    std::unique_ptr<std::FILE, Closer> file_;
+    std::string path_;
+};
+
+struct Line {
+    int number = 0;           // from 1
+    std::string_view text;    // without the newline
+    bool unterminated = false;  // the file's last line, with no newline after it
+};
+
+// The lines of a text (CRLF endings accepted).
+std::vector<Line> split_lines(std::string_view text);
+Result<std::string> read_file(const std::string& path);
+
+// "file:line: " for messages.
+std::string where(const std::string& file, int line);
+
+// Hex helpers shared by the formats: two digits per byte.
+bool parse_hex_byte(std::string_view s, std::uint8_t& out);
+bool parse_hex(std::string_view s, std::uint32_t& out);  // 1..8 digits
+void append_hex_byte(std::string& out, std::uint8_t b, bool upper = false);
+
+}  // namespace vergence::devices::record

@@ -1,0 +1,185 @@
+#include "devices/record/tum.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace vergence::devices::record {
+namespace {
+
+std::vector<std::string_view> fields(std::string_view s) {
+    std::vector<std::string_view> out;
+    std::size_t i = 0;
+    while (i < s.size()) {
+        while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == ',')) ++i;
+        if (i >= s.size()) break;
+        std::size_t j = i;
+        while (j < s.size() && s[j] != ' ' && s[j] != '\t' && s[j] != ',') ++j;
+        out.push_back(s.substr(i, j - i));
+        i = j;
+    }
+    return out;
+}
+
+bool number(std::string_view s, double& out) {
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
+}
+
+// Shortest text that reads back as the same double.
+std::string exact(double v) {
+    char buf[40];
+    auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, p);
+}
+
+}  // namespace
+
+std::string format_seconds(Duration t) {
+    char buf[40];
+    const char* sign = t < 0 ? "-" : "";
+    const Duration a = t < 0 ? -t : t;
+    std::snprintf(buf, sizeof buf, "%s%lld.%09lld", sign, static_cast<long long>(a / kNanosPerSecond),
+                  static_cast<long long>(a % kNanosPerSecond));
+    return buf;
+}
+
+bool parse_seconds(std::string_view s, Duration& out) {
+    // Exact for up to nine decimals; beyond, rounded through a double.
+    bool neg = !s.empty() && s[0] == '-';
+    std::string_view u = neg ? s.substr(1) : s;
+    const auto dot = u.find('.');
+    std::int64_t sec = 0, frac = 0;
+    const std::string_view whole = u.substr(0, dot);
+    if (whole.empty() && dot == std::string_view::npos) return false;
+    if (!whole.empty()) {
+        auto [p, ec] = std::from_chars(whole.data(), whole.data() + whole.size(), sec);
+        if (ec != std::errc() || p != whole.data() + whole.size()) return false;
+    }
+    if (dot != std::string_view::npos) {
+        const std::string_view f = u.substr(dot + 1);
+        if (f.size() > 9) {
+            double d = 0;
+            if (!number(s, d)) return false;
+            out = static_cast<Duration>(std::llround(d * 1e9));
+            return true;
+        }
+        if (!f.empty()) {
+            auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), frac);
+            if (ec != std::errc() || p != f.data() + f.size()) return false;
+            for (std::size_t k = f.size(); k < 9; ++k) frac *= 10;
+        }
+    }
+    out = sec * kNanosPerSecond + frac;
+    if (neg) out = -out;
+    return true;
+}
+
+Result<TumTrajectory> parse_tum(std::string_view text, const std::string& origin) {
+    TumTrajectory tr;
+    for (const Line& line : split_lines(text)) {
+        if (line.text.empty() || line.text.front() == '#') continue;
+        const auto f = fields(line.text);
+        if (f.empty()) continue;
+        auto fail = [&](const std::string& why) -> Result<TumTrajectory> {
+            if (line.unterminated) {
+                tr.warnings.push_back(where(origin, line.number) + why + " (the last line is cut short; it was dropped)");
+                return std::move(tr);
+            }
+            return Error{where(origin, line.number) + why};
+        };
+        if (f.size() != 8) return fail("expected 8 numbers 't tx ty tz qx qy qz qw', got " + std::to_string(f.size()));
+        PoseSample s;
+        double v[7];
+        if (!parse_seconds(f[0], s.time)) return fail("'" + std::string(f[0]) + "' is not a time in seconds");
+        for (int k = 0; k < 7; ++k)
+            if (!number(f[1 + k], v[k])) return fail("'" + std::string(f[1 + k]) + "' is not a number");
+        if (!tr.poses.empty() && s.time < tr.poses.back().time) return fail("time goes backwards");
+        const double qn = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+        if (std::abs(qn - 1) > 1e-3) return fail("the quaternion's length is " + exact(qn) + ", not 1");
+        s.pose.position = {v[0], v[1], v[2]};
+        s.pose.orientation = glm::dquat(v[6], v[3], v[4], v[5]);  // w, x, y, z
+        s.pose.validity = kPositionValid | kOrientationValid;
+        s.origin = PoseOrigin::exact;
+        tr.poses.push_back(s);
+    }
+    return tr;
+}
+
+Status parse_tum_velocities(std::string_view text, const std::string& origin, TumTrajectory& tr) {
+    std::size_t k = 0;
+    for (const Line& line : split_lines(text)) {
+        if (line.text.empty() || line.text.front() == '#') continue;
+        const auto f = fields(line.text);
+        if (f.empty()) continue;
+        auto bad = [&](const std::string& why) -> Status {
+            if (line.unterminated) {
+                tr.warnings.push_back(where(origin, line.number) + why + " (the last line is cut short; it was dropped)");
+                return {};
+            }
+            return Error{where(origin, line.number) + why};
+        };
+        if (f.size() != 8) return bad("expected 't vx vy vz wx wy wz validity'");
+        Duration t = 0;
+        double v[6];
+        std::uint32_t validity = 0;
+        if (!parse_seconds(f[0], t)) return bad("'" + std::string(f[0]) + "' is not a time in seconds");
+        for (int i = 0; i < 6; ++i)
+            if (!number(f[1 + i], v[i])) return bad("'" + std::string(f[1 + i]) + "' is not a number");
+        auto [p, ec] = std::from_chars(f[7].data(), f[7].data() + f[7].size(), validity);
+        if (ec != std::errc() || p != f[7].data() + f[7].size() || validity > kPoseAllValid)
+            return bad("validity must be 0.." + std::to_string(kPoseAllValid));
+        while (k < tr.poses.size() && tr.poses[k].time < t) ++k;
+        if (k == tr.poses.size() || tr.poses[k].time != t)
+            return bad("no pose at time " + std::string(f[0]) + " in the trajectory");
+        Pose& pose = tr.poses[k].pose;
+        pose.linear_velocity = {v[0], v[1], v[2]};
+        pose.angular_velocity = {v[3], v[4], v[5]};
+        pose.validity = validity;
+        ++k;
+    }
+    tr.has_velocities = true;
+    return {};
+}
+
+Result<TumTrajectory> read_tum(const std::string& path, const std::optional<std::string>& velocity_path) {
+    auto text = read_file(path);
+    if (!text) return text.error();
+    auto tr = parse_tum(*text, path);
+    if (!tr || !velocity_path) return tr;
+    auto vtext = read_file(*velocity_path);
+    if (!vtext) return vtext.error();
+    if (auto s = parse_tum_velocities(*vtext, *velocity_path, *tr); !s) return s.error();
+    return tr;
+}
+
+Result<TumWriter> TumWriter::create(const std::string& path, const std::string& velocity_path) {
+    auto p = LineWriter::create(path);
+    if (!p) return p.error();
+    if (auto s = p->write("# timestamp tx ty tz qx qy qz qw"); !s) return s.error();
+    std::optional<LineWriter> v;
+    if (!velocity_path.empty()) {
+        auto w = LineWriter::create(velocity_path);
+        if (!w) return w.error();
+        if (auto s = w->write("# timestamp vx vy vz wx wy wz validity (angular velocity in the body frame)"); !s)
+            return s.error();
+        v = std::move(*w);
+    }
+    return TumWriter(std::move(*p), std::move(v));
+}
+
+Status TumWriter::write(Duration t, const Pose& p) {
+    const std::string ts = format_seconds(t);
+    const glm::dquat& q = p.orientation;
+    const std::string line = ts + " " + exact(p.position.x) + " " + exact(p.position.y) + " " + exact(p.position.z) +
+                             " " + exact(q.x) + " " + exact(q.y) + " " + exact(q.z) + " " + exact(q.w);
+    if (auto s = poses_.write(line); !s) return s;
+    if (!velocities_) return {};
+    const std::string vl = ts + " " + exact(p.linear_velocity.x) + " " + exact(p.linear_velocity.y) + " " +
+                           exact(p.linear_velocity.z) + " " + exact(p.angular_velocity.x) + " " +
+                           exact(p.angular_velocity.y) + " " + exact(p.angular_velocity.z) + " " +
+                           std::to_string(p.validity);
+    return velocities_->write(vl);
+}
+
+}  // namespace vergence::devices::record
