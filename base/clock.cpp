@@ -37,6 +37,17 @@ Duration thread_cpu_time() {
     return static_cast<Duration>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
 }
 
+PacedClock::PacedClock(Time start, double speed)
+    : virtual_(start), start_(start), real_start_(steady_.now()), speed_(speed) {
+    if (!(speed > 0)) throw std::invalid_argument("PacedClock: speed must be positive");
+}
+
+void PacedClock::sleep_until(Time t) {
+    if (t <= virtual_.now()) return;
+    steady_.sleep_until(real_start_ + static_cast<Time>(static_cast<double>(t - start_) / speed_));
+    virtual_.set(t);
+}
+
 void VirtualClock::sleep_until(Time t) {
     if (t > now_) now_ = t;
 }

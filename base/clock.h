@@ -35,6 +35,22 @@ private:
     Time now_;
 };
 
+// A virtual clock that keeps pace with real time at `speed` times its rate: sleep_until(t)
+// waits until (t - start) / speed of real time has passed since it was made, then jumps to
+// t. Times seen are exactly those a VirtualClock would give; only the wall time differs.
+class PacedClock final : public Clock {
+public:
+    PacedClock(Time start, double speed);
+    Time now() const override { return virtual_.now(); }
+    void sleep_until(Time t) override;
+
+private:
+    VirtualClock virtual_;
+    SteadyClock steady_;
+    Time start_, real_start_;
+    double speed_;
+};
+
 // CPU time the calling thread has consumed (CLOCK_THREAD_CPUTIME_ID), for measurements that
 // must not count time spent waiting, such as CPU cost per frame. Not a timeline.
 Duration thread_cpu_time();

@@ -29,6 +29,7 @@ FrameTiming FrameLoop::step(FrameClient& client) {
     timing.slot_open = slot_time(k - 1);
     timing.display_time = slot_time(k);
     clock_.sleep_until(timing.slot_open);
+    client.begin_frame(timing);
 
     // Fixed updates for every step whose time has come.
     const Time now = clock_.now();

@@ -35,6 +35,8 @@ public:
     virtual ~FrameClient() = default;
     // One fixed update: step number s (from 1), at time t, dt seconds after the previous one.
     virtual void fixed_update(std::int64_t step, Time t, double dt_s) = 0;
+    // Called when the frame's slot opens, before its fixed updates: drain devices here.
+    virtual void begin_frame(const FrameTiming&) {}
     // Latch poses at timing.display_time, render, present.
     virtual void frame(const FrameTiming& timing) = 0;
     virtual bool running() const { return true; }
