@@ -17,8 +17,9 @@ packages=(
   # libraries (docs/ARCHITECTURE.md says what each is for)
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
   libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
-  # tests: the window path under a virtual X server, typed keys
-  xvfb xauth xdotool
+  # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool
+  # for the candump format (log2long)
+  xvfb xauth xdotool can-utils
 )
 
 say() { printf 'bootstrap: %s\n' "$*" >&2; }

@@ -1,7 +1,9 @@
-// `vergence demo`: a demo scene viewed through the stereo rig from a simulated tracker, in a
-// window or headless to PNG frames, driven by the frame loop.
+// `vergence demo` (and `record`, `replay`): a demo scene viewed through the stereo rig from a
+// head tracker behind the device hub, in a window or headless to PNG frames, driven by the
+// frame loop; a controller flies the viewer and switches the stereo.
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -11,6 +13,8 @@
 
 #include "base/clock.h"
 #include "devices/pose.h"
+#include "runtime/app/demo_devices.h"
+#include "runtime/app/expected.h"
 #include "runtime/app/options.h"
 #include "runtime/app/output_dir.h"
 #include "runtime/app/stats_report.h"
@@ -21,7 +25,6 @@
 #include "runtime/render/renderer.h"
 #include "runtime/scene/depth_range.h"
 #include "sims/scenes/demo_scenes.h"
-#include "sims/simulated_tracker.h"
 #include "stereo/parallax.h"
 #include "stereo/rig.h"
 
@@ -31,30 +34,6 @@ namespace {
 using stereo::OutputMode;
 
 constexpr std::int64_t kDefaultHeadlessFrames = 180;
-
-Result<std::unique_ptr<sims::SimulatedTracker>> make_tracker(const std::string& spec, double screen_distance) {
-    using sims::SimulatedTracker;
-    if (spec == "sim:still")
-        return std::make_unique<SimulatedTracker>(SimulatedTracker::still({0, 0, screen_distance}));
-    if (spec == "sim:orbit") {
-        // The head circles 15 cm around its place in front of the screen, parallel to it,
-        // once every 12 s, always looking at the screen's centre: motion parallax through the
-        // screen as a window.
-        sims::OrbitMotion m;
-        m.centre = {0, 0, screen_distance};
-        m.axis = {0, 0, 1};
-        m.radius_m = 0.15;
-        m.period_s = 12.0;
-        m.look_at = glm::dvec3(0.0);
-        return std::make_unique<SimulatedTracker>(SimulatedTracker::orbit(m));
-    }
-    if (spec == "sim:wobble") {
-        sims::WobbleMotion m;
-        m.base = {0, 0, screen_distance};
-        return std::make_unique<SimulatedTracker>(SimulatedTracker::wobble(m));
-    }
-    return Error{"unknown tracker '" + spec + "'; choose one of: sim:still, sim:orbit, sim:wobble"};
-}
 
 class ProgressBar {
 public:
@@ -77,18 +56,31 @@ private:
 // Everything one demo run holds; the frame loop drives it.
 class DemoClient final : public runtime::FrameClient {
 public:
-    DemoClient(const DemoOptions& o, sims::DemoScene demo, std::unique_ptr<devices::PoseSource> tracker,
-               stereo::StereoRig rig, runtime::GlContext& gl, std::unique_ptr<runtime::Renderer> renderer,
+    DemoClient(const DemoOptions& o, sims::DemoScene demo, DemoDevices& devices, stereo::StereoRig rig,
+               runtime::GlContext& gl, std::unique_ptr<runtime::Renderer> renderer,
                std::unique_ptr<runtime::Compositor> compositor, std::optional<OutputDir> out,
-               Clock& stopwatch, std::int64_t frame_count, Time epoch)
-        : o_(o), epoch_(epoch), demo_(std::move(demo)), tracker_(std::move(tracker)), rig_(std::move(rig)), gl_(gl),
+               Clock& stopwatch, std::int64_t frame_count, Time epoch, double screen_distance_m)
+        : o_(o), epoch_(epoch), demo_(std::move(demo)), devices_(devices), rig_(std::move(rig)), gl_(gl),
           renderer_(std::move(renderer)), compositor_(std::move(compositor)), out_(std::move(out)),
-          stopwatch_(stopwatch), mode_(o.mode), auto_parallax_(o.auto_parallax),
+          stopwatch_(stopwatch), mode_(o.mode), auto_parallax_(o.auto_parallax), rest_distance_m_(screen_distance_m),
           progress_(frame_count, !gl.has_window() && frame_count >= 300 && isatty(STDERR_FILENO)) {}
 
-    void fixed_update(std::int64_t, Time t, double) override {
+    // The slot has opened: drain the devices, then act on controller buttons (on press).
+    void begin_frame(const runtime::FrameTiming&) override {
+        devices_.hub->update(devices_.hub->clock().now());
+        for (const std::string& m : devices_.hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
+        const devices::DeviceProxy& c = *devices_.controller;
+        const bool b1 = c.button("button 1"), b2 = c.button("button 2"), b3 = c.button("button 3");
+        if (b1 && !buttons_[0]) mode_ = stereo::next_output_mode(mode_);
+        if (b2 && !buttons_[1]) rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001));
+        if (b3 && !buttons_[2]) rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001));
+        buttons_ = {b1, b2, b3};
+    }
+
+    void fixed_update(std::int64_t, Time t, double dt) override {
         const Duration t0 = thread_cpu_time();
         demo_.scene->update(t - epoch_);  // scene animation time counts from the run's start
+        fly(dt);
         update_ns_ += thread_cpu_time() - t0;
     }
 
@@ -107,8 +99,11 @@ public:
 
         if (gl_.has_window()) gl_.poll_events();
 
-        // Latch the head pose as late as possible: at the predicted display time.
-        const devices::PoseSample head = tracker_->at(timing.display_time);
+        // Latch the head pose as late as possible: at the predicted display time. Until a
+        // tracker has said anything, the head rests in front of the screen.
+        devices::PoseSample head;
+        if (const devices::PoseHistory* h = devices_.head->poses()) head = h->at(timing.display_time);
+        if (head.origin == devices::PoseOrigin::invalid) head.pose.position = {0, 0, rest_distance_m_};
         stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
         demo_.scene->collect(items_);
 
@@ -221,6 +216,7 @@ public:
         rec.eye_separation_mm = eyes.eye_separation_m * 1000.0;
         rec.convergence_m = viewing.convergence_m;
         records_.push_back(rec);
+        outputs_.push_back(frame_output(timing, head, rec.hash));
         progress_.update(timing.index + 1);
     }
 
@@ -247,10 +243,45 @@ public:
     }
 
     const std::vector<runtime::FrameRecord>& records() const { return records_; }
+    const std::vector<FrameOutput>& outputs() const { return outputs_; }
     std::int64_t frames_written() const { return frames_written_; }
     const std::optional<Error>& error() const { return error_; }
 
 private:
+    // Controller axes fly the viewer: x strafes, y moves forward (stick up is negative),
+    // rz turns; 0.5 m/s and 45 degrees/s of the tracking space at full deflection.
+    void fly(double dt) {
+        const devices::DeviceProxy& c = *devices_.controller;
+        if (!c.connected()) return;
+        runtime::ViewPlatform& p = demo_.platform;
+        const double speed = 0.5 * p.world_units_per_metre * dt;
+        const glm::dvec3 step = p.orientation * glm::dvec3(c.axis("x").value_or(0) * speed, 0,
+                                                           c.axis("y").value_or(0) * speed);
+        p.origin += step;
+        const double turn = -c.axis("rz").value_or(0) * glm::radians(45.0) * dt;
+        if (turn != 0) p.orientation = glm::normalize(glm::angleAxis(turn, glm::dvec3(0, 1, 0)) * p.orientation);
+    }
+
+    FrameOutput frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head, std::uint64_t hash) {
+        FrameOutput f;
+        f.index = timing.index;
+        f.display_time = timing.display_time - epoch_;
+        f.head_position = head.pose.position;
+        f.head_orientation = head.pose.orientation;
+        f.head_origin = std::string(devices::pose_origin_name(head.origin));
+        for (const auto& d : devices_.hub->devices()) {
+            const auto* state = devices_.hub->channel_state(d.handle);
+            const std::string dev = d.descriptor.role.empty() ? d.descriptor.path : d.descriptor.role;
+            for (std::size_t i = 0; state && i < d.channels.size(); ++i) {
+                const auto kind = d.channels[i].kind;
+                if ((kind == devices::ChannelKind::axis || kind == devices::ChannelKind::button) && (*state)[i])
+                    f.channels[dev + "/" + d.channels[i].name] = (*state)[i]->value;
+            }
+        }
+        f.hash = hash;
+        return f;
+    }
+
     static std::string numbered(const char* stem, std::int64_t i) {
         char buf[32];
         std::snprintf(buf, sizeof buf, "%s_%05lld.png", stem, static_cast<long long>(i));
@@ -282,7 +313,7 @@ private:
     const DemoOptions& o_;
     Time epoch_;
     sims::DemoScene demo_;
-    std::unique_ptr<devices::PoseSource> tracker_;
+    DemoDevices& devices_;
     stereo::StereoRig rig_;
     runtime::GlContext& gl_;
     std::unique_ptr<runtime::Renderer> renderer_;
@@ -291,6 +322,9 @@ private:
     Clock& stopwatch_;
     OutputMode mode_;
     bool auto_parallax_;
+    double rest_distance_m_;
+    std::array<bool, 3> buttons_{};
+    std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;
     std::unique_ptr<runtime::RenderTarget> left_target_, right_target_, output_, eye_output_;
@@ -340,12 +374,29 @@ int run_demo(const DemoOptions& o) {
     rig.set_convergence(o.convergence_m);
     rig.set_clip(0.02, 200.0);
 
-    auto tracker = make_tracker(o.tracker, screen[2]);
-    if (!tracker) return fail(tracker.error().message);
-
     const std::int64_t frames =
         o.frames >= 0 ? o.frames : (window ? 0 : kDefaultHeadlessFrames);
     if (!window && frames == 0) return fail("--frames 0 (until closed) needs a window");
+
+    // Replays run on a virtual clock, paced to --speed (0: as fast as the machine allows).
+    const bool virtual_time = !o.replay_dir.empty() || o.clock == ClockKind::virtual_clock ||
+                              (o.clock == ClockKind::automatic && !window);
+    SteadyClock stopwatch;
+    VirtualClock virtual_clock(0);
+    PacedClock paced_clock(0, o.replay_speed > 0 ? o.replay_speed : 1.0);
+    SteadyClock steady;
+    Clock& timeline = !o.replay_dir.empty() && o.replay_speed > 0 ? static_cast<Clock&>(paced_clock)
+                      : virtual_time                             ? static_cast<Clock&>(virtual_clock)
+                                                                 : steady;
+    runtime::FrameLoopConfig cfg;
+    cfg.display_rate_hz = o.rate_hz;
+    cfg.update_rate_hz = o.update_rate_hz;
+    cfg.frame_count = frames;
+    runtime::FrameLoop loop(timeline, cfg);
+    auto devices = make_demo_devices(o, timeline, virtual_time, loop.origin(), screen[2]);
+    if (!devices) return fail(devices.error().message);
+    if (devices->replay)
+        for (const std::string& w : devices->replay->warnings()) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
 
     // Output folder: always headless, only with --out in a window.
     std::optional<OutputDir> out;
@@ -386,19 +437,6 @@ int run_demo(const DemoOptions& o) {
         return fail(!renderer ? renderer.error().message : compositor.error().message);
     }
 
-    const bool virtual_time =
-        o.clock == ClockKind::virtual_clock || (o.clock == ClockKind::automatic && !window);
-    SteadyClock stopwatch;
-    VirtualClock virtual_clock(0);
-    SteadyClock steady;
-    Clock& timeline = virtual_time ? static_cast<Clock&>(virtual_clock) : steady;
-    runtime::FrameLoopConfig cfg;
-    cfg.display_rate_hz = o.rate_hz;
-    cfg.update_rate_hz = o.update_rate_hz;
-    cfg.frame_count = frames;
-    runtime::FrameLoop loop(timeline, cfg);
-    (*tracker)->set_epoch(loop.origin());
-
     sims::DemoScene demo = info->build();
     {
         std::vector<runtime::DrawItem> items;
@@ -408,11 +446,16 @@ int run_demo(const DemoOptions& o) {
             return fail(s.error().message);
         }
     }
-    DemoClient client(o, std::move(demo), std::move(*tracker), std::move(rig), *gl, std::move(*renderer),
-                      std::move(*compositor), out, stopwatch, frames, loop.origin());
+    DemoClient client(o, std::move(demo), *devices, std::move(rig), *gl, std::move(*renderer), std::move(*compositor),
+                      out, stopwatch, frames, loop.origin(), screen[2]);
     client_ptr = &client;
     loop.run(client);
     client_ptr = nullptr;
+    if (devices->recorder) {
+        if (auto s = devices->recorder->finish(timeline.now()); !s) return fail(s.error().message);
+        for (const std::string& m : devices->recorder->take_messages())
+            std::fprintf(stderr, "vergence: warning: %s\n", m.c_str());
+    }
 
     if (client.error()) {
         if (out) out->abandon();
@@ -444,6 +487,17 @@ int run_demo(const DemoOptions& o) {
             return fail(s.error().message);
     }
     print_summary(ri, client.records());
+    if (!o.write_expected.empty())
+        if (auto s = write_expected(o.write_expected, client.outputs()); !s) return fail(s.error().message);
+    if (!o.check_expected.empty()) {
+        auto expected = read_expected(o.check_expected);
+        if (!expected) return fail(expected.error().message);
+        if (auto diff = first_difference(*expected, client.outputs())) {
+            std::fprintf(stderr, "vergence: replay check failed against %s: %s\n", o.check_expected.c_str(), diff->c_str());
+            return 1;
+        }
+        std::printf("  check: all %zu frames equal %s\n", client.outputs().size(), o.check_expected.c_str());
+    }
     return 0;
 }
 

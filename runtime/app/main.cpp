@@ -1,13 +1,17 @@
-// The vergence command line: demo, rig. Bad input prints one line on stderr and exits 2.
+// The vergence command line: demo, rig, record, replay, devices. Bad input prints one line
+// on stderr and exits 2.
 #include <malloc.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "base/version.h"
+#include "devices/record/session.h"
 #include "runtime/app/options.h"
 
 namespace {
@@ -20,6 +24,93 @@ std::string one_line(std::string s) {
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
 }
+
+// The demo's flags as typed, before they are checked.
+struct DemoFlags {
+    std::string mode = "anaglyph", size, screen, clock;
+    bool list = false, headless = false, window = false, no_frames = false;
+};
+
+// Registers the demo flags on a command (demo itself, and the demo command of record and
+// replay). A flag given twice takes the last value, so that replay can override what a
+// session recorded.
+void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
+    auto last = [](CLI::Option* o) { o->multi_option_policy(CLI::MultiOptionPolicy::TakeLast); };
+    d.add_option("scene", demo.scene, "Scene to show (vergence demo --list)");
+    d.add_flag("--list", f.list, "List the demo scenes");
+    last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str());
+    last(d.add_option("--ipd", demo.ipd_mm, "Interpupillary distance, mm")->capture_default_str());
+    last(d.add_option("--convergence", demo.convergence_m, "Zero-parallax distance from the eyes, m (default: the screen)"));
+    last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
+    last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR")
+             ->capture_default_str());
+    last(d.add_option("--controller", demo.controller, "A simulated controller driven by a script: sim:SCRIPT"));
+    last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
+    last(d.add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)"));
+    last(d.add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str());
+    last(d.add_option("--update-rate", demo.update_rate_hz, "Fixed update rate, Hz")->capture_default_str());
+    auto* hl = d.add_flag("--headless", f.headless, "Render offscreen through EGL, write PNG frames");
+    auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
+    hl->excludes(wn);
+    last(d.add_option("--out", demo.out_dir, "Output folder (default vergence-out/<scene>)"));
+    d.add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
+    d.add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
+    d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
+    last(d.add_option("--clock", f.clock, "virtual (headless default) or steady (window default)"));
+}
+
+// Checks the demo flags and fills in what they mean; an error is the one line to print.
+Status finish_demo_options(app::DemoOptions& demo, const DemoFlags& f, const CLI::App& d) {
+    auto m = app::parse_mode(f.mode);
+    if (!m) return m.error();
+    demo.mode = *m;
+    if (!f.size.empty()) {
+        auto s = app::parse_size("--size", f.size);
+        if (!s) return s.error();
+        demo.size = *s;
+    }
+    if (!f.screen.empty()) {
+        auto s = app::parse_numbers<3>("--screen", f.screen);
+        if (!s) return s.error();
+        if (!((*s)[0] > 0 && (*s)[1] > 0 && (*s)[2] > 0))
+            return Error{"--screen " + f.screen + ": width, height and distance must be positive"};
+        demo.screen = *s;
+    }
+    if (!(demo.ipd_mm >= 0 && demo.ipd_mm <= 200)) return Error{"--ipd must be between 0 and 200 mm"};
+    if (demo.convergence_m && !(*demo.convergence_m > 0))
+        return Error{"--convergence must be a positive distance in metres"};
+    if (!(demo.rate_hz > 0 && demo.rate_hz <= 1000)) return Error{"--rate must be in (0, 1000] Hz"};
+    if (!(demo.update_rate_hz > 0 && demo.update_rate_hz <= 10000))
+        return Error{"--update-rate must be in (0, 10000] Hz"};
+    if (d.count("--frames") && demo.frames < 0) return Error{"--frames must be 0 or more"};
+    demo.write_frames = !f.no_frames;
+    demo.display = f.headless ? app::Display::headless : (f.window ? app::Display::window : app::Display::automatic);
+    if (f.clock == "virtual") demo.clock = app::ClockKind::virtual_clock;
+    else if (f.clock == "steady") demo.clock = app::ClockKind::steady;
+    else if (!f.clock.empty()) return Error{"--clock " + f.clock + ": choose virtual or steady"};
+    return {};
+}
+
+// Parses a demo command given as words ("demo", "helicopter", "--size", ...).
+Result<app::DemoOptions> parse_demo_command(std::vector<std::string> words, const std::string& context) {
+    if (words.empty() || words.front() != "demo") return Error{context + ": expected a demo command ('demo <scene> ...')"};
+    app::DemoOptions demo;
+    DemoFlags f;
+    CLI::App d{"demo"};
+    add_demo_options(d, demo, f);
+    words.erase(words.begin());
+    std::vector<std::string> reversed(words.rbegin(), words.rend());  // CLI11 takes them last first
+    try {
+        d.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        return Error{context + ": " + one_line(e.what())};
+    }
+    if (f.list) return Error{context + ": --list is not a demo to run"};
+    if (auto s = finish_demo_options(demo, f, d); !s) return s.error();
+    return demo;
+}
+
+int frames_for(double duration_s, double rate_hz) { return static_cast<int>(std::ceil(duration_s * rate_hz)); }
 
 }  // namespace
 
@@ -43,32 +134,9 @@ int main(int argc, char** argv) {
 
     // ---- demo ----
     app::DemoOptions demo;
-    std::string mode = "anaglyph", size, screen, display_headless;
-    bool list = false, headless = false, window = false;
-    std::string clock;
+    DemoFlags demo_flags;
     auto* d = cli.add_subcommand("demo", "Run a demo scene in stereo, in a window or headless to PNG");
-    d->add_option("scene", demo.scene, "Scene to show (vergence demo --list)");
-    d->add_flag("--list", list, "List the demo scenes");
-    d->add_option("--stereo", mode, "Output mode: " + stereo::output_mode_list())->capture_default_str();
-    d->add_option("--ipd", demo.ipd_mm, "Interpupillary distance, mm")->capture_default_str();
-    d->add_option("--convergence", demo.convergence_m,
-                  "Zero-parallax distance from the eyes, m (default: the screen)");
-    d->add_option("--screen", screen, "Screen W,H,D: W x H metres, viewer at distance D");
-    d->add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble")
-        ->capture_default_str();
-    d->add_option("--size", size, "Each eye's image, WxH pixels (default 960x540)");
-    d->add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)");
-    d->add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str();
-    d->add_option("--update-rate", demo.update_rate_hz, "Fixed update rate, Hz")->capture_default_str();
-    auto* hl = d->add_flag("--headless", headless, "Render offscreen through EGL, write PNG frames");
-    auto* wn = d->add_flag("--window", window, "Open a window (needs a display)");
-    hl->excludes(wn);
-    d->add_option("--out", demo.out_dir, "Output folder (default vergence-out/<scene>)");
-    d->add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
-    d->add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
-    bool no_frames = false;
-    d->add_flag("--no-frames", no_frames, "Do not write PNG frames (hashes and stats.json still are)");
-    d->add_option("--clock", clock, "virtual (headless default) or steady (window default)");
+    add_demo_options(*d, demo, demo_flags);
 
     // ---- rig ----
     app::RigOptions rig;
@@ -86,6 +154,40 @@ int main(int argc, char** argv) {
     rh->excludes(rs);
     rf->needs(rh);
 
+    // ---- record ----
+    std::string record_out;
+    double record_duration = 0;
+    std::vector<std::string> record_command;
+    auto* rec = cli.add_subcommand("record", "Record every device's stream while a demo runs: record --out DIR -- demo ...");
+    rec->add_option("--out", record_out, "Session folder to write")->required();
+    rec->add_option("--duration", record_duration, "Seconds to record (sets the demo's --frames)");
+    rec->add_option("command", record_command, "The demo command after --: demo <scene> [demo flags]")->required();
+
+    // ---- replay ----
+    std::string replay_dir, check_file, expected_out;
+    double speed = 1.0;
+    bool max_speed = false;
+    auto* rp = cli.add_subcommand("replay", "Replay a recorded session through the same drivers: replay DIR [demo flags]");
+    rp->add_option("session", replay_dir, "The session folder")->required();
+    auto* sp = rp->add_option("--speed", speed, "Replay at this many times real time (default 1)");
+    auto* ms = rp->add_flag("--max-speed", max_speed, "Replay as fast as the machine allows");
+    sp->excludes(ms);
+    rp->add_option("--check", check_file, "Compare each frame's outputs with this file; exit 1 at the first difference");
+    rp->add_option("--write-expected", expected_out, "Write each frame's outputs to this file");
+    rp->allow_extras();
+
+    // ---- devices ----
+    bool devices_json = false;
+    app::DemoOptions dev_opts;
+    dev_opts.tracker = "sim:still";
+    std::string dev_session;
+    auto* dv = cli.add_subcommand("devices", "List the devices the hub sees");
+    dv->add_flag("--json", devices_json, "Print JSON");
+    dv->add_option("--tracker", dev_opts.tracker, "Simulated head tracker (sim:still, sim:orbit, sim:wobble)")
+        ->capture_default_str();
+    dv->add_option("--controller", dev_opts.controller, "A simulated controller: sim:SCRIPT");
+    dv->add_option("--session", dev_session, "A recorded session's devices");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -94,39 +196,11 @@ int main(int argc, char** argv) {
     }
 
     if (*d) {
-        if (list) {
+        if (demo_flags.list) {
             app::list_demos();
             return 0;
         }
-        auto m = app::parse_mode(mode);
-        if (!m) return app::fail(m.error().message);
-        demo.mode = *m;
-        if (!size.empty()) {
-            auto s = app::parse_size("--size", size);
-            if (!s) return app::fail(s.error().message);
-            demo.size = *s;
-        }
-        if (!screen.empty()) {
-            auto s = app::parse_numbers<3>("--screen", screen);
-            if (!s) return app::fail(s.error().message);
-            if (!((*s)[0] > 0 && (*s)[1] > 0 && (*s)[2] > 0))
-                return app::fail("--screen " + screen + ": width, height and distance must be positive");
-            demo.screen = *s;
-        }
-        if (!(demo.ipd_mm >= 0 && demo.ipd_mm <= 200))
-            return app::fail("--ipd must be between 0 and 200 mm");
-        if (demo.convergence_m && !(*demo.convergence_m > 0))
-            return app::fail("--convergence must be a positive distance in metres");
-        if (!(demo.rate_hz > 0 && demo.rate_hz <= 1000)) return app::fail("--rate must be in (0, 1000] Hz");
-        if (!(demo.update_rate_hz > 0 && demo.update_rate_hz <= 10000))
-            return app::fail("--update-rate must be in (0, 10000] Hz");
-        if (d->count("--frames") && demo.frames < 0) return app::fail("--frames must be 0 or more");
-        demo.write_frames = !no_frames;
-        demo.display = headless ? app::Display::headless
-                                : (window ? app::Display::window : app::Display::automatic);
-        if (clock == "virtual") demo.clock = app::ClockKind::virtual_clock;
-        else if (clock == "steady") demo.clock = app::ClockKind::steady;
-        else if (!clock.empty()) return app::fail("--clock " + clock + ": choose virtual or steady");
+        if (auto s = finish_demo_options(demo, demo_flags, *d); !s) return app::fail(s.error().message);
         return app::run_demo(demo);
     }
     if (*r) {
@@ -147,5 +221,41 @@ int main(int argc, char** argv) {
         }
         return app::run_rig(rig);
     }
-    return app::fail("a command is needed: demo or rig (see vergence --help)");
+    if (*rec) {
+        if (rec->count("--duration") && !(record_duration > 0)) return app::fail("--duration must be positive");
+        auto parsed = parse_demo_command(record_command, "record");
+        if (!parsed) return app::fail(parsed.error().message);
+        if (rec->count("--duration")) {
+            parsed->frames = frames_for(record_duration, parsed->rate_hz);
+            record_command.push_back("--frames");
+            record_command.push_back(std::to_string(parsed->frames));
+        }
+        auto prepared = app::prepare_session_dir(record_out);
+        if (!prepared) return app::fail(prepared.error().message);
+        parsed->record_dir = *prepared;
+        parsed->command = record_command;
+        return app::run_demo(*parsed);
+    }
+    if (*rp) {
+        auto session = devices::record::read_session(replay_dir);
+        if (!session) return app::fail(session.error().message);
+        std::vector<std::string> words = session->demo;
+        if (words.empty()) words = {"demo", "helicopter"};
+        for (const std::string& extra : rp->remaining()) words.push_back(extra);
+        auto parsed = parse_demo_command(words, "replay");
+        if (!parsed) return app::fail(parsed.error().message);
+        parsed->replay_dir = replay_dir;
+        parsed->replay_speed = max_speed ? 0.0 : speed;
+        if (!(speed > 0)) return app::fail("--speed must be positive (or use --max-speed)");
+        parsed->check_expected = check_file;
+        parsed->write_expected = expected_out;
+        if (parsed->frames < 0 && session->duration_s > 0)
+            parsed->frames = frames_for(session->duration_s, parsed->rate_hz);
+        return app::run_demo(*parsed);
+    }
+    if (*dv) {
+        if (!dev_session.empty()) dev_opts.tracker = "replay:" + dev_session;
+        return app::run_devices(dev_opts, devices_json);
+    }
+    return app::fail("a command is needed: demo, rig, record, replay or devices (see vergence --help)");
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "base/result.h"
 #include "stereo/output_mode.h"
@@ -32,6 +33,14 @@ struct DemoOptions {
     bool auto_parallax = false;
     bool save_eyes = false;
     bool write_frames = true;
+    std::string controller;       // sim:SCRIPT
+    // vergence record / replay
+    std::string record_dir;       // record every device's stream into this session folder
+    std::vector<std::string> command;  // the demo command line, kept in session.json
+    std::string replay_dir;       // replay every device of this session
+    double replay_speed = 1.0;    // 0: as fast as possible
+    std::string check_expected;   // compare per-frame outputs with this file
+    std::string write_expected;   // write per-frame outputs to this file
 };
 
 struct RigOptions {
@@ -55,6 +64,9 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
 Result<stereo::OutputMode> parse_mode(const std::string& text);
 
 int run_demo(const DemoOptions& options);
+int run_devices(const DemoOptions& options, bool json);
+// Makes (or reuses) a session folder: new, empty, or an earlier session, whose files go.
+Result<std::string> prepare_session_dir(const std::string& path);
 int run_rig(const RigOptions& options);
 void list_demos();
 

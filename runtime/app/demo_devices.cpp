@@ -1,0 +1,111 @@
+#include "runtime/app/demo_devices.h"
+
+#include "devices/hid/generic_driver.h"
+#include "devices/pose_driver.h"
+#include "sims/simulated_controller.h"
+#include "sims/tracker_stream.h"
+
+namespace vergence::app {
+namespace {
+
+Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, double d) {
+    using sims::SimulatedTracker;
+    if (spec == "sim:still") return SimulatedTracker::still({0, 0, d});
+    if (spec == "sim:orbit") {
+        // The head circles 15 cm around its place in front of the screen, parallel to it, once
+        // every 12 s, always looking at the screen's centre: motion parallax through the
+        // screen as a window.
+        sims::OrbitMotion m;
+        m.centre = {0, 0, d};
+        m.axis = {0, 0, 1};
+        m.radius_m = 0.15;
+        m.period_s = 12.0;
+        m.look_at = glm::dvec3(0.0);
+        return SimulatedTracker::orbit(m);
+    }
+    if (spec == "sim:wobble") {
+        sims::WobbleMotion m;
+        m.base = {0, 0, d};
+        return SimulatedTracker::wobble(m);
+    }
+    return Error{"unknown tracker '" + spec + "'; choose one of: sim:still, sim:orbit, sim:wobble, replay:DIR"};
+}
+
+}  // namespace
+
+Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
+                                      double screen_distance_m) {
+    DemoDevices dd;
+    dd.hub = std::make_unique<devices::DeviceHub>(
+        clock, virtual_clock ? devices::DeviceHub::Mode::pumped : devices::DeviceHub::Mode::threaded);
+    dd.hub->add_driver(std::make_unique<devices::PoseStreamDriver>());
+    dd.hub->add_driver(std::make_unique<devices::hid::GenericDriver>());
+
+    // A recorded session: every device of it (replay), or only its head (--tracker replay:DIR).
+    const bool tracker_replay = o.tracker.rfind("replay:", 0) == 0;
+    const std::string session_dir = !o.replay_dir.empty() ? o.replay_dir : (tracker_replay ? o.tracker.substr(7) : "");
+    if (!session_dir.empty()) {
+        auto src = devices::replay::ReplaySource::open(session_dir, clock, epoch);
+        if (!src) return src.error();
+        if (o.replay_dir.empty()) (*src)->only_role("head");
+        dd.replay = src->get();
+        dd.hub->add_source(std::move(*src));
+    }
+    auto sim = std::make_unique<sims::SimulatedSource>();
+    dd.sims = sim.get();
+    if (o.replay_dir.empty() && !tracker_replay) {
+        auto tracker = simulated_tracker(o.tracker, screen_distance_m);
+        if (!tracker) return tracker.error();
+        devices::DeviceDescriptor d;
+        d.path = "sim:" + o.tracker.substr(4);
+        d.name = "Vergence simulated head tracker (" + o.tracker + ")";
+        d.role = "head";
+        d.transport = devices::TransportKind::pose;
+        sim->add(d, [t = *tracker, &clock, epoch]() -> Result<devices::Transport> {
+            sims::SimulatedTracker copy = t;
+            copy.set_epoch(epoch);
+            devices::Transport tr;
+            tr.pose = std::make_unique<sims::TrackerStream>("head", copy, kTrackerRateHz, clock, epoch);
+            return tr;
+        });
+    }
+    if (!o.controller.empty() && o.replay_dir.empty()) {
+        if (o.controller.rfind("sim:", 0) != 0)
+            return Error{"--controller " + o.controller + ": expected sim:SCRIPT (a controller script file)"};
+        auto script = sims::load_controller_script(o.controller.substr(4));
+        if (!script) return script.error();
+        sims::SimulatedHidConfig cfg = sims::controller_config(std::move(*script));
+        auto probe = sims::SimulatedHidTransport::create(cfg, clock, epoch);
+        if (!probe) return probe.error();
+        devices::DeviceDescriptor d;
+        d.path = cfg.info.path;
+        d.name = cfg.info.name;
+        d.serial = cfg.info.serial;
+        d.role = "controller";
+        d.transport = devices::TransportKind::hid;
+        d.bus = cfg.info.bus;
+        d.vendor = cfg.info.vendor;
+        d.product = cfg.info.product;
+        d.usage_page = 0x01;
+        d.usage = 0x05;
+        sim->add(d, [cfg, &clock, epoch]() -> Result<devices::Transport> {
+            auto t = sims::SimulatedHidTransport::create(cfg, clock, epoch);
+            if (!t) return t.error();
+            devices::Transport tr;
+            tr.hid = std::move(*t);
+            return tr;
+        });
+    }
+    dd.hub->add_source(std::move(sim));
+    if (!o.record_dir.empty()) {
+        auto rec = devices::record::SessionRecorder::create(o.record_dir, clock, epoch, o.command);
+        if (!rec) return rec.error();
+        dd.recorder = std::move(*rec);
+        dd.hub->set_tap(dd.recorder.get());
+    }
+    dd.head = &dd.hub->proxy({"", "", "head"});
+    dd.controller = &dd.hub->proxy({"", "", "controller"});
+    return dd;
+}
+
+}  // namespace vergence::app

@@ -1,0 +1,36 @@
+// The devices a demo run uses, behind one DeviceHub: the head tracker (simulated, or a
+// recorded session's head stream), an optional simulated controller, or every device of a
+// recorded session when replaying; and, when recording, the recorder that taps them all.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "base/clock.h"
+#include "devices/hub.h"
+#include "devices/record/recorder.h"
+#include "devices/replay/replay_source.h"
+#include "runtime/app/options.h"
+#include "sims/simulated_source.h"
+
+namespace vergence::app {
+
+struct DemoDevices {
+    std::unique_ptr<devices::DeviceHub> hub;
+    sims::SimulatedSource* sims = nullptr;            // owned by the hub
+    devices::replay::ReplaySource* replay = nullptr;  // owned by the hub
+    std::unique_ptr<devices::record::SessionRecorder> recorder;
+    devices::DeviceProxy* head = nullptr;             // role "head"
+    devices::DeviceProxy* controller = nullptr;       // role "controller"
+};
+
+inline constexpr double kTrackerRateHz = 1000.0;
+
+// The hub reads devices on the caller's thread with a virtual clock and on reader threads
+// with a real one. `epoch` is the run's start on the timeline; `screen_distance_m` places
+// the simulated trackers.
+Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
+                                      double screen_distance_m);
+
+}  // namespace vergence::app

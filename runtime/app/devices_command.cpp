@@ -1,0 +1,84 @@
+// `vergence devices`: what the hub sees, and the session folders `record` writes into.
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/app/demo_devices.h"
+#include "runtime/app/options.h"
+
+namespace vergence::app {
+
+namespace fs = std::filesystem;
+
+int run_devices(const DemoOptions& o, bool json) {
+    VirtualClock clock(0);
+    auto devices = make_demo_devices(o, clock, true, 0, kDefaultScreen[2]);
+    if (!devices) return fail(devices.error().message);
+    devices->hub->update(0);
+    for (const std::string& m : devices->hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
+    const auto list = devices->hub->devices();
+    if (json) {
+        nlohmann::json j = {{"devices", nlohmann::json::array()}};
+        for (const auto& d : list) {
+            nlohmann::json channels = nlohmann::json::array();
+            for (const auto& c : d.channels)
+                channels.push_back({{"kind", std::string(devices::channel_kind_name(c.kind))},
+                                    {"name", c.name},
+                                    {"unit", c.unit},
+                                    {"min", c.min},
+                                    {"max", c.max}});
+            j["devices"].push_back({{"path", d.descriptor.path},
+                                    {"name", d.descriptor.name},
+                                    {"transport", std::string(devices::transport_kind_name(d.descriptor.transport))},
+                                    {"bus", d.descriptor.bus},
+                                    {"vendor", d.descriptor.vendor},
+                                    {"product", d.descriptor.product},
+                                    {"serial", d.descriptor.serial},
+                                    {"role", d.descriptor.role},
+                                    {"source", d.descriptor.source},
+                                    {"driver", d.driver},
+                                    {"state", "connected"},
+                                    {"channels", channels},
+                                    {"samples", d.samples},
+                                    {"overflows", d.overflows}});
+        }
+        std::printf("%s\n", j.dump(2).c_str());
+        return 0;
+    }
+    if (list.empty()) std::printf("no devices\n");
+    for (const auto& d : list) {
+        std::printf("%s  %s  [%s %04x:%04x%s%s]  driver %s, connected\n", d.descriptor.path.c_str(),
+                    d.descriptor.name.c_str(), std::string(devices::transport_kind_name(d.descriptor.transport)).c_str(),
+                    d.descriptor.vendor, d.descriptor.product, d.descriptor.serial.empty() ? "" : " serial ",
+                    d.descriptor.serial.c_str(), d.driver.c_str());
+        std::string ch;
+        for (const auto& c : d.channels) ch += (ch.empty() ? "" : ", ") + c.name;
+        std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(), ch.c_str());
+    }
+    return 0;
+}
+
+Result<std::string> prepare_session_dir(const std::string& path) {
+    std::error_code ec;
+    fs::path p = fs::absolute(path, ec).lexically_normal();
+    if (ec) return Error{"session folder " + path + ": " + ec.message()};
+    if (!p.has_filename()) p = p.parent_path();  // "dir/" -> "dir"
+    if (fs::exists(p, ec)) {
+        if (!fs::is_directory(p, ec)) return Error{"session folder " + p.string() + " is a file"};
+        const bool empty = fs::is_empty(p, ec);
+        if (!empty && !fs::exists(p / "session.json"))
+            return Error{"session folder " + p.string() + " is not empty and holds no session; choose another --out"};
+        // An earlier session: its streams and manifest go, nothing else.
+        static const std::regex ours(R"(.*\.(hid|tum|velocity|log|usb)|session\.json)");
+        for (const auto& e : fs::directory_iterator(p, ec))
+            if (e.is_regular_file() && std::regex_match(e.path().filename().string(), ours)) fs::remove(e.path(), ec);
+    } else {
+        fs::create_directories(p, ec);
+        if (ec) return Error{"cannot create session folder " + p.string() + ": " + ec.message()};
+    }
+    return p.string();
+}
+
+}  // namespace vergence::app

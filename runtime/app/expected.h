@@ -1,0 +1,36 @@
+// Per-frame outputs of a run, for replay tests: the head pose latched at each frame's
+// display time, the controllers' channel values and the frame's hash. `replay
+// --write-expected` writes them, `replay --check` compares a run against them and reports
+// the first difference (docs/FORMATS.md).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "base/result.h"
+#include "base/time.h"
+
+namespace vergence::app {
+
+struct FrameOutput {
+    std::int64_t index = 0;
+    Time display_time = 0;  // ns since the run's start
+    glm::dvec3 head_position{0.0};
+    glm::dquat head_orientation{1, 0, 0, 0};
+    std::string head_origin;  // exact, interpolated, predicted, invalid
+    std::map<std::string, double> channels;  // "<device>/<channel>" -> value
+    std::uint64_t hash = 0;
+};
+
+Status write_expected(const std::string& path, const std::vector<FrameOutput>& frames);
+Result<std::vector<FrameOutput>> read_expected(const std::string& path);
+// A sentence naming the first difference, or nothing when they agree exactly.
+std::optional<std::string> first_difference(const std::vector<FrameOutput>& expected,
+                                            const std::vector<FrameOutput>& actual);
+
+}  // namespace vergence::app
