@@ -34,7 +34,12 @@ vergence_test(unit_runtime
   SOURCES unit/runtime/frame_loop_test.cpp unit/runtime/alpha_test.cpp
           unit/runtime/scene_test.cpp unit/runtime/shapes_test.cpp unit/runtime/stats_test.cpp
   LIBS vergence_runtime)
-vergence_test(unit_sims SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp
+vergence_test(unit_sims
+  SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp unit/sims/simulated_devices_test.cpp
+  LIBS vergence_sims)
+vergence_test(unit_devices
+  SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
+          unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp
   LIBS vergence_sims)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
@@ -46,6 +51,9 @@ vergence_test(integration_cli
 add_test(NAME module_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
+vergence_test(integration_devices
+  SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp
+  LIBS vergence_devices nlohmann_json::nlohmann_json LABELS "render;replay")
 vergence_test(integration_window SOURCES integration/window_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS "render;window")
 

@@ -64,7 +64,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"rig", "--hmd", "--fov", "-50,40,45"}, "expected 4 comma-separated numbers"},
         BadCase{{"rig", "--near", "0.5", "--far", "0.1"}, "--far must be greater"},
         BadCase{{"rig", "--head", "0,0,-1"}, "in front of the screen"},
-        BadCase{{"rig", "--hmd", "--screen", "1,1,1"}, "excludes"}),
+        BadCase{{"rig", "--hmd", "--screen", "1,1,1"}, "excludes"},
+        BadCase{{"demo", "--controller", "joystick"}, "expected sim:SCRIPT"},
+        BadCase{{"demo", "--controller", "sim:/nonexistent/pad.txt"}, "cannot read controller script"},
+        BadCase{{"demo", "--tracker", "replay:/nonexistent"}, "not a recorded session"},
+        BadCase{{"record", "--", "demo"}, "--out"},
+        BadCase{{"record", "--out", "/tmp/vergence-cli-never", "--", "rig"}, "expected a demo command"},
+        BadCase{{"record", "--out", "/tmp/vergence-cli-never", "--duration", "-1", "--", "demo"}, "--duration"},
+        BadCase{{"record", "--out", "/proc/vergence-no", "--", "demo"}, "session folder"},
+        BadCase{{"replay", "/nonexistent"}, "not a recorded session"},
+        BadCase{{"replay"}, "session"},
+        BadCase{{"devices", "--controller", "sim:/nonexistent"}, "cannot read controller script"}),
     [](const ::testing::TestParamInfo<BadCase>& p) {
         // A readable name from the arguments: "demo_size_0x100".
         std::string name = std::to_string(p.index);

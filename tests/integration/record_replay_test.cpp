@@ -1,0 +1,168 @@
+// Recording and replaying through the CLI: a session recorded from the demo replays bit for
+// bit (frame hashes, head poses, channel values), the check catches a difference, pacing does
+// not change the result, a recording killed with SIGKILL still loads, and the committed
+// sessions in tests/replay pass their checks.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "base/clock.h"
+#include "devices/replay/replay_source.h"
+#include "tests/support/process.h"
+
+extern char** environ;
+
+namespace vergence::test {
+namespace {
+
+using nlohmann::json;
+
+json load(const std::string& path) {
+    std::ifstream in(path);
+    return json::parse(in);
+}
+
+std::string script_file(const std::string& dir) {
+    const std::string p = dir + "/pad.txt";
+    std::ofstream(p) << "0 axis y -0.5\n0.2 axis x 0.4\n0.3 press 1\n0.35 release 1\n0.5 press 3\n0.55 release 3\n"
+                        "0.6 hat e\n0.7 axis y 0\n";
+    return p;
+}
+
+ProcessResult vergence(std::vector<std::string> args) {
+    args.insert(args.begin(), vergence_binary());
+    return run_process(args);
+}
+
+class RecordReplay : public ::testing::Test {
+protected:
+    void SetUp() override {
+        // One folder per test: ctest runs them in parallel.
+        dir_ = scratch_dir(std::string("record_replay_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        const auto r = vergence({"record", "--out", dir_ + "/session", "--duration", "1", "--", "demo", "helicopter",
+                                 "--controller", "sim:" + script_file(dir_), "--size", "96x54", "--no-frames",
+                                 "--headless", "--out", dir_ + "/live"});
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    std::string dir_;
+};
+
+TEST_F(RecordReplay, ReplaysBitIdenticallyToTheRecordedRun) {
+    const json session = load(dir_ + "/session/session.json");
+    ASSERT_EQ(session["devices"].size(), 2u);
+    EXPECT_EQ(session["devices"][0]["stream"], "head.tum");
+    EXPECT_EQ(session["devices"][1]["stream"], "controller.hid");
+    EXPECT_EQ(session["software"].get<std::string>().rfind("vergence ", 0), 0u);
+    EXPECT_NEAR(session["duration_s"].get<double>(), 90 / 90.0, 0.02);
+
+    auto a = vergence({"replay", dir_ + "/session", "--max-speed", "--write-expected", dir_ + "/expected.json",
+                       "--out", dir_ + "/replay_a"});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    auto b = vergence({"replay", dir_ + "/session", "--max-speed", "--check", dir_ + "/expected.json", "--out",
+                       dir_ + "/replay_b"});
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_NE(b.out.find("check: all 90 frames equal"), std::string::npos) << b.out;
+
+    const json live = load(dir_ + "/live/stats.json"), ra = load(dir_ + "/replay_a/stats.json"),
+               rb = load(dir_ + "/replay_b/stats.json");
+    ASSERT_EQ(live["frame_hashes"].size(), 90u);
+    EXPECT_EQ(ra["frame_hashes"], live["frame_hashes"]);  // the replay is the live run, pixel for pixel
+    EXPECT_EQ(rb["frame_hashes"], ra["frame_hashes"]);
+    // The controller really drove the run: button 3 raised the IPD, button 1 moved the mode on.
+    EXPECT_DOUBLE_EQ(ra["per_frame"].back()["ipd_mm"].get<double>(), 64.0);
+    EXPECT_EQ(ra["per_frame"].back()["mode"], "anaglyph-plain");
+    const json e = load(dir_ + "/expected.json");
+    EXPECT_DOUBLE_EQ(e["frames"][40]["channels"]["controller/x"].get<double>(), 13107.0 * 2 / 65534);
+    EXPECT_EQ(e["frames"][40]["head"]["origin"], "predicted");
+}
+
+TEST_F(RecordReplay, TheCheckReportsTheFirstDifference) {
+    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--max-speed", "--write-expected", dir_ + "/expected.json",
+                        "--no-frames", "--out", dir_ + "/r"})
+                  .exit_code,
+              0);
+    json e = load(dir_ + "/expected.json");
+    e["frames"][17]["channels"]["controller/x"] = 0.123;
+    std::ofstream(dir_ + "/tampered.json") << e.dump();
+    const auto r = vergence({"replay", dir_ + "/session", "--max-speed", "--check", dir_ + "/tampered.json",
+                             "--no-frames", "--out", dir_ + "/r2"});
+    EXPECT_EQ(r.exit_code, 1);
+    // One line says what differs (the parallax warning may come before it).
+    const auto l = lines(r.err);
+    ASSERT_FALSE(l.empty());
+    EXPECT_NE(l.back().find("replay check failed"), std::string::npos) << r.err;
+    EXPECT_NE(l.back().find("frame 17: channel controller/x is 0, expected 0.123"), std::string::npos) << l.back();
+}
+
+TEST_F(RecordReplay, PacedReplayGivesTheSameFrames) {
+    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--max-speed", "--out", dir_ + "/fast", "--no-frames"}).exit_code, 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--speed", "4", "--out", dir_ + "/paced", "--no-frames"}).exit_code, 0);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_GE(wall, 1.0 / 4 * 0.9);  // a 1 s session at 4x takes at least a quarter second
+    EXPECT_EQ(load(dir_ + "/fast/stats.json")["frame_hashes"], load(dir_ + "/paced/stats.json")["frame_hashes"]);
+}
+
+TEST_F(RecordReplay, TheTrackerAloneFromASession) {
+    // --tracker replay:DIR takes only the head stream: the run sees the recorded head but no
+    // controller, so its IPD stays at 63 mm.
+    const auto r = vergence({"demo", "helicopter", "--tracker", "replay:" + dir_ + "/session", "--size", "96x54",
+                             "--frames", "90", "--no-frames", "--headless", "--out", dir_ + "/head_only"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json s = load(dir_ + "/head_only/stats.json");
+    EXPECT_DOUBLE_EQ(s["per_frame"].back()["ipd_mm"].get<double>(), 63.0);
+    const auto d = vergence({"devices", "--json", "--session", dir_ + "/session"});
+    ASSERT_EQ(d.exit_code, 0) << d.err;
+    const json dev = json::parse(d.out);
+    ASSERT_EQ(dev["devices"].size(), 1u);  // only the head
+    EXPECT_EQ(dev["devices"][0]["driver"], "pose-stream");
+}
+
+TEST(RecordKill, AKilledRecordingLoadsWithAllCompleteRecords) {
+    const std::string dir = scratch_dir("record_kill");
+    const std::string script = script_file(dir);
+    std::vector<std::string> args = {vergence_binary(), "record", "--out", dir + "/session", "--duration", "10000",
+                                     "--", "demo", "helicopter", "--controller", "sim:" + script, "--size", "32x18",
+                                     "--no-frames", "--headless", "--out", dir + "/frames"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ), 0);
+    // Wait until the recording has a few hundred poses, then kill it without warning.
+    const std::string tum = dir + "/session/head.tum";
+    for (int i = 0; i < 200; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        std::ifstream in(tum, std::ios::ate);
+        if (in && in.tellg() > 60'000) break;
+    }
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    VirtualClock clock(0);
+    auto src = devices::replay::ReplaySource::open(dir + "/session", clock, 0);
+    ASSERT_TRUE(src) << src.error().message;  // every complete record is there; a cut last line is only a warning
+    EXPECT_GT((*src)->duration(), 200 * kNanosPerMilli);
+    // Whatever was cut, at most the last line of each stream went.
+    EXPECT_LE((*src)->warnings().size(), 3u);
+}
+
+TEST(CommittedSessions, ControllerFlightPassesItsCheck) {
+    const std::string s = source_dir() + "/tests/replay/controller-flight";
+    const auto r = vergence({"replay", s, "--max-speed", "--check", s + "/expected.json", "--no-frames", "--out",
+                             scratch_dir("committed_controller_flight")});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("check: all 113 frames equal"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace vergence::test

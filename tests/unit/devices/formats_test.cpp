@@ -1,0 +1,300 @@
+// The recording formats: files as the field's tools write them parse, what we write reads
+// back and writes again byte for byte, and malformed files fail with file:line.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "devices/record/candump.h"
+#include "devices/record/hid_recorder.h"
+#include "devices/record/session.h"
+#include "devices/record/tum.h"
+#include "devices/record/usb_log.h"
+#include "tests/support/process.h"
+
+namespace vergence::devices::record {
+namespace {
+
+std::string slurp(const std::string& path) { return read_file(path).value(); }
+
+// A hid-recorder file as hid-tools writes it: hid-decode's comments, two devices.
+constexpr const char* kHidTools = R"(# Logitech USB Receiver
+# 0x05, 0x01,                    // Usage Page (Generic Desktop)        0
+# 0x09, 0x02,                    // Usage (Mouse)                       2
+D: 0
+R: 8 05 01 09 02 a1 01 c0 00
+N: Logitech USB Receiver
+P: usb-0000:00:14.0-1/input0
+I: 3 046d c52b
+D: 1
+R: 4 05 01 09 06
+N: Keyboard
+I: 3 046d c31c
+D: 0
+#  Button: 1  0  0 | # | X:	 0 | Y:    0 | Wheel:	 0
+E: 000000.000000 4 01 00 00 00
+D: 1
+E: 000000.183949 8 00 00 04 00 00 00 00 00
+D: 0
+E: 000001.959698 4 00 00 fe 00
+)";
+
+TEST(HidRecorderFormat, ReadsHidToolsFilesWithSeveralDevices) {
+    auto rec = parse_hid_recording(kHidTools, "mouse.hid");
+    ASSERT_TRUE(rec) << rec.error().message;
+    ASSERT_EQ(rec->devices.size(), 2u);
+    const auto& mouse = rec->devices[0];
+    EXPECT_EQ(mouse.info.name, "Logitech USB Receiver");
+    EXPECT_EQ(mouse.info.phys, "usb-0000:00:14.0-1/input0");
+    EXPECT_EQ(mouse.info.bus, 3);
+    EXPECT_EQ(mouse.info.vendor, 0x046d);
+    EXPECT_EQ(mouse.info.product, 0xc52b);
+    EXPECT_EQ(mouse.descriptor.size(), 8u);
+    ASSERT_EQ(mouse.events.size(), 2u);
+    EXPECT_EQ(mouse.events[1].t, 1'959'698'000);
+    EXPECT_EQ(mouse.events[1].data, (std::vector<std::uint8_t>{0x00, 0x00, 0xfe, 0x00}));
+    ASSERT_EQ(rec->devices[1].events.size(), 1u);
+    EXPECT_EQ(rec->devices[1].events[0].t, 183'949'000);
+}
+
+TEST(HidRecorderFormat, RoundTripIsByteExact) {
+    const std::string dir = test::scratch_dir("hid_round_trip");
+    HidDeviceInfo info;
+    info.name = "Test Pad";
+    info.phys = "sim";
+    info.vendor = 0x1209;
+    info.product = 0x0001;
+    const std::vector<std::uint8_t> desc = {0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0xc0};
+    {
+        auto w = HidRecorderWriter::create(dir + "/a.hid", info, desc);
+        ASSERT_TRUE(w);
+        ASSERT_TRUE(w->feature(std::vector<std::uint8_t>{0x02, 0x10, 0x20}));
+        ASSERT_TRUE(w->event(0, std::vector<std::uint8_t>{1, 2, 3}));
+        ASSERT_TRUE(w->event(1'234'567'891, std::vector<std::uint8_t>{0xff}));  // rounds down to the microsecond
+    }
+    auto rec = read_hid_recording(dir + "/a.hid");
+    ASSERT_TRUE(rec) << rec.error().message;
+    const auto& d = rec->devices.at(0);
+    EXPECT_EQ(d.events.at(1).t, 1'234'567'000);
+    EXPECT_EQ(d.features.at(0x02), (std::vector<std::uint8_t>{0x02, 0x10, 0x20}));
+    {
+        auto w = HidRecorderWriter::create(dir + "/b.hid", d.info, d.descriptor);
+        ASSERT_TRUE(w);
+        ASSERT_TRUE(w->feature(d.features.at(0x02)));
+        for (const auto& e : d.events) ASSERT_TRUE(w->event(e.t, e.data));
+    }
+    EXPECT_EQ(slurp(dir + "/a.hid"), slurp(dir + "/b.hid"));
+}
+
+TEST(HidRecorderFormat, MalformedLinesNameFileAndLine) {
+    const std::string head = "R: 2 05 01\nN: x\nI: 3 0001 0002\n";
+    auto err = [&](const std::string& tail) {
+        auto r = parse_hid_recording(head + tail, "bad.hid");
+        return r ? std::string("(parsed)") : r.error().message;
+    };
+    EXPECT_NE(err("E: 000000.000000 3 01 02\n").find("bad.hid:4: the count says 3 bytes but 2 follow"), std::string::npos);
+    EXPECT_NE(err("E: 000001.000000 1 01\nE: 000000.500000 1 01\n").find("bad.hid:5: time 000000.500000 is earlier"),
+              std::string::npos);
+    EXPECT_NE(err("X: what\n").find("bad.hid:4: unknown line type 'X:'"), std::string::npos);
+    EXPECT_NE(err("E: 1.5 1 01\n").find("bad.hid:4: the time '1.5'"), std::string::npos);
+    EXPECT_NE(err("E: 000000.000000 1 zz\n").find("'zz' is not a hex byte"), std::string::npos);
+    auto none = parse_hid_recording("N: no descriptor\n", "empty.hid");
+    ASSERT_FALSE(none);
+    EXPECT_NE(none.error().message.find("no report descriptor"), std::string::npos);
+}
+
+TEST(HidRecorderFormat, ACutOffLastLineIsDroppedWithAWarning) {
+    auto r = parse_hid_recording("R: 2 05 01\nE: 000000.000000 2 01 02\nE: 000000.001000 2 01", "killed.hid");
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r->devices[0].events.size(), 1u);
+    ASSERT_EQ(r->warnings.size(), 1u);
+    EXPECT_NE(r->warnings[0].find("killed.hid:3"), std::string::npos);
+}
+
+TEST(CandumpFormat, EveryKindOfFrame) {
+    const char* log =
+        "(1436509052.249713) vcan0 123#DEADBEEF\n"
+        "(1436509052.249714) vcan0 1F334455#11.22.33\n"
+        "(1436509052.249715) vcan0 123#R\n"
+        "(1436509052.249716) vcan0 123#R5\n"
+        "(1436509052.249717) vcan0 20000080#0000000000000000\n"
+        "(1436509052.249718) can1 123##1112233\n"
+        "(1436509052.249719) vcan0 7FF##3" "00112233445566778899AABBCCDDEEFF" "\n"
+        "(1436509052.249720123) vcan0 000#\n";
+    auto r = parse_candump(log, "frames.log");
+    ASSERT_TRUE(r) << r.error().message;
+    const auto& e = r->entries;
+    ASSERT_EQ(e.size(), 8u);
+    EXPECT_EQ(e[0].t, 1436509052249713000);
+    EXPECT_EQ(e[0].frame.id, 0x123u);
+    EXPECT_FALSE(e[0].frame.extended);
+    EXPECT_EQ(e[0].frame.len, 4);
+    EXPECT_EQ(e[0].frame.data[3], 0xEF);
+    EXPECT_TRUE(e[1].frame.extended);
+    EXPECT_EQ(e[1].frame.id, 0x1F334455u);
+    EXPECT_EQ(e[1].frame.len, 3);
+    EXPECT_TRUE(e[2].frame.rtr);
+    EXPECT_EQ(e[2].frame.len, 0);
+    EXPECT_EQ(e[3].frame.len, 5);
+    EXPECT_TRUE(e[4].frame.error);
+    EXPECT_EQ(e[4].frame.id, 0x80u);
+    EXPECT_TRUE(e[5].frame.fd);
+    EXPECT_TRUE(e[5].frame.brs);
+    EXPECT_FALSE(e[5].frame.esi);
+    EXPECT_EQ(e[5].interface, "can1");
+    EXPECT_TRUE(e[6].frame.brs && e[6].frame.esi);
+    EXPECT_EQ(e[6].frame.len, 16);
+    EXPECT_EQ(e[7].t, 1436509052249720123);  // nine decimals
+    EXPECT_EQ(e[7].frame.len, 0);
+}
+
+TEST(CandumpFormat, RoundTripIsByteExact) {
+    const std::string dir = test::scratch_dir("candump_round_trip");
+    const char* log =
+        "(0000000000.000000) vcan0 123#DEADBEEF\n"
+        "(0000000000.001000) vcan0 1F334455#112233\n"
+        "(0000000000.002000) vcan0 123#R5\n"
+        "(0000000000.003000) vcan0 20000080#0000000000000000\n"
+        "(0000000001.500000) vcan0 456##1" "0001020304050607" "08090A0B0C0D0E0F\n";
+    auto r = parse_candump(log, "in.log");
+    ASSERT_TRUE(r) << r.error().message;
+    {
+        auto w = CandumpWriter::create(dir + "/out.log");
+        ASSERT_TRUE(w);
+        for (const auto& e : r->entries) ASSERT_TRUE(w->write(e.t, e.interface, e.frame));
+    }
+    EXPECT_EQ(slurp(dir + "/out.log"), log);
+}
+
+TEST(CandumpFormat, MalformedLines) {
+    auto err = [](const char* l) {
+        auto r = parse_candump(l, "bad.log");
+        return r ? std::string("(parsed)") : r.error().message;
+    };
+    EXPECT_NE(err("(1.5) vcan0 123#00\n").find("bad.log:1: the timestamp '1.5'"), std::string::npos);
+    EXPECT_NE(err("(1.500000) vcan0 12#00\n").find("neither 3 hex digits"), std::string::npos);
+    EXPECT_NE(err("(1.500000) vcan0 123#0011223\n").find("pair of hex digits"), std::string::npos);
+    EXPECT_NE(err("(1.500000) vcan0 123#001122334455667788\n").find("more than 8 data bytes"), std::string::npos);
+    EXPECT_NE(err("(1.500000) vcan0 123##1001122334455667788AA\n").find("not a CAN FD length"), std::string::npos);
+    EXPECT_NE(err("(2.000000) vcan0 123#00\n(1.000000) vcan0 123#00\n").find("bad.log:2: time goes backwards"),
+              std::string::npos);
+    EXPECT_NE(err("vcan0 123#00\n").find("expected '(<seconds>)"), std::string::npos);
+}
+
+TEST(TumFormat, NumbersReadBackExactlyAndVelocitiesFromTheSidecar) {
+    const std::string dir = test::scratch_dir("tum_round_trip");
+    Pose p;
+    p.position = {0.1, -2.0 / 3.0, 1e-17};
+    p.orientation = glm::normalize(glm::dquat(0.9, 0.1, -0.3, 0.2));
+    p.linear_velocity = {1.0 / 7, 0, -5};
+    p.angular_velocity = {0, 3.14159, 0};
+    p.validity = kPoseAllValid;
+    {
+        auto w = TumWriter::create(dir + "/a.tum", dir + "/a.velocity");
+        ASSERT_TRUE(w);
+        ASSERT_TRUE(w->write(0, p));
+        ASSERT_TRUE(w->write(1'000'000'001, p));
+    }
+    auto tr = read_tum(dir + "/a.tum", dir + "/a.velocity");
+    ASSERT_TRUE(tr) << tr.error().message;
+    ASSERT_EQ(tr->poses.size(), 2u);
+    const Pose& q = tr->poses[1].pose;
+    EXPECT_EQ(tr->poses[1].time, 1'000'000'001);
+    EXPECT_EQ(q.position, p.position);  // bit for bit
+    EXPECT_EQ(q.orientation, p.orientation);
+    EXPECT_EQ(q.linear_velocity, p.linear_velocity);
+    EXPECT_EQ(q.angular_velocity, p.angular_velocity);
+    EXPECT_EQ(q.validity, kPoseAllValid);
+    // The TUM file alone is the benchmark's 8 columns: no velocities.
+    auto plain = read_tum(dir + "/a.tum", std::nullopt);
+    ASSERT_TRUE(plain);
+    EXPECT_EQ(plain->poses[0].pose.validity, kPositionValid | kOrientationValid);
+    auto bad = parse_tum("0.0 1 2 3 0 0 0\n", "short.tum");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().message.find("short.tum:1: expected 8 numbers"), std::string::npos);
+    auto denorm = parse_tum("0.0 1 2 3 0 0 0 2\n", "q.tum");
+    ASSERT_FALSE(denorm);
+    EXPECT_NE(denorm.error().message.find("quaternion's length is 2"), std::string::npos);
+}
+
+TEST(UsbLogFormat, RoundTripIsByteExact) {
+    const std::string dir = test::scratch_dir("usb_round_trip");
+    UsbDeviceInfo info;
+    info.vendor = 0x045e;
+    info.product = 0x028e;
+    info.interface_class = 0xff;
+    info.interface_subclass = 0x5d;
+    info.interface_protocol = 0x01;
+    info.name = "Xbox 360 Controller";
+    UsbTransfer in;
+    in.type = UsbTransferType::interrupt;
+    in.endpoint = 0x81;
+    in.length = 32;
+    UsbTransfer out;
+    out.type = UsbTransferType::interrupt;
+    out.endpoint = 0x02;
+    out.data = {0x01, 0x03, 0x06};
+    UsbTransfer ctl;
+    ctl.type = UsbTransferType::control;
+    ctl.setup = {0xc1, 0x01, 0x0100, 0x0000, 20};
+    {
+        auto w = UsbLogWriter::create(dir + "/a.usb", info);
+        ASSERT_TRUE(w);
+        ASSERT_TRUE(w->submitted(1000, 1, in));
+        ASSERT_TRUE(w->submitted(2000, 2, out));
+        ASSERT_TRUE(w->submitted(2500, 3, ctl));
+        ASSERT_TRUE(w->completed(3000, {2, 0, UsbStatus::completed, {}}));
+        ASSERT_TRUE(w->completed(8000, {1, 0, UsbStatus::completed, {0x00, 0x14, 0x10}}));
+    }
+    auto log = read_usb_log(dir + "/a.usb");
+    ASSERT_TRUE(log) << log.error().message;
+    EXPECT_EQ(log->info.name, "Xbox 360 Controller");
+    EXPECT_EQ(log->info.interface_subclass, 0x5d);
+    ASSERT_EQ(log->entries.size(), 5u);
+    const auto& c = std::get<UsbSubmitEntry>(log->entries[2]);
+    EXPECT_EQ(c.transfer.setup, ctl.setup);
+    {
+        auto w = UsbLogWriter::create(dir + "/b.usb", log->info);
+        ASSERT_TRUE(w);
+        for (const auto& e : log->entries) {
+            if (const auto* s = std::get_if<UsbSubmitEntry>(&e)) ASSERT_TRUE(w->submitted(s->t, s->id, s->transfer));
+            else {
+                const auto& x = std::get<UsbCompleteEntry>(e);
+                ASSERT_TRUE(w->completed(x.t, {x.id, 0, x.status, x.data}));
+            }
+        }
+    }
+    EXPECT_EQ(slurp(dir + "/a.usb"), slurp(dir + "/b.usb"));
+    auto bad = parse_usb_log("S: 0.0 1 interrupt 02 3 01 02\n", "bad.usb");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().message.find("bad.usb:1: the length and bytes do not agree"), std::string::npos);
+}
+
+TEST(SessionManifest, ClearErrors) {
+    const std::string dir = test::scratch_dir("session_errors");
+    auto write = [&](const std::string& text) {
+        std::FILE* f = std::fopen((dir + "/session.json").c_str(), "w");
+        std::fputs(text.c_str(), f);
+        std::fclose(f);
+    };
+    auto err = [&]() {
+        auto s = read_session(dir);
+        return s ? std::string("(read)") : s.error().message;
+    };
+    write("{\"version\": 1,\n \"devices\": [\n");
+    EXPECT_NE(err().find("session.json:3:1: not valid JSON"), std::string::npos) << err();
+    write(R"({"version": 1, "devices": [{"id": "a", "kind": "telepathy", "stream": "a.x"}]})");
+    EXPECT_NE(err().find("device 0 (\"a\"): unknown kind 'telepathy'"), std::string::npos) << err();
+    write(R"({"version": 1, "devices": [{"id": "a", "kind": "hid", "stream": "a.hid"}]})");
+    EXPECT_NE(err().find("its stream a.hid is missing"), std::string::npos) << err();
+    std::FILE* f = std::fopen((dir + "/a.hid").c_str(), "w");
+    std::fclose(f);
+    write(R"({"version": 1, "devices": [{"id": "a", "kind": "hid", "stream": "a.hid"},
+                                       {"id": "a", "kind": "hid", "stream": "a.hid"}]})");
+    EXPECT_NE(err().find("the id is used twice"), std::string::npos) << err();
+    write(R"({"version": 7, "devices": []})");
+    EXPECT_NE(err().find("version 7"), std::string::npos) << err();
+}
+
+}  // namespace
+}  // namespace vergence::devices::record
