@@ -57,13 +57,13 @@ private:
 class DemoClient final : public runtime::FrameClient {
 public:
     DemoClient(const DemoOptions& o, sims::DemoScene demo, DemoDevices& devices, stereo::StereoRig rig,
-               runtime::GlContext& gl, std::unique_ptr<runtime::Renderer> renderer,
+               runtime::GlContext* gl, std::unique_ptr<runtime::Renderer> renderer,
                std::unique_ptr<runtime::Compositor> compositor, std::optional<OutputDir> out,
                Clock& stopwatch, std::int64_t frame_count, Time epoch, double screen_distance_m)
         : o_(o), epoch_(epoch), demo_(std::move(demo)), devices_(devices), rig_(std::move(rig)), gl_(gl),
           renderer_(std::move(renderer)), compositor_(std::move(compositor)), out_(std::move(out)),
           stopwatch_(stopwatch), mode_(o.mode), auto_parallax_(o.auto_parallax), rest_distance_m_(screen_distance_m),
-          progress_(frame_count, !gl.has_window() && frame_count >= 300 && isatty(STDERR_FILENO)) {}
+          progress_(frame_count, !(gl && gl->has_window()) && frame_count >= 300 && isatty(STDERR_FILENO)) {}
 
     // The slot has opened: drain the devices, then act on controller buttons (on press).
     void begin_frame(const runtime::FrameTiming&) override {
@@ -97,7 +97,7 @@ public:
         update_ns_ = 0;
         last_start_ = start;
 
-        if (gl_.has_window()) gl_.poll_events();
+        if (window()) gl_->poll_events();
 
         // Latch the head pose as late as possible: at the predicted display time. Until a
         // tracker has said anything, the head rests in front of the screen.
@@ -135,74 +135,79 @@ public:
             warn_budget(report);
         }
 
-        // Render the eyes the mode needs, then compose.
+        Time finished = stopwatch_.now();
+        Duration cpu_submitted = thread_cpu_time();
         const stereo::EyesNeeded need = stereo::eyes_needed(mode_);
-        const stereo::Extent frame_size = stereo::composed_extent(mode_, o_.size);
-        auto render_eye = [&](const stereo::Eye& eye, std::unique_ptr<runtime::RenderTarget>& target) {
-            if (!target)
-                target = std::make_unique<runtime::RenderTarget>(o_.size,
-                                                                 runtime::RenderTarget::Format::linear_with_depth);
-            runtime::EyeCamera cam;
-            cam.view_from_world = eye.view * tracking_from_world;
-            cam.projection = eye.projection;
-            cam.eye_world = glm::dvec3(demo_.platform.world_from_tracking() * glm::dvec4(eye.position, 1.0));
-            const auto counts = renderer_->render(*demo_.scene, items_, cam, *target);
-            rec.drawn += counts.drawn;
-            rec.culled += counts.culled;
-            rec.triangles += counts.triangles;
-        };
-        runtime::RenderTarget* first = nullptr;
-        runtime::RenderTarget* second = nullptr;
-        if (need.centre) {
-            render_eye(eyes.centre, left_target_);
-            first = left_target_.get();
-        }
-        if (need.left) {
-            render_eye(eyes.left, left_target_);
-            first = left_target_.get();
-        }
-        if (need.right) {
-            render_eye(eyes.right, right_target_);
-            if (first) second = right_target_.get();
-            else first = right_target_.get();
-        }
-        GLuint output_fbo = 0;
-        stereo::Extent output_size = frame_size;
-        if (gl_.has_window()) {
-            output_size = gl_.framebuffer_extent();
-        } else {
-            if (!output_ || output_->size() != frame_size)
-                output_ = std::make_unique<runtime::RenderTarget>(frame_size, runtime::RenderTarget::Format::rgba8);
-            output_fbo = output_->framebuffer();
-        }
-        if (mode_ == OutputMode::quad_buffer) {
-            compositor_->compose(OutputMode::left, left_target_.get(), nullptr, 0, output_size, GL_BACK_LEFT);
-            compositor_->compose(OutputMode::left, right_target_.get(), nullptr, 0, output_size, GL_BACK_RIGHT);
-        } else {
-            if (gl_.has_window()) glDrawBuffer(GL_BACK);
-            compositor_->compose(mode_, first, second, output_fbo, output_size);
-        }
-        const Duration cpu_submitted = thread_cpu_time();
-        glFinish();
-        const Time finished = stopwatch_.now();
+        if (gl_) {
+            // Render the eyes the mode needs, then compose.
+            const stereo::Extent frame_size = stereo::composed_extent(mode_, o_.size);
+            auto render_eye = [&](const stereo::Eye& eye, std::unique_ptr<runtime::RenderTarget>& target) {
+                if (!target)
+                    target = std::make_unique<runtime::RenderTarget>(o_.size,
+                                                                     runtime::RenderTarget::Format::linear_with_depth);
+                runtime::EyeCamera cam;
+                cam.view_from_world = eye.view * tracking_from_world;
+                cam.projection = eye.projection;
+                cam.eye_world = glm::dvec3(demo_.platform.world_from_tracking() * glm::dvec4(eye.position, 1.0));
+                const auto counts = renderer_->render(*demo_.scene, items_, cam, *target);
+                rec.drawn += counts.drawn;
+                rec.culled += counts.culled;
+                rec.triangles += counts.triangles;
+            };
+            runtime::RenderTarget* first = nullptr;
+            runtime::RenderTarget* second = nullptr;
+            if (need.centre) {
+                render_eye(eyes.centre, left_target_);
+                first = left_target_.get();
+            }
+            if (need.left) {
+                render_eye(eyes.left, left_target_);
+                first = left_target_.get();
+            }
+            if (need.right) {
+                render_eye(eyes.right, right_target_);
+                if (first) second = right_target_.get();
+                else first = right_target_.get();
+            }
+            GLuint output_fbo = 0;
+            stereo::Extent output_size = frame_size;
+            if (window()) {
+                output_size = gl_->framebuffer_extent();
+            } else {
+                if (!output_ || output_->size() != frame_size)
+                    output_ = std::make_unique<runtime::RenderTarget>(frame_size, runtime::RenderTarget::Format::rgba8);
+                output_fbo = output_->framebuffer();
+            }
+            if (mode_ == OutputMode::quad_buffer) {
+                compositor_->compose(OutputMode::left, left_target_.get(), nullptr, 0, output_size, GL_BACK_LEFT);
+                compositor_->compose(OutputMode::left, right_target_.get(), nullptr, 0, output_size, GL_BACK_RIGHT);
+            } else {
+                if (window()) glDrawBuffer(GL_BACK);
+                compositor_->compose(mode_, first, second, output_fbo, output_size);
+            }
+            cpu_submitted = thread_cpu_time();
+            glFinish();
+            finished = stopwatch_.now();
 
-        // Read back and write what the user asked for.
-        if (!gl_.has_window() || out_) {
-            const GLenum buffer = !gl_.has_window() ? GL_COLOR_ATTACHMENT0
-                                  : mode_ == OutputMode::quad_buffer ? GL_BACK_LEFT
-                                                                     : GL_BACK;
-            runtime::read_pixels(output_fbo, output_size, frame_image_, buffer);
-            rec.hash = runtime::image_hash(frame_image_);
-            if (out_ && o_.write_frames) {
-                write(runtime::write_png(out_->file(numbered("frame", timing.index)), frame_image_));
-                ++frames_written_;
+            // Read back and write what the user asked for.
+            if (!window() || out_) {
+                const GLenum buffer = !window() ? GL_COLOR_ATTACHMENT0
+                                      : mode_ == OutputMode::quad_buffer ? GL_BACK_LEFT
+                                                                         : GL_BACK;
+                runtime::read_pixels(output_fbo, output_size, frame_image_, buffer);
+                rec.hash = runtime::image_hash(frame_image_);
+                if (out_ && o_.write_frames) {
+                    write(runtime::write_png(out_->file(numbered("frame", timing.index)), frame_image_));
+                    ++frames_written_;
+                }
+                if (out_ && o_.save_eyes) {
+                    if (need.left || need.centre) write_eye("left", timing.index, *left_target_);
+                    if (need.right) write_eye("right", timing.index, *right_target_);
+                }
             }
-            if (out_ && o_.save_eyes) {
-                if (need.left || need.centre) write_eye("left", timing.index, *left_target_);
-                if (need.right) write_eye("right", timing.index, *right_target_);
-            }
+
         }
-        if (gl_.has_window()) gl_.swap_buffers();
+        if (window()) gl_->swap_buffers();
         const Time end = stopwatch_.now();
 
         // CPU: this thread's own time (llvmpipe's threads and waits for them excluded);
@@ -220,7 +225,8 @@ public:
         progress_.update(timing.index + 1);
     }
 
-    bool running() const override { return !quit_ && !error_ && !(gl_.has_window() && gl_.close_requested()); }
+    bool running() const override { return !quit_ && !error_ && !(window() && gl_->close_requested()); }
+    bool window() const { return gl_ && gl_->has_window(); }
 
     void on_key(runtime::Key k) {
         switch (k) {
@@ -315,7 +321,7 @@ private:
     sims::DemoScene demo_;
     DemoDevices& devices_;
     stereo::StereoRig rig_;
-    runtime::GlContext& gl_;
+    runtime::GlContext* gl_;  // null: --no-render
     std::unique_ptr<runtime::Renderer> renderer_;
     std::unique_ptr<runtime::Compositor> compositor_;
     std::optional<OutputDir> out_;
@@ -356,6 +362,8 @@ int run_demo(const DemoOptions& o) {
     }
     bool window = o.display == Display::window;
     if (o.display == Display::automatic) window = runtime::display_available();
+    if (!o.render && o.display == Display::window) return fail("--no-render and --window exclude each other");
+    if (!o.render) window = false;
     if (o.mode == OutputMode::quad_buffer && !window)
         return fail("quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "
                     "has none; use one of: " + stereo::output_mode_list(false));
@@ -408,45 +416,41 @@ int run_demo(const DemoOptions& o) {
 
     DemoClient* client_ptr = nullptr;
     std::unique_ptr<runtime::GlContext> gl;
-    if (window) {
-        runtime::WindowOptions wo;
-        wo.size = stereo::composed_extent(o.mode, o.size);
-        wo.title = "Vergence: " + o.scene;
-        wo.quad_buffer = o.mode == OutputMode::quad_buffer;
-        wo.on_key = [&client_ptr](runtime::Key k) {
-            if (client_ptr) client_ptr->on_key(k);
-        };
-        auto ctx = runtime::create_window_context(wo);
-        if (!ctx) {
-            if (out) out->abandon();
-            return fail(ctx.error().message);
-        }
-        gl = std::move(*ctx);
-    } else {
-        auto ctx = runtime::create_headless_context();
-        if (!ctx) {
-            if (out) out->abandon();
-            return fail(ctx.error().message);
-        }
-        gl = std::move(*ctx);
-    }
-    auto renderer = runtime::Renderer::create();
-    auto compositor = runtime::Compositor::create();
-    if (!renderer || !compositor) {
-        if (out) out->abandon();
-        return fail(!renderer ? renderer.error().message : compositor.error().message);
-    }
-
+    std::unique_ptr<runtime::Renderer> renderer;
+    std::unique_ptr<runtime::Compositor> compositor;
     sims::DemoScene demo = info->build();
-    {
+    if (o.render) {
+        auto ctx = Result<std::unique_ptr<runtime::GlContext>>(Error{""});
+        if (window) {
+            runtime::WindowOptions wo;
+            wo.size = stereo::composed_extent(o.mode, o.size);
+            wo.title = "Vergence: " + o.scene;
+            wo.quad_buffer = o.mode == OutputMode::quad_buffer;
+            wo.on_key = [&client_ptr](runtime::Key k) {
+                if (client_ptr) client_ptr->on_key(k);
+            };
+            ctx = runtime::create_window_context(wo);
+        } else {
+            ctx = runtime::create_headless_context();
+        }
+        if (!ctx) {
+            if (out) out->abandon();
+            return fail(ctx.error().message);
+        }
+        gl = std::move(*ctx);
+        auto r = runtime::Renderer::create();
+        auto c = runtime::Compositor::create();
         std::vector<runtime::DrawItem> items;
         demo.scene->collect(items);
-        if (auto s = (*renderer)->prepare(*demo.scene, items); !s) {
+        const Status prepared = r ? (*r)->prepare(*demo.scene, items) : Status(r.error());
+        if (!r || !c || !prepared) {
             if (out) out->abandon();
-            return fail(s.error().message);
+            return fail(!r ? r.error().message : !c ? c.error().message : prepared.error().message);
         }
+        renderer = std::move(*r);
+        compositor = std::move(*c);
     }
-    DemoClient client(o, std::move(demo), *devices, std::move(rig), *gl, std::move(*renderer), std::move(*compositor),
+    DemoClient client(o, std::move(demo), *devices, std::move(rig), gl.get(), std::move(renderer), std::move(compositor),
                       out, stopwatch, frames, loop.origin(), screen[2]);
     client_ptr = &client;
     loop.run(client);
@@ -466,11 +470,11 @@ int run_demo(const DemoOptions& o) {
     ri.mode = std::string(stereo::mode_name(o.mode));
     ri.tracker = o.tracker;
     ri.clock = virtual_time ? "virtual" : "steady";
-    ri.context = gl->description();
+    ri.context = gl ? gl->description() : "none (--no-render)";
     ri.output_dir = out ? out->path() : "";
     ri.eye_width = o.size.width;
     ri.eye_height = o.size.height;
-    const stereo::Extent fs = window ? gl->framebuffer_extent() : stereo::composed_extent(o.mode, o.size);
+    const stereo::Extent fs = window && gl ? gl->framebuffer_extent() : stereo::composed_extent(o.mode, o.size);
     ri.frame_width = fs.width;
     ri.frame_height = fs.height;
     ri.display_rate_hz = o.rate_hz;

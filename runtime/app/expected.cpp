@@ -97,7 +97,8 @@ std::optional<std::string> first_difference(const std::vector<FrameOutput>& expe
         }
         for (const auto& [name, v] : a.channels)
             if (!e.channels.contains(name)) return at + "channel " + name + " was not expected";
-        if (e.hash != a.hash)
+        // A run without rendering (--no-render) has no pixels to compare: hash 0.
+        if (a.hash != 0 && e.hash != a.hash)
             return at + "frame hash " + runtime::hash_hex(a.hash) + ", expected " + runtime::hash_hex(e.hash);
     }
     if (expected.size() != actual.size())

@@ -28,7 +28,7 @@ std::string one_line(std::string s) {
 // The demo's flags as typed, before they are checked.
 struct DemoFlags {
     std::string mode = "anaglyph", size, screen, clock;
-    bool list = false, headless = false, window = false, no_frames = false;
+    bool list = false, headless = false, window = false, no_frames = false, no_render = false;
 };
 
 // Registers the demo flags on a command (demo itself, and the demo command of record and
@@ -56,6 +56,8 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     d.add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
     d.add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
     d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
+    d.add_flag("--no-render", f.no_render,
+               "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)");
     last(d.add_option("--clock", f.clock, "virtual (headless default) or steady (window default)"));
 }
 
@@ -83,7 +85,8 @@ Status finish_demo_options(app::DemoOptions& demo, const DemoFlags& f, const CLI
     if (!(demo.update_rate_hz > 0 && demo.update_rate_hz <= 10000))
         return Error{"--update-rate must be in (0, 10000] Hz"};
     if (d.count("--frames") && demo.frames < 0) return Error{"--frames must be 0 or more"};
-    demo.write_frames = !f.no_frames;
+    demo.write_frames = !f.no_frames && !f.no_render;
+    demo.render = !f.no_render;
     demo.display = f.headless ? app::Display::headless : (f.window ? app::Display::window : app::Display::automatic);
     if (f.clock == "virtual") demo.clock = app::ClockKind::virtual_clock;
     else if (f.clock == "steady") demo.clock = app::ClockKind::steady;

@@ -33,6 +33,7 @@ struct DemoOptions {
     bool auto_parallax = false;
     bool save_eyes = false;
     bool write_frames = true;
+    bool render = true;           // false: no OpenGL; the loop, devices and rig still run
     std::string controller;       // sim:SCRIPT
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder

@@ -5,3 +5,6 @@ target_link_libraries(frame_bench PRIVATE vergence_runtime vergence_test_support
 add_dependencies(frame_bench vergence)
 add_executable(cpu_bench cpu_bench.cpp)
 target_link_libraries(cpu_bench PRIVATE vergence_sims benchmark::benchmark vergence_warnings)
+add_executable(device_bench device_bench.cpp)
+target_link_libraries(device_bench PRIVATE vergence_sims vergence_test_support vergence_warnings)
+add_dependencies(device_bench vergence)

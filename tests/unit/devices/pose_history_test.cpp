@@ -104,3 +104,4 @@ TEST(PoseHistory, HoldsASecondAtOneKilohertzByDefault) {
 
 }  // namespace
 }  // namespace vergence::devices
+
