@@ -17,13 +17,17 @@ target_link_libraries(vergence_test_support PRIVATE vergence_warnings)
 # vergence_test(<name> SOURCES ... LIBS ... [LABELS ...]): one gtest executable, each test
 # case registered with ctest.
 function(vergence_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;LOCK" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} vergence_test_support GTest::gtest_main
                         vergence_warnings)
   add_dependencies(${name} vergence)
+  set(lock)
+  if(T_LOCK)
+    set(lock RESOURCE_LOCK ${T_LOCK})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${T_LABELS}")
+                       PROPERTIES LABELS "${T_LABELS}" ${lock})
 endfunction()
 
 vergence_test(unit_base SOURCES unit/base/clock_test.cpp LIBS vergence_base)
@@ -54,8 +58,9 @@ add_test(NAME module_includes
 vergence_test(integration_devices
   SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp
   LIBS vergence_devices nlohmann_json::nlohmann_json LABELS "render;replay")
+# One X server at a time: xvfb-run instances started together trip over each other.
 vergence_test(integration_window SOURCES integration/window_test.cpp
-  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS "render;window")
+  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS "render;window" LOCK xvfb)
 
 add_executable(png_compare support/png_compare.cpp)
 target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
