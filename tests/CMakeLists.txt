@@ -1,6 +1,8 @@
-# Tests mirror the modules: unit/<module>, integration/ (the CLI, rendering, the window),
-# bench/ (benchmarks, not run by ctest). Labels: render (needs an OpenGL context),
-# window (needs Xvfb), cli. Environment-bound tests skip with a reason, never pass silently.
+# Tests mirror the modules: unit/<module>, integration/ (the CLI, rendering, the window,
+# record and replay), replay/ (recorded sessions), bench/ (benchmarks, not run by ctest).
+# Labels: render (needs an OpenGL context), window (needs Xvfb), replay (records and replays
+# sessions through the CLI), cli. Environment-bound tests skip with a reason, never pass
+# silently.
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
@@ -26,6 +28,7 @@ function(vergence_test name)
   if(T_LOCK)
     set(lock RESOURCE_LOCK ${T_LOCK})
   endif()
+  # One label each: gtest_discover_tests flattens a list value into separate arguments.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${T_LABELS}" ${lock})
 endfunction()
@@ -57,10 +60,10 @@ add_test(NAME module_includes
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
 vergence_test(integration_devices
   SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp
-  LIBS vergence_devices nlohmann_json::nlohmann_json LABELS "render;replay")
+  LIBS vergence_devices nlohmann_json::nlohmann_json LABELS replay)
 # One X server at a time: xvfb-run instances started together trip over each other.
 vergence_test(integration_window SOURCES integration/window_test.cpp
-  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS "render;window" LOCK xvfb)
+  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS window LOCK xvfb)
 
 add_executable(png_compare support/png_compare.cpp)
 target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
