@@ -1,5 +1,9 @@
 #include "devices/device.h"
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
 namespace vergence::devices {
 
 std::string_view channel_kind_name(ChannelKind k) {
@@ -35,8 +39,41 @@ Device::Device(DeviceDescriptor descriptor, std::string driver, std::vector<Chan
     : descriptor_(std::move(descriptor)), driver_(std::move(driver)), channels_(std::move(channels)),
       ring_(ring_capacity) {}
 
+Sample raw_sample(std::uint16_t channel, Time arrival, std::span<const std::uint8_t> bytes) {
+    Sample s;
+    s.kind = ChannelKind::raw;
+    s.channel = channel;
+    s.arrival = arrival;
+    s.raw.size = static_cast<std::uint16_t>(std::min(bytes.size(), kMaxRawBytes));
+    s.raw.truncated = bytes.size() > kMaxRawBytes;
+    std::copy_n(bytes.begin(), s.raw.size, s.raw.bytes.begin());
+    return s;
+}
+
 void Device::emit(const Sample& s) {
     if (ring_.push(s)) emitted_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Device::emit_value(std::uint16_t channel, double v, Time arrival, bool always) {
+    if (last_values_.size() != channels_.size()) last_values_.assign(channels_.size(), std::nan(""));
+    if (!always && last_values_[channel] == v) return;
+    last_values_[channel] = v;
+    Sample s;
+    s.kind = channels_[channel].kind;
+    s.channel = channel;
+    s.arrival = arrival;
+    s.value = v;
+    emit(s);
+}
+
+void Device::warn(std::string message) {
+    std::lock_guard lock(warnings_mutex_);
+    warnings_.push_back(std::move(message));
+}
+
+std::vector<std::string> Device::take_warnings() {
+    std::lock_guard lock(warnings_mutex_);
+    return std::exchange(warnings_, {});
 }
 
 int Device::channel_index(std::string_view name) const {

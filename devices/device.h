@@ -6,7 +6,9 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,10 +69,17 @@ public:
 
     SpscRing<Sample>& ring() { return ring_; }
     std::uint64_t emitted() const { return emitted_.load(std::memory_order_relaxed); }
+    // What the driver noticed and worked around (a calibration it could not read), one line
+    // each, taken by the hub into its messages.
+    std::vector<std::string> take_warnings();
+    void warn(std::string message);  // from the driver, on any thread
 
 protected:
     // Pushes a sample (counting it, or counting the overflow when the ring is full).
     void emit(const Sample& s);
+    // An axis or button value, emitted only when it differs from the channel's last one
+    // (or always, for relative axes whose every report counts).
+    void emit_value(std::uint16_t channel, double v, Time arrival, bool always = false);
     int channel_index(std::string_view name) const;  // -1 when absent
 
 private:
@@ -79,7 +88,13 @@ private:
     std::vector<ChannelInfo> channels_;
     SpscRing<Sample> ring_;
     std::atomic<std::uint64_t> emitted_{0};
+    std::vector<double> last_values_;  // emit_value's, NaN until the first
+    std::mutex warnings_mutex_;
+    std::vector<std::string> warnings_;
 };
+
+// A raw-channel sample of a transport frame (cut at kMaxRawBytes and flagged when longer).
+Sample raw_sample(std::uint16_t channel, Time arrival, std::span<const std::uint8_t> bytes);
 
 // One row of the probe table: which descriptors a driver takes. Unset fields match anything;
 // among matching rows the most specific wins.

@@ -166,6 +166,8 @@ void DeviceHub::unbind(std::uint32_t index, const std::string& why) {
 }
 
 void DeviceHub::drain(Slot& slot, std::uint32_t index) {
+    for (std::string& w : slot.device->take_warnings())
+        messages_.push_back(slot.device->descriptor().path + ": " + w);
     const DeviceHandle handle{index, slot.generation};
     Sample s;
     while (slot.device->ring().pop(s)) {

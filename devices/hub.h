@@ -100,6 +100,12 @@ public:
     void update(Time now);
 
     std::vector<DeviceSummary> devices() const;
+    // Whether a registered driver's probe table takes this device.
+    bool has_driver(const DeviceDescriptor& d) const { return driver_for(d) != nullptr; }
+    std::string driver_name(const DeviceDescriptor& d) const {
+        const Driver* drv = driver_for(d);
+        return drv ? std::string(drv->name()) : std::string();
+    }
     bool is_stale(DeviceHandle h) const;
     // The last sample of each channel of a live device; nullptr for a stale handle.
     const std::vector<std::optional<Sample>>* channel_state(DeviceHandle h) const;

@@ -28,8 +28,22 @@ Result<std::unique_ptr<SimulatedHidTransport>> SimulatedHidTransport::create(Sim
             return Error{"simulated HID device " + config.info.path + ": step " + std::to_string(i) +
                          " is earlier than the one before it"};
     }
+    for (std::size_t i = 1; i < config.raw_reports.size(); ++i)
+        if (config.raw_reports[i].t < config.raw_reports[i - 1].t)
+            return Error{"simulated HID device " + config.info.path + ": raw report " + std::to_string(i) +
+                         " is earlier than the one before it"};
     return std::unique_ptr<SimulatedHidTransport>(
         new SimulatedHidTransport(std::move(config), std::move(*d), clock, epoch));
+}
+
+std::vector<std::uint8_t> encode_report(const Report& r, const std::vector<std::vector<std::int64_t>>& values) {
+    std::vector<std::uint8_t> bytes = blank_report(r);
+    for (std::size_t fi = 0; fi < r.fields.size() && fi < values.size(); ++fi) {
+        const Field& f = r.fields[fi];
+        for (std::uint32_t e = 0; e < f.count && e < values[fi].size(); ++e)
+            write_bits(bytes, f.start_bit + e * f.size, f.size, static_cast<std::uint64_t>(values[fi][e]));
+    }
+    return bytes;
 }
 
 SimulatedHidTransport::SimulatedHidTransport(SimulatedHidConfig c, Descriptor d, Clock& clock, Time epoch)
@@ -67,6 +81,8 @@ std::vector<std::uint8_t> SimulatedHidTransport::current_report(std::uint8_t id)
 }
 
 void SimulatedHidTransport::apply_due(Time now) {
+    for (; next_raw_ < config_.raw_reports.size() && epoch_ + config_.raw_reports[next_raw_].t <= now; ++next_raw_)
+        queue_.push_back({epoch_ + config_.raw_reports[next_raw_].t, config_.raw_reports[next_raw_].data});
     while (next_step_ < config_.script.size() && epoch_ + config_.script[next_step_].t <= now) {
         const Time t = epoch_ + config_.script[next_step_].t;
         std::set<std::uint8_t> touched;
@@ -96,6 +112,7 @@ Result<std::optional<devices::HidReport>> SimulatedHidTransport::read(Duration t
         Time next = now + timeout;
         if (next_step_ < config_.script.size()) next = std::min(next, epoch_ + config_.script[next_step_].t);
         if (config_.report_interval > 0) next = std::min(next, next_periodic_);
+        if (next_raw_ < config_.raw_reports.size()) next = std::min(next, epoch_ + config_.raw_reports[next_raw_].t);
         clock_.sleep_until(next);
         apply_due(clock_.now());
     }
@@ -111,6 +128,11 @@ Status SimulatedHidTransport::write(std::span<const std::uint8_t> report) {
 }
 
 Result<std::vector<std::uint8_t>> SimulatedHidTransport::get_feature(std::uint8_t report_id, std::size_t length) {
+    if (const auto it = config_.features.find(report_id); it != config_.features.end()) {
+        std::vector<std::uint8_t> bytes = it->second;
+        bytes.resize(std::min(bytes.size(), length));
+        return bytes;
+    }
     const Report* r = desc_.find(ReportType::feature, report_id);
     if (!r) return Error{"no feature report " + std::to_string(report_id)};
     std::vector<std::uint8_t> bytes = blank_report(*r);

@@ -24,12 +24,29 @@ struct HidStep {
     std::int64_t value = 0;
 };
 
+// A report sent as it is at time t (from the epoch): for devices whose reports are mostly
+// vendor-defined, built byte by byte from a driver's layout.
+struct RawHidReport {
+    Time t = 0;
+    std::vector<std::uint8_t> data;
+};
+
 struct SimulatedHidConfig {
     devices::HidDeviceInfo info;
     std::vector<std::uint8_t> descriptor;
     std::vector<HidStep> script;  // in time order
     Duration report_interval = 0; // 0: only when something changes
+    std::vector<RawHidReport> raw_reports;  // in time order, besides the scripted ones
+    // Answers to feature report requests by report ID (byte 0 is the ID); IDs not here get
+    // the descriptor's blank report.
+    std::map<std::uint8_t, std::vector<std::uint8_t>> features;
 };
+
+// The bytes of a report with one logical value per element of every field, in field order
+// (array fields: the indices their elements hold). Values are written as they are, so a
+// test can also write ones outside the logical range.
+std::vector<std::uint8_t> encode_report(const devices::hid::Report& r,
+                                        const std::vector<std::vector<std::int64_t>>& values);
 
 class SimulatedHidTransport final : public devices::HidTransport {
 public:
@@ -56,7 +73,7 @@ private:
     devices::hid::Descriptor desc_;
     Clock& clock_;
     Time epoch_;
-    std::size_t next_step_ = 0;
+    std::size_t next_step_ = 0, next_raw_ = 0;
     Time next_periodic_;
     std::map<std::uint32_t, std::int64_t> values_;  // usage -> logical value
     std::deque<devices::HidReport> queue_;

@@ -59,8 +59,12 @@ public:
                 case ItemType::main: s = main_item(it); break;
                 case ItemType::global: s = global_item(it); break;
                 case ItemType::local: s = local_item(it); break;
-                case ItemType::reserved:
-                case ItemType::long_item: break;  // no tags defined: skipped, as the kernel skips reserved items
+                case ItemType::reserved:  // the kernel skips reserved items
+                    d_.warnings.push_back("reserved item type" + at(it.offset) + " skipped");
+                    break;
+                case ItemType::long_item:  // no long item tags are defined (HID 1.11, 6.2.2.3)
+                    d_.warnings.push_back("long item" + at(it.offset) + " skipped");
+                    break;
             }
             if (!s) return s.error();
         }
@@ -155,20 +159,31 @@ private:
                 if (hi < lo)
                     return Error{"Usage Maximum " + std::to_string(hi) + at(it.offset) + " is below Usage Minimum " +
                                  std::to_string(lo)};
-                if (hi - lo >= kMaxUsages - l_.usages.size())
-                    return Error{"usage range " + std::to_string(lo) + ".." + std::to_string(hi) + at(it.offset) +
-                                 " exceeds " + std::to_string(kMaxUsages) + " usages"};
+                // Past 12288 usages the kernel ignores the rest of the range with a warning.
+                std::uint32_t last = hi;
+                if (hi - lo >= kMaxUsages - l_.usages.size()) {
+                    if (l_.usages.size() >= kMaxUsages)
+                        return Error{"usage range " + std::to_string(lo) + ".." + std::to_string(hi) + at(it.offset) +
+                                     ": no usage left of the " + std::to_string(kMaxUsages) + " allowed"};
+                    last = lo + static_cast<std::uint32_t>(kMaxUsages - l_.usages.size() - 1);
+                    d_.warnings.push_back("usage range " + std::to_string(lo) + ".." + std::to_string(hi) +
+                                          at(it.offset) + " cut at " + std::to_string(last) + ": more than " +
+                                          std::to_string(kMaxUsages) + " usages");
+                }
                 const std::size_t first = l_.usages.size();
                 for (std::uint32_t u = lo;; ++u) {
                     if (auto s = add_usage(u, it.size, it.offset); !s) return s;
-                    if (u == hi) break;
+                    if (u == last) break;
                 }
                 l_.range_first = first;
                 l_.range_last = l_.usages.size() - 1;
                 return {};
             }
+            case 3: case 4: case 5: case 7: case 8: case 9:
+                return {};  // designators and strings: no bearing on the layout
             default:
-                return {};  // designators, strings: no bearing on the layout
+                d_.warnings.push_back("unknown local item tag " + std::to_string(it.tag) + at(it.offset) + " ignored");
+                return {};
         }
     }
 
@@ -195,7 +210,9 @@ private:
             case kInput: s = add_field(it, ReportType::input); break;
             case kOutput: s = add_field(it, ReportType::output); break;
             case kFeature: s = add_field(it, ReportType::feature); break;
-            default: break;  // unknown main tags: the kernel warns and goes on
+            default:  // the kernel warns and goes on
+                d_.warnings.push_back("unknown main item tag " + std::to_string(it.tag) + at(it.offset) + " ignored");
+                break;
         }
         l_ = Locals{};
         return s;

@@ -87,6 +87,9 @@ struct Descriptor {
     std::vector<Collection> collections;
     std::vector<Report> reports;  // in order of first appearance
     bool numbered = false;        // the descriptor uses report IDs
+    // What the parser tolerated, as the kernel does with a warning: unknown main and local
+    // tags, reserved item types, long items, a usage range cut at 12288 usages.
+    std::vector<std::string> warnings;
     // The usage of the first top-level application collection (page << 16 | id), or 0.
     std::uint32_t application() const;
     const Report* find(ReportType type, std::uint8_t id) const;

@@ -46,17 +46,19 @@ double physical_value(const Field& f, std::int64_t logical) {
     return v * std::pow(10.0, f.unit_exponent);
 }
 
+std::uint32_t array_usage(const Field& f, std::int64_t value) {
+    if (value < f.logical_min || value > f.logical_max) return 0;
+    const auto index = static_cast<std::size_t>(value - f.logical_min);
+    if (index >= f.usages.size()) return 0;
+    // Usage ID 0 is "undefined" on every page: an array slot holding it is empty.
+    const std::uint32_t u = f.usages[index];
+    return (u & 0xFFFF) ? u : 0;
+}
+
 std::vector<std::uint32_t> active_usages(const Field& f, std::span<const std::uint8_t> report) {
     std::vector<std::uint32_t> out;
-    for (std::uint32_t i = 0; i < f.count; ++i) {
-        const std::int64_t v = logical_value(f, report, i);
-        if (v < f.logical_min || v > f.logical_max) continue;
-        const std::int64_t index = v - f.logical_min;
-        if (static_cast<std::size_t>(index) >= f.usages.size()) continue;
-        // Usage ID 0 is "undefined" on every page: an array slot holding it is empty.
-        const std::uint32_t u = f.usages[static_cast<std::size_t>(index)];
-        if (u & 0xFFFF) out.push_back(u);
-    }
+    for (std::uint32_t i = 0; i < f.count; ++i)
+        if (const std::uint32_t u = array_usage(f, logical_value(f, report, i))) out.push_back(u);
     return out;
 }
 

@@ -21,6 +21,9 @@ std::int64_t logical_value(const Field& f, std::span<const std::uint8_t> report,
 // The physical value of a logical one: Physical Minimum/Maximum scale it (when both are 0
 // they equal the logical ones, HID 1.11 6.2.2.7), then 10^exponent.
 double physical_value(const Field& f, std::int64_t logical);
+// The usage an array element's logical value selects (HID 1.11, 6.2.2.5: the value indexes
+// the field's usages from Logical Minimum), or 0 for an empty slot or a value out of range.
+std::uint32_t array_usage(const Field& f, std::int64_t value);
 // The usages an array field's elements select, in element order (out-of-range indices, the
 // null value, are skipped).
 std::vector<std::uint32_t> active_usages(const Field& f, std::span<const std::uint8_t> report);

@@ -70,7 +70,9 @@ public:
         devices_.hub->update(devices_.hub->clock().now());
         for (const std::string& m : devices_.hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
         const devices::DeviceProxy& c = *devices_.controller;
-        const bool b1 = c.button("button 1"), b2 = c.button("button 2"), b3 = c.button("button 3");
+        // Generic gamepads number their buttons; Sony's have names (cross, square, triangle).
+        const bool b1 = c.button("button 1") || c.button("cross"), b2 = c.button("button 2") || c.button("square"),
+                   b3 = c.button("button 3") || c.button("triangle");
         if (b1 && !buttons_[0]) mode_ = stereo::next_output_mode(mode_);
         if (b2 && !buttons_[1]) rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001));
         if (b3 && !buttons_[2]) rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001));
@@ -103,7 +105,11 @@ public:
         // tracker has said anything, the head rests in front of the screen.
         devices::PoseSample head;
         if (const devices::PoseHistory* h = devices_.head->poses()) head = h->at(timing.display_time);
-        if (head.origin == devices::PoseOrigin::invalid) head.pose.position = {0, 0, rest_distance_m_};
+        // A 3-DOF tracker (an IMU) gives orientation only: its head rests there and turns.
+        if (head.origin == devices::PoseOrigin::invalid || !(head.pose.validity & devices::kPositionValid))
+            head.pose.position = {0, 0, rest_distance_m_};
+        if (head.origin == devices::PoseOrigin::invalid || !(head.pose.validity & devices::kOrientationValid))
+            head.pose.orientation = glm::dquat(1, 0, 0, 0);
         stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
         demo_.scene->collect(items_);
 
@@ -255,16 +261,22 @@ public:
 
 private:
     // Controller axes fly the viewer: x strafes, y moves forward (stick up is negative),
-    // rz turns; 0.5 m/s and 45 degrees/s of the tracking space at full deflection.
+    // rz (a Sony pad's right stick) turns; a 3D mouse's navigation twist moves and turns
+    // directly. 0.5 m/s and 45 degrees/s of the tracking space at full deflection.
     void fly(double dt) {
         const devices::DeviceProxy& c = *devices_.controller;
         if (!c.connected()) return;
+        auto axis = [&](const char* a, const char* b) { return c.axis(a).value_or(c.axis(b).value_or(0)); };
+        glm::dvec3 move(axis("x", "left x"), 0, axis("y", "left y"));
+        double yaw_rate = -axis("rz", "right x");
+        if (const auto nav = c.last("navigation")) {
+            move = nav->pose.linear_velocity;
+            yaw_rate = nav->pose.angular_velocity.y;
+        }
         runtime::ViewPlatform& p = demo_.platform;
         const double speed = 0.5 * p.world_units_per_metre * dt;
-        const glm::dvec3 step = p.orientation * glm::dvec3(c.axis("x").value_or(0) * speed, 0,
-                                                           c.axis("y").value_or(0) * speed);
-        p.origin += step;
-        const double turn = -c.axis("rz").value_or(0) * glm::radians(45.0) * dt;
+        p.origin += p.orientation * (move * speed);
+        const double turn = yaw_rate * glm::radians(45.0) * dt;
         if (turn != 0) p.orientation = glm::normalize(glm::angleAxis(turn, glm::dvec3(0, 1, 0)) * p.orientation);
     }
 
@@ -387,8 +399,12 @@ int run_demo(const DemoOptions& o) {
     if (!window && frames == 0) return fail("--frames 0 (until closed) needs a window");
 
     // Replays run on a virtual clock, paced to --speed (0: as fast as the machine allows).
+    // Real devices (hid) live in real time: they need the steady clock.
+    const bool real_devices = uses_real_devices(o);
+    if (real_devices && o.clock == ClockKind::virtual_clock)
+        return fail("--clock virtual cannot read real devices (--controller/--tracker hid...): use --clock steady");
     const bool virtual_time = !o.replay_dir.empty() || o.clock == ClockKind::virtual_clock ||
-                              (o.clock == ClockKind::automatic && !window);
+                              (o.clock == ClockKind::automatic && !window && !real_devices);
     SteadyClock stopwatch;
     VirtualClock virtual_clock(0);
     PacedClock paced_clock(0, o.replay_speed > 0 ? o.replay_speed : 1.0);

@@ -1,6 +1,8 @@
 #include "runtime/app/demo_devices.h"
 
-#include "devices/hid/generic_driver.h"
+#include "devices/hid/hid_drivers.h"
+#include "devices/hid/hidraw_source.h"
+#include "devices/hid/dk2_driver.h"
 #include "devices/pose_driver.h"
 #include "sims/simulated_controller.h"
 #include "sims/tracker_stream.h"
@@ -31,7 +33,18 @@ Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, double
     return Error{"unknown tracker '" + spec + "'; choose one of: sim:still, sim:orbit, sim:wobble, replay:DIR"};
 }
 
+// "hid" (any device) or "hid:/dev/hidrawN" (that node): the node, or "" for any.
+std::optional<std::string> hid_spec(const std::string& s) {
+    if (s == "hid") return std::string();
+    if (s.rfind("hid:", 0) == 0) return s.substr(4);
+    return std::nullopt;
+}
+
 }  // namespace
+
+bool uses_real_devices(const DemoOptions& o) {
+    return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller));
+}
 
 Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
                                       double screen_distance_m) {
@@ -39,10 +52,32 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
     dd.hub = std::make_unique<devices::DeviceHub>(
         clock, virtual_clock ? devices::DeviceHub::Mode::pumped : devices::DeviceHub::Mode::threaded);
     dd.hub->add_driver(std::make_unique<devices::PoseStreamDriver>());
-    dd.hub->add_driver(std::make_unique<devices::hid::GenericDriver>());
+    for (auto& drv : devices::hid::hid_drivers()) dd.hub->add_driver(std::move(drv));
 
     // A recorded session: every device of it (replay), or only its head (--tracker replay:DIR).
     const bool tracker_replay = o.tracker.rfind("replay:", 0) == 0;
+    const auto hid_tracker = o.replay_dir.empty() ? hid_spec(o.tracker) : std::nullopt;
+    const auto hid_controller = o.replay_dir.empty() ? hid_spec(o.controller) : std::nullopt;
+    if (hid_tracker || hid_controller) {
+        // One source for both: a device is the head when --tracker names it (or, with plain
+        // hid, when it is a head tracker), otherwise the controller.
+        devices::hid::HidrawSourceOptions ho;
+        devices::DeviceHub* hub = dd.hub.get();
+        const std::string tracker_path = hid_tracker.value_or(""), controller_path = hid_controller.value_or("");
+        const bool any_tracker = hid_tracker && tracker_path.empty(), any_controller = hid_controller && controller_path.empty();
+        ho.wanted = [=](const devices::DeviceDescriptor& d) {
+            if (!hub->has_driver(d)) return false;
+            if (d.role == "head") return hid_tracker && (any_tracker || d.path == tracker_path);
+            return hid_controller && (any_controller || d.path == controller_path);
+        };
+        ho.role_of = [=](const devices::DeviceDescriptor& d) {
+            if (hid_tracker && !tracker_path.empty()) return std::string(d.path == tracker_path ? "head" : "controller");
+            return std::string(d.vendor == devices::hid::kOculusVendor ? "head" : "controller");
+        };
+        auto src = devices::hid::HidrawSource::create(clock, std::move(ho));
+        if (!src) return src.error();
+        dd.hub->add_source(std::move(*src));
+    }
     const std::string session_dir = !o.replay_dir.empty() ? o.replay_dir : (tracker_replay ? o.tracker.substr(7) : "");
     if (!session_dir.empty()) {
         auto src = devices::replay::ReplaySource::open(session_dir, clock, epoch);
@@ -53,7 +88,7 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
     }
     auto sim = std::make_unique<sims::SimulatedSource>();
     dd.sims = sim.get();
-    if (o.replay_dir.empty() && !tracker_replay) {
+    if (o.replay_dir.empty() && !tracker_replay && !hid_tracker) {
         auto tracker = simulated_tracker(o.tracker, screen_distance_m);
         if (!tracker) return tracker.error();
         devices::DeviceDescriptor d;
@@ -69,9 +104,10 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             return tr;
         });
     }
-    if (!o.controller.empty() && o.replay_dir.empty()) {
+    if (!o.controller.empty() && o.replay_dir.empty() && !hid_controller) {
         if (o.controller.rfind("sim:", 0) != 0)
-            return Error{"--controller " + o.controller + ": expected sim:SCRIPT (a controller script file)"};
+            return Error{"--controller " + o.controller +
+                         ": expected sim:SCRIPT (a controller script file), hid or hid:/dev/hidrawN"};
         auto script = sims::load_controller_script(o.controller.substr(4));
         if (!script) return script.error();
         sims::SimulatedHidConfig cfg = sims::controller_config(std::move(*script));

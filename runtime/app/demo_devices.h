@@ -30,6 +30,9 @@ inline constexpr double kTrackerRateHz = 1000.0;
 // The hub reads devices on the caller's thread with a virtual clock and on reader threads
 // with a real one. `epoch` is the run's start on the timeline; `screen_distance_m` places
 // the simulated trackers.
+// --controller hid, hid:/dev/hidrawN; --tracker the same: real HID devices through hidraw.
+bool uses_real_devices(const DemoOptions& o);
+
 Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
                                       double screen_distance_m);
 

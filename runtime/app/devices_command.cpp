@@ -5,6 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include "devices/hid/hid_drivers.h"
+#include "devices/hid/hidraw_source.h"
 #include "runtime/app/demo_devices.h"
 #include "runtime/app/options.h"
 
@@ -12,7 +16,39 @@ namespace vergence::app {
 
 namespace fs = std::filesystem;
 
-int run_devices(const DemoOptions& o, bool json) {
+namespace {
+
+// Every hidraw node hidapi sees, the driver that would take it, and whether this user may
+// open it (without opening it).
+int list_hid(bool json) {
+    VirtualClock clock(0);
+    devices::DeviceHub hub(clock, devices::DeviceHub::Mode::pumped);
+    for (auto& d : devices::hid::hid_drivers()) hub.add_driver(std::move(d));
+    const auto entries = devices::hid::enumerate_hidraw();
+    nlohmann::json j = {{"hid", nlohmann::json::array()}};
+    if (!json && entries.empty()) std::printf("no hidraw devices\n");
+    for (const auto& e : entries) {
+        const auto& d = e.descriptor;
+        const std::string driver = hub.driver_name(d);
+        const bool accessible = ::access(d.path.c_str(), R_OK | W_OK) == 0;
+        if (json) {
+            j["hid"].push_back({{"path", d.path}, {"name", d.name}, {"bus", d.bus}, {"vendor", d.vendor},
+                                {"product", d.product}, {"serial", d.serial}, {"usage_page", d.usage_page},
+                                {"usage", d.usage}, {"driver", driver}, {"accessible", accessible}});
+            continue;
+        }
+        std::printf("%s  %s  [hid %04x:%04x, usage %04x:%04x]  driver %s%s\n", d.path.c_str(), d.name.c_str(), d.vendor,
+                    d.product, d.usage_page, d.usage, driver.empty() ? "none" : driver.c_str(),
+                    accessible ? "" : "  (no permission: install udev/70-vergence.rules, see the README)");
+    }
+    if (json) std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+}
+
+}  // namespace
+
+int run_devices(const DemoOptions& o, bool json, bool hid) {
+    if (hid) return list_hid(json);
     VirtualClock clock(0);
     auto devices = make_demo_devices(o, clock, true, 0, kDefaultScreen[2]);
     if (!devices) return fail(devices.error().message);

@@ -12,6 +12,7 @@
 
 #include "base/version.h"
 #include "devices/record/session.h"
+#include "runtime/app/hid_decode.h"
 #include "runtime/app/options.h"
 
 namespace {
@@ -42,9 +43,9 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--ipd", demo.ipd_mm, "Interpupillary distance, mm")->capture_default_str());
     last(d.add_option("--convergence", demo.convergence_m, "Zero-parallax distance from the eyes, m (default: the screen)"));
     last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
-    last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR")
+    last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
              ->capture_default_str());
-    last(d.add_option("--controller", demo.controller, "A simulated controller driven by a script: sim:SCRIPT"));
+    last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN"));
     last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
     last(d.add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)"));
     last(d.add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str());
@@ -190,6 +191,20 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     dv->add_option("--controller", dev_opts.controller, "A simulated controller: sim:SCRIPT");
     dv->add_option("--session", dev_session, "A recorded session's devices");
+    bool devices_hid = false;
+    dv->add_flag("--hid", devices_hid, "List the HID devices (hidraw) and the driver each would get");
+
+    // ---- hid-decode ----
+    app::HidDecodeOptions hid_decode;
+    auto* hd = cli.add_subcommand("hid-decode",
+                                  "Print a HID report descriptor item by item and its report layouts: hid-decode SOURCE");
+    hd->add_option("source", hid_decode.source,
+                   "A descriptor file (binary or hex bytes), a hid-recorder file, - for standard input, or /dev/hidrawN")
+        ->required();
+    hd->add_flag("--json", hid_decode.json, "Print the report layouts as JSON (docs/FORMATS.md)");
+    hd->add_flag("--events", hid_decode.events,
+                 "Decode the input reports too: a recording's E: lines, or a hidraw node's reports as they come");
+    hd->add_option("--device", hid_decode.device, "Which device (its D: number) of a recording with several");
 
     try {
         cli.parse(argc, argv);
@@ -258,7 +273,8 @@ int main(int argc, char** argv) {
     }
     if (*dv) {
         if (!dev_session.empty()) dev_opts.tracker = "replay:" + dev_session;
-        return app::run_devices(dev_opts, devices_json);
+        return app::run_devices(dev_opts, devices_json, devices_hid);
     }
-    return app::fail("a command is needed: demo, rig, record, replay or devices (see vergence --help)");
+    if (*hd) return app::run_hid_decode(hid_decode);
+    return app::fail("a command is needed: demo, rig, record, replay, devices or hid-decode (see vergence --help)");
 }

@@ -34,7 +34,7 @@ struct DemoOptions {
     bool save_eyes = false;
     bool write_frames = true;
     bool render = true;           // false: no OpenGL; the loop, devices and rig still run
-    std::string controller;       // sim:SCRIPT
+    std::string controller;       // sim:SCRIPT, hid, hid:/dev/hidrawN
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json
@@ -65,7 +65,8 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
 Result<stereo::OutputMode> parse_mode(const std::string& text);
 
 int run_demo(const DemoOptions& options);
-int run_devices(const DemoOptions& options, bool json);
+// hid: list the hidraw devices and their drivers instead of the demo's devices.
+int run_devices(const DemoOptions& options, bool json, bool hid = false);
 // Makes (or reuses) a session folder: new, empty, or an earlier session, whose files go.
 Result<std::string> prepare_session_dir(const std::string& path);
 int run_rig(const RigOptions& options);
