@@ -17,9 +17,11 @@ packages=(
   # libraries (docs/ARCHITECTURE.md says what each is for)
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
   libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
+  # devices: HID through hidapi's hidraw backend, hotplug through libudev
+  libhidapi-dev libudev-dev
   # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool
-  # for the candump format (log2long)
-  xvfb xauth xdotool can-utils
+  # for the candump format (log2long); umockdev for the hidraw path; clang's libFuzzer
+  xvfb xauth xdotool can-utils umockdev libumockdev-dev clang libclang-rt-14-dev
 )
 
 say() { printf 'bootstrap: %s\n' "$*" >&2; }

@@ -54,14 +54,15 @@ vergence_test(integration_render
   LIBS vergence_sims LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
+          integration/hid_decode_cli_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS cli)
 
 add_test(NAME module_includes
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
 vergence_test(integration_devices
-  SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp
-  LIBS vergence_devices nlohmann_json::nlohmann_json LABELS replay)
+  SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp integration/hid_replay_test.cpp
+  LIBS vergence_sims nlohmann_json::nlohmann_json LABELS replay)
 # One X server at a time: xvfb-run instances started together trip over each other.
 vergence_test(integration_window SOURCES integration/window_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS window LOCK xvfb)
@@ -70,3 +71,16 @@ add_executable(png_compare support/png_compare.cpp)
 target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
 
 add_subdirectory(bench)
+
+# The real hidraw path under umockdev: hidapi's hidraw backend against emulated nodes. The
+# binary runs under umockdev-wrapper as one ctest entry (gtest discovery would run it
+# without the wrapper); run by hand without the wrapper, it skips.
+pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
+find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
+add_executable(integration_hidraw integration/hidraw_umockdev_test.cpp)
+target_link_libraries(integration_hidraw PRIVATE vergence_devices PkgConfig::UMOCKDEV vergence_test_support
+                      GTest::gtest_main vergence_warnings)
+add_test(NAME hidraw_umockdev COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:integration_hidraw>)
+set_tests_properties(hidraw_umockdev PROPERTIES LABELS umockdev SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+                     ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+add_subdirectory(fuzz)

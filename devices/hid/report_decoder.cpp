@@ -64,7 +64,7 @@ const ReportDecoder::CompiledReport* ReportDecoder::decode(std::span<const std::
             buf = heap.data();
         }
         const std::size_t n = std::min<std::size_t>(data.size(), c.info.bytes);
-        std::memcpy(buf, data.data(), n);
+        if (n) std::memcpy(buf, data.data(), n);
         std::memset(buf + n, 0, c.info.bytes + 8 - n);
         p = buf;
     }

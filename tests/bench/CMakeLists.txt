@@ -8,3 +8,5 @@ target_link_libraries(cpu_bench PRIVATE vergence_sims benchmark::benchmark verge
 add_executable(device_bench device_bench.cpp)
 target_link_libraries(device_bench PRIVATE vergence_sims vergence_test_support vergence_warnings)
 add_dependencies(device_bench vergence)
+add_executable(hid_bench hid_bench.cpp)
+target_link_libraries(hid_bench PRIVATE vergence_runtime vergence_devices vergence_test_support vergence_warnings)
