@@ -48,6 +48,7 @@ vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
           unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp unit/devices/device_clock_test.cpp
           unit/devices/hid_decoder_test.cpp unit/devices/hid_drivers_test.cpp unit/devices/imu_filter_test.cpp
+          unit/devices/udev_rules_test.cpp
   LIBS vergence_sims)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
@@ -78,9 +79,11 @@ add_subdirectory(bench)
 pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
 add_executable(integration_hidraw integration/hidraw_umockdev_test.cpp)
-target_link_libraries(integration_hidraw PRIVATE vergence_devices PkgConfig::UMOCKDEV vergence_test_support
+target_link_libraries(integration_hidraw PRIVATE vergence_devices PkgConfig::UMOCKDEV nlohmann_json::nlohmann_json
+                      vergence_test_support
                       GTest::gtest_main vergence_warnings)
+add_dependencies(integration_hidraw vergence)
 add_test(NAME hidraw_umockdev COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:integration_hidraw>)
 set_tests_properties(hidraw_umockdev PROPERTIES LABELS umockdev SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-                     ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+                     ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0")
 add_subdirectory(fuzz)

@@ -1,6 +1,6 @@
 // The HID benchmarks of docs/PERFORMANCE.md:
 //   decode   DualShock 4 input reports (report 0x01, 64 bytes: 6 axes, a hat, 14 buttons,
-//            a counter and 54 vendor bytes, 77 elements) through the compiled field table,
+//            a counter, 2 trigger axes and 54 vendor bytes: 76 elements) through the compiled field table,
 //            on one core: reports per second, median of 5 runs of 20 M reports
 //   latency  a DualShock 4 behind a pipe (a kernel file descriptor, as hidraw is): a
 //            writer thread sends a report every millisecond, the hub's reader thread reads

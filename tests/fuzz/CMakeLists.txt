@@ -47,5 +47,5 @@ else()
   set_tests_properties(fuzz_hid PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 # A small quarantine keeps ASan reusing memory: fresh pages (faults) cost more than the work.
-set_tests_properties(fuzz_hid PROPERTIES LABELS fuzz TIMEOUT 300
+set_tests_properties(fuzz_hid PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000
                      ENVIRONMENT "ASAN_OPTIONS=quarantine_size_mb=8:malloc_context_size=4")

@@ -8,6 +8,8 @@
 
 #include <umockdev.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -245,6 +247,20 @@ TEST_F(HidrawUmockdev, TheHubBindsTheDualShock4DriverThroughHidapi) {
     ASSERT_TRUE(imu);
     EXPECT_NEAR(imu->imu.gyro_radps.x, 100.0 * std::numbers::pi / 180.0, 1e-9);
     for (const std::string& m : messages_) EXPECT_EQ(m.find("calibration"), std::string::npos) << m;
+}
+
+TEST_F(HidrawUmockdev, TheCommandLineReadsTheNode) {
+    // The vergence process inherits the testbed (LD_PRELOAD and UMOCKDEV_DIR).
+    add_device(0, ds4_descriptor(), kSonyVendor, kDualShock4, {ds4_report(0, false, 0, 0)}, ds4_calibration());
+    const auto decoded = test::run_process({test::vergence_binary(), "hid-decode", "--json", "/dev/hidraw0"});
+    ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
+    std::ifstream want(test::source_dir() + "/tests/data/hid/PS4ControllerUSB.rdesc.layout.json");
+    EXPECT_EQ(nlohmann::json::parse(decoded.out), nlohmann::json::parse(want));  // as from the captured file
+    const auto listed = test::run_process({test::vergence_binary(), "devices", "--hid"});
+    ASSERT_EQ(listed.exit_code, 0) << listed.err;
+    EXPECT_NE(listed.out.find("/dev/hidraw0"), std::string::npos) << listed.out;
+    EXPECT_NE(listed.out.find("[hid 054c:05c4, usage 0001:0005]  driver sony-dualshock4"), std::string::npos)
+        << listed.out;
 }
 
 TEST_F(HidrawUmockdev, HotplugUnplugAndReplug) {
