@@ -66,6 +66,10 @@ void Device::emit_value(std::uint16_t channel, double v, Time arrival, bool alwa
     emit(s);
 }
 
+Status Device::set_output(std::string_view name, double) {
+    return Error{descriptor_.path + ": " + driver_ + " has no output '" + std::string(name) + "'"};
+}
+
 void Device::warn(std::string message) {
     std::lock_guard lock(warnings_mutex_);
     warnings_.push_back(std::move(message));
@@ -84,11 +88,15 @@ int Device::channel_index(std::string_view name) const {
 
 bool ProbeKey::matches(const DeviceDescriptor& d) const {
     return d.transport == transport && (!vendor || *vendor == d.vendor) && (!product || *product == d.product) &&
-           (!usage_page || *usage_page == d.usage_page) && (!usage || *usage == d.usage);
+           (!usage_page || *usage_page == d.usage_page) && (!usage || *usage == d.usage) &&
+           (!interface_class || *interface_class == d.interface_class) &&
+           (!interface_subclass || *interface_subclass == d.interface_subclass) &&
+           (!interface_protocol || *interface_protocol == d.interface_protocol);
 }
 
 int ProbeKey::specificity() const {
-    return (vendor ? 8 : 0) + (product ? 4 : 0) + (usage_page ? 2 : 0) + (usage ? 1 : 0);
+    return (vendor ? 8 : 0) + (product ? 4 : 0) + (usage_page ? 2 : 0) + (usage ? 1 : 0) + (interface_class ? 2 : 0) +
+           (interface_subclass ? 1 : 0) + (interface_protocol ? 1 : 0);
 }
 
 }  // namespace vergence::devices

@@ -37,6 +37,8 @@ struct DeviceDescriptor {
     std::uint16_t bus = 0;                    // HID: Linux BUS_* type
     std::uint16_t vendor = 0, product = 0;
     std::uint16_t usage_page = 0, usage = 0;  // HID: the top-level application collection
+    // USB: the interface a driver would claim (class, subclass, protocol, number).
+    std::uint8_t interface_class = 0, interface_subclass = 0, interface_protocol = 0, interface_number = 0;
 };
 
 // The one transport a device is reached through (exactly one member is set).
@@ -66,6 +68,11 @@ public:
     // Reads and parses one batch of input, waiting at most `timeout` for it. True when input
     // came, false on timeout, an error when the device is gone.
     virtual Result<bool> read_input(Duration timeout) = 0;
+
+    // Outputs the device takes (rumble, LEDs), and setting one; called from the frame loop's
+    // thread while the reader thread reads. Devices without outputs refuse.
+    virtual std::vector<ChannelInfo> outputs() const { return {}; }
+    virtual Status set_output(std::string_view name, double value);
 
     SpscRing<Sample>& ring() { return ring_; }
     std::uint64_t emitted() const { return emitted_.load(std::memory_order_relaxed); }
@@ -101,6 +108,7 @@ Sample raw_sample(std::uint16_t channel, Time arrival, std::span<const std::uint
 struct ProbeKey {
     TransportKind transport = TransportKind::hid;
     std::optional<std::uint16_t> vendor, product, usage_page, usage;
+    std::optional<std::uint8_t> interface_class, interface_subclass, interface_protocol;  // USB
     bool matches(const DeviceDescriptor& d) const;
     int specificity() const;
 };

@@ -172,6 +172,7 @@ void DeviceHub::drain(Slot& slot, std::uint32_t index) {
     Sample s;
     while (slot.device->ring().pop(s)) {
         if (s.channel < slot.last.size()) slot.last[s.channel] = s;
+        if (listener_) listener_(handle, s);
         for (DeviceProxy& p : proxies_)
             if (p.connected() && p.handle() == handle) p.apply(s);
     }
@@ -253,6 +254,11 @@ std::uint64_t DeviceHub::overflows() const {
     for (const auto& slot : slots_)
         if (slot->device) n += slot->device->ring().overflows();
     return n;
+}
+
+Status DeviceHub::set_output(DeviceHandle h, std::string_view name, double value) {
+    if (is_stale(h)) return Error{"the device is gone"};
+    return slots_[h.index]->device->set_output(name, value);
 }
 
 std::vector<std::string> DeviceHub::take_messages() {

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -94,6 +95,11 @@ public:
     void add_driver(std::unique_ptr<Driver> driver);
     void add_source(std::unique_ptr<DeviceSource> source);
     void set_tap(TransportTap* tap) { tap_ = tap; }
+    // Sees every sample as update() drains it, in order (tests, tools that log a stream).
+    using SampleListener = std::function<void(DeviceHandle, const Sample&)>;
+    void set_sample_listener(SampleListener l) { listener_ = std::move(l); }
+    // Sends an output (rumble, a LED) to a live device: what its driver names in outputs().
+    Status set_output(DeviceHandle h, std::string_view name, double value);
 
     // Once per frame: hotplug events, devices that failed, (pumped) reading every device up
     // to now, then draining every ring into state and proxies.
@@ -138,6 +144,7 @@ private:
     Clock& clock_;
     Mode mode_;
     TransportTap* tap_ = nullptr;
+    SampleListener listener_;
     std::vector<std::unique_ptr<Driver>> drivers_;
     std::vector<std::unique_ptr<DeviceSource>> sources_;
     std::deque<std::unique_ptr<Slot>> slots_;

@@ -188,7 +188,10 @@ Result<std::unique_ptr<HidrawSource>> HidrawSource::create(Clock& clock, HidrawS
     udev* u = udev_new();
     if (!u) return Error{"libudev: udev_new failed; hotplug of HID devices is unavailable"};
     s->udev_ = u;
-    udev_monitor* m = udev_monitor_new_from_netlink(u, "udev");
+    // udevd's events come after its rules ran (permissions set); without udevd (a container,
+    // a minimal system) the kernel's own uevents are all there is.
+    const bool udevd = ::access("/run/udev/control", F_OK) == 0;
+    udev_monitor* m = udev_monitor_new_from_netlink(u, udevd ? "udev" : "kernel");
     if (m && udev_monitor_filter_add_match_subsystem_devtype(m, "hidraw", nullptr) >= 0 &&
         udev_monitor_enable_receiving(m) >= 0) {
         const int fd = udev_monitor_get_fd(m);

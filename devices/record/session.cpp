@@ -92,6 +92,10 @@ Result<Session> read_session(const std::string& dir) {
             dd.product = d.value("product", std::uint16_t{0});
             dd.usage_page = d.value("usage_page", std::uint16_t{0});
             dd.usage = d.value("usage", std::uint16_t{0});
+            dd.interface_class = d.value("interface_class", std::uint8_t{0});
+            dd.interface_subclass = d.value("interface_subclass", std::uint8_t{0});
+            dd.interface_protocol = d.value("interface_protocol", std::uint8_t{0});
+            dd.interface_number = d.value("interface_number", std::uint8_t{0});
             s.devices.push_back(std::move(dev));
         }
     } catch (const json::exception& e) {
@@ -122,6 +126,12 @@ Status write_session(const std::string& dir, const Session& s) {
                   {"product", d.descriptor.product},
                   {"usage_page", d.descriptor.usage_page},
                   {"usage", d.descriptor.usage}};
+        if (d.descriptor.transport == TransportKind::usb) {
+            o["interface_class"] = d.descriptor.interface_class;
+            o["interface_subclass"] = d.descriptor.interface_subclass;
+            o["interface_protocol"] = d.descriptor.interface_protocol;
+            o["interface_number"] = d.descriptor.interface_number;
+        }
         if (!d.velocities.empty()) o["velocities"] = d.velocities;
         if (!d.interface.empty()) o["interface"] = d.interface;
         j["devices"].push_back(o);

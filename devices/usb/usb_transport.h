@@ -14,11 +14,20 @@
 
 namespace vergence::devices {
 
+struct UsbEndpointInfo {
+    std::uint8_t address = 0;     // bit 7 set: IN
+    std::uint8_t attributes = 0;  // bits 0-1: 0 control, 1 isochronous, 2 bulk, 3 interrupt
+    std::uint16_t max_packet = 0;
+    std::uint8_t interval = 0;
+};
+
 struct UsbDeviceInfo {
     std::string path;  // "usb:001/002", sim:..., replay:...
     std::string name, serial;
     std::uint16_t vendor = 0, product = 0;
     std::uint8_t interface_class = 0, interface_subclass = 0, interface_protocol = 0;
+    std::uint8_t interface_number = 0;
+    std::vector<UsbEndpointInfo> endpoints;  // of the claimed interface, when known
 };
 
 enum class UsbTransferType : std::uint8_t { control, interrupt, bulk };

@@ -70,9 +70,10 @@ public:
         devices_.hub->update(devices_.hub->clock().now());
         for (const std::string& m : devices_.hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
         const devices::DeviceProxy& c = *devices_.controller;
-        // Generic gamepads number their buttons; Sony's have names (cross, square, triangle).
-        const bool b1 = c.button("button 1") || c.button("cross"), b2 = c.button("button 2") || c.button("square"),
-                   b3 = c.button("button 3") || c.button("triangle");
+        // Generic gamepads number their buttons; Sony's and Xbox pads have names.
+        const bool b1 = c.button("button 1") || c.button("cross") || c.button("a"),
+                   b2 = c.button("button 2") || c.button("square") || c.button("x"),
+                   b3 = c.button("button 3") || c.button("triangle") || c.button("y");
         if (b1 && !buttons_[0]) mode_ = stereo::next_output_mode(mode_);
         if (b2 && !buttons_[1]) rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001));
         if (b3 && !buttons_[2]) rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001));

@@ -4,6 +4,8 @@
 #include "devices/hid/hidraw_source.h"
 #include "devices/hid/dk2_driver.h"
 #include "devices/pose_driver.h"
+#include "devices/usb/libusb_source.h"
+#include "devices/usb/xbox360_driver.h"
 #include "sims/simulated_controller.h"
 #include "sims/tracker_stream.h"
 
@@ -43,7 +45,7 @@ std::optional<std::string> hid_spec(const std::string& s) {
 }  // namespace
 
 bool uses_real_devices(const DemoOptions& o) {
-    return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller));
+    return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller) || o.controller == "usb");
 }
 
 Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
@@ -53,6 +55,7 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         clock, virtual_clock ? devices::DeviceHub::Mode::pumped : devices::DeviceHub::Mode::threaded);
     dd.hub->add_driver(std::make_unique<devices::PoseStreamDriver>());
     for (auto& drv : devices::hid::hid_drivers()) dd.hub->add_driver(std::move(drv));
+    dd.hub->add_driver(std::make_unique<devices::usb::Xbox360Driver>());
 
     // A recorded session: every device of it (replay), or only its head (--tracker replay:DIR).
     const bool tracker_replay = o.tracker.rfind("replay:", 0) == 0;
@@ -104,10 +107,19 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             return tr;
         });
     }
-    if (!o.controller.empty() && o.replay_dir.empty() && !hid_controller) {
+    if (o.controller == "usb" && o.replay_dir.empty()) {
+        // Any USB controller a driver claims (the wired Xbox 360 protocol), through libusb.
+        devices::usb::LibusbSourceOptions uo;
+        devices::DeviceHub* hub = dd.hub.get();
+        uo.wanted = [hub](const devices::DeviceDescriptor& d) { return hub->has_driver(d); };
+        auto src = devices::usb::LibusbSource::create(clock, std::move(uo));
+        if (!src) return src.error();
+        dd.hub->add_source(std::move(*src));
+    }
+    if (!o.controller.empty() && o.replay_dir.empty() && !hid_controller && o.controller != "usb") {
         if (o.controller.rfind("sim:", 0) != 0)
             return Error{"--controller " + o.controller +
-                         ": expected sim:SCRIPT (a controller script file), hid or hid:/dev/hidrawN"};
+                         ": expected sim:SCRIPT (a controller script file), hid, hid:/dev/hidrawN or usb"};
         auto script = sims::load_controller_script(o.controller.substr(4));
         if (!script) return script.error();
         sims::SimulatedHidConfig cfg = sims::controller_config(std::move(*script));

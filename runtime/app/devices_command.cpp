@@ -9,6 +9,8 @@
 
 #include "devices/hid/hid_drivers.h"
 #include "devices/hid/hidraw_source.h"
+#include "devices/usb/libusb_source.h"
+#include "devices/usb/xbox360_driver.h"
 #include "runtime/app/demo_devices.h"
 #include "runtime/app/options.h"
 
@@ -45,10 +47,40 @@ int list_hid(bool json) {
     return 0;
 }
 
+// Every USB interface libusb sees and the driver that would claim it.
+int list_usb(bool json) {
+    VirtualClock clock(0);
+    devices::DeviceHub hub(clock, devices::DeviceHub::Mode::pumped);
+    hub.add_driver(std::make_unique<devices::usb::Xbox360Driver>());
+    const auto entries = devices::usb::enumerate_usb();
+    nlohmann::json j = {{"usb", nlohmann::json::array()}};
+    if (!json && entries.empty()) std::printf("no USB devices\n");
+    for (const auto& d : entries) {
+        const std::string driver = hub.driver_name(d);
+        if (json) {
+            j["usb"].push_back({{"path", d.path}, {"name", d.name}, {"vendor", d.vendor}, {"product", d.product},
+                                {"serial", d.serial}, {"interface", d.interface_number},
+                                {"class", d.interface_class}, {"subclass", d.interface_subclass},
+                                {"protocol", d.interface_protocol}, {"driver", driver}});
+            continue;
+        }
+        std::printf("%s  %s  [usb %04x:%04x, interface %u class %02x/%02x/%02x]  driver %s\n", d.path.c_str(),
+                    d.name.c_str(), d.vendor, d.product, unsigned{d.interface_number}, unsigned{d.interface_class},
+                    unsigned{d.interface_subclass}, unsigned{d.interface_protocol},
+                    driver.empty() ? "none" : driver.c_str());
+    }
+    if (json) std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+}
+
 }  // namespace
 
-int run_devices(const DemoOptions& o, bool json, bool hid) {
-    if (hid) return list_hid(json);
+int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
+    if (hid || usb) {
+        if (hid) list_hid(json);
+        if (usb) list_usb(json);
+        return 0;
+    }
     VirtualClock clock(0);
     auto devices = make_demo_devices(o, clock, true, 0, kDefaultScreen[2]);
     if (!devices) return fail(devices.error().message);

@@ -45,7 +45,7 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
     last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
              ->capture_default_str());
-    last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN"));
+    last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
     last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
     last(d.add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)"));
     last(d.add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str());
@@ -193,6 +193,8 @@ int main(int argc, char** argv) {
     dv->add_option("--session", dev_session, "A recorded session's devices");
     bool devices_hid = false;
     dv->add_flag("--hid", devices_hid, "List the HID devices (hidraw) and the driver each would get");
+    bool devices_usb = false;
+    dv->add_flag("--usb", devices_usb, "List the USB interfaces (libusb) and the driver each would get");
 
     // ---- hid-decode ----
     app::HidDecodeOptions hid_decode;
@@ -273,7 +275,7 @@ int main(int argc, char** argv) {
     }
     if (*dv) {
         if (!dev_session.empty()) dev_opts.tracker = "replay:" + dev_session;
-        return app::run_devices(dev_opts, devices_json, devices_hid);
+        return app::run_devices(dev_opts, devices_json, devices_hid, devices_usb);
     }
     if (*hd) return app::run_hid_decode(hid_decode);
     return app::fail("a command is needed: demo, rig, record, replay, devices or hid-decode (see vergence --help)");

@@ -65,8 +65,9 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
 Result<stereo::OutputMode> parse_mode(const std::string& text);
 
 int run_demo(const DemoOptions& options);
-// hid: list the hidraw devices and their drivers instead of the demo's devices.
-int run_devices(const DemoOptions& options, bool json, bool hid = false);
+// hid, usb: list the hidraw devices, the USB interfaces, and their drivers instead of the
+// demo's devices.
+int run_devices(const DemoOptions& options, bool json, bool hid = false, bool usb = false);
 // Makes (or reuses) a session folder: new, empty, or an earlier session, whose files go.
 Result<std::string> prepare_session_dir(const std::string& path);
 int run_rig(const RigOptions& options);

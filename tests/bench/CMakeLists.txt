@@ -10,3 +10,5 @@ target_link_libraries(device_bench PRIVATE vergence_sims vergence_test_support v
 add_dependencies(device_bench vergence)
 add_executable(hid_bench hid_bench.cpp)
 target_link_libraries(hid_bench PRIVATE vergence_runtime vergence_devices vergence_test_support vergence_warnings)
+add_executable(lane_bench lane_bench.cpp)
+target_link_libraries(lane_bench PRIVATE vergence_sims vergence_warnings)
