@@ -17,11 +17,14 @@ packages=(
   # libraries (docs/ARCHITECTURE.md says what each is for)
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
   libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
-  # devices: HID through hidapi's hidraw backend, hotplug through libudev
-  libhidapi-dev libudev-dev
+  # devices: HID through hidapi's hidraw backend, USB through libusb, hotplug through libudev
+  libhidapi-dev libusb-1.0-0-dev libudev-dev
   # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool
   # for the candump format (log2long); umockdev for the hidraw path; clang's libFuzzer
   xvfb xauth xdotool can-utils umockdev libumockdev-dev clang libclang-rt-14-dev
+  # the virtual hardware lane (sims/vm): QEMU, an initramfs of busybox and kernel modules,
+  # udevd for the guest (Debian's kernel package itself is fetched into a cache on first use)
+  qemu-system-x86 busybox-static kmod udev
 )
 
 say() { printf 'bootstrap: %s\n' "$*" >&2; }

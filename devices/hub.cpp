@@ -59,7 +59,11 @@ std::optional<double> DeviceProxy::axis(std::string_view channel) const {
 }
 
 bool DeviceProxy::button(std::string_view channel) const {
-    const auto s = last(channel);
+    // Only a button channel is a button: an Xbox pad's button "y" must not be read from a
+    // gamepad's axis "y".
+    const int i = index_of(channel);
+    if (i < 0 || channels_[static_cast<std::size_t>(i)].kind != ChannelKind::button) return false;
+    const auto& s = last_[static_cast<std::size_t>(i)];
     return s && s->value != 0;
 }
 

@@ -48,7 +48,7 @@ vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
           unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp unit/devices/device_clock_test.cpp
           unit/devices/hid_decoder_test.cpp unit/devices/hid_drivers_test.cpp unit/devices/imu_filter_test.cpp
-          unit/devices/udev_rules_test.cpp
+          unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp
   LIBS vergence_sims)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp

@@ -17,6 +17,7 @@
 #include <map>
 #include <thread>
 
+#include "devices/hid/descriptor_file.h"
 #include "devices/hid/generic_driver.h"
 #include "devices/hid/hid_drivers.h"
 #include "devices/hid/hidraw_source.h"
@@ -122,6 +123,7 @@ struct HidPad {
         c.name = name;
         c.product = product;
         c.product_name = "Lane Pad";
+        c.manufacturer = "Vergence";
         auto g = sims::UsbGadget::create(c);
         EXPECT_TRUE(g) << (g ? "" : g.error().message);
         if (!g) return p;
@@ -212,7 +214,9 @@ TEST(LaneHid, DualShock4LayoutThroughTheKernel) {
     sims::HidGadgetPeer peer(pad.hidg, {{0, r}}, rt.clock);
     ASSERT_TRUE(peer.start(rt.clock.now()));
     DeviceProxy& p = rt.hub.proxy({"", "", "controller"});
-    ASSERT_TRUE(rt.until([&] { return p.button("circle"); })) << rt.all_messages();
+    // The report's samples cross the ring one by one: wait for its last one (the IMU) too.
+    ASSERT_TRUE(rt.until([&] { return p.button("circle") && p.last("imu") && p.last("imu")->imu.accel_mps2.y != 0; }))
+        << rt.all_messages();
     EXPECT_EQ(p.axis("left x").value(), 1.0);
     EXPECT_EQ(p.axis("r2").value(), 1.0);
     // f_hid answers GET_REPORT with zeros: the driver says so and uses the nominal scale.
@@ -443,6 +447,70 @@ TEST(LaneUsb, Xbox360PadThroughLibusbWithRumbleLedAndReplug) {
         ASSERT_TRUE(rt.until([&] { return p.connected(); })) << "cycle " << cycle << ": " << rt.all_messages();
     }
     EXPECT_EQ(p.binds(), 21u);
+}
+
+// ---- the udev rule, applied by a real udevd ----------------------------------------------------------
+
+// udevd reads /run/udev/rules.d too: the project's rule goes there for the test.
+std::string udev_tags(const std::string& node) {
+    test::run_process({"udevadm", "settle", "--timeout=10"});
+    const auto r = test::run_process({"udevadm", "info", "--query=property", node});
+    for (const auto& l : test::lines(r.out))
+        if (l.rfind("TAGS=", 0) == 0) return l;
+    return "";
+}
+
+TEST(LaneUdev, TheRuleTagsControllersForTheSeatAndNotKeyboards) {
+    REQUIRE_LANE();
+    ASSERT_EQ(test::run_process({"mkdir", "-p", "/run/udev/rules.d"}).exit_code, 0);
+    ASSERT_EQ(test::run_process({"cp", test::source_dir() + "/udev/70-vergence.rules", "/run/udev/rules.d/"}).exit_code, 0);
+    ASSERT_EQ(test::run_process({"udevadm", "control", "--reload"}).exit_code, 0);
+    auto node_of = [](const std::string& name) {
+        // The hidraw node whose HID device carries this gadget's product name.
+        for (int i = 0; i < 8; ++i) {
+            std::ifstream in("/sys/class/hidraw/hidraw" + std::to_string(i) + "/device/uevent");
+            std::string text{std::istreambuf_iterator<char>(in), {}};
+            if (text.find(name) != std::string::npos) return "/dev/hidraw" + std::to_string(i);
+        }
+        return std::string();
+    };
+    {
+        // A joystick on an ID the rule does not list: matched by its descriptor.
+        auto desc = hid::read_descriptor_file(test::source_dir() + "/tests/data/hid/flight_stick.hex").value();
+        HidPad pad = HidPad::make("udev_stick", desc, 7, 0x0007);
+        std::string node;
+        for (int k = 0; k < 100 && node.empty(); ++k, std::this_thread::sleep_for(std::chrono::milliseconds(20)))
+            node = node_of("Vergence Lane Pad");
+        ASSERT_FALSE(node.empty());
+        EXPECT_NE(udev_tags(node).find(":uaccess:"), std::string::npos) << udev_tags(node);
+    }
+    {
+        // A keyboard: not tagged, its keys stay private.
+        auto desc = hid::read_descriptor_file(test::source_dir() + "/tests/data/hid/arrays.hex").value();
+        HidPad pad = HidPad::make("udev_keyboard", desc, 9, 0x0008);
+        std::string node;
+        for (int k = 0; k < 100 && node.empty(); ++k, std::this_thread::sleep_for(std::chrono::milliseconds(20)))
+            node = node_of("Vergence Lane Pad");
+        ASSERT_FALSE(node.empty());
+        EXPECT_EQ(udev_tags(node).find(":uaccess:"), std::string::npos) << udev_tags(node);
+    }
+    {
+        // The Xbox 360 pad's usbfs node.
+        XboxPad xbox = XboxPad::make();
+        ASSERT_TRUE(xbox.peer);
+        std::string node;
+        for (int k = 0; k < 100 && node.empty(); ++k, std::this_thread::sleep_for(std::chrono::milliseconds(20)))
+            for (const auto& d : usb::enumerate_usb())
+                if (d.vendor == usb::kMicrosoftVendor) {
+                    char b[32];
+                    std::snprintf(b, sizeof b, "/dev/bus/usb/%s", d.path.substr(4).c_str());
+                    node = b;
+                }
+        ASSERT_FALSE(node.empty());
+        EXPECT_NE(udev_tags(node).find(":uaccess:"), std::string::npos) << node << ": " << udev_tags(node);
+    }
+    test::run_process({"rm", "/run/udev/rules.d/70-vergence.rules"});
+    test::run_process({"udevadm", "control", "--reload"});
 }
 
 // ---- the command line in the lane -----------------------------------------------------------------

@@ -92,6 +92,9 @@ TEST(Hub, BindsByProbeTableAndFillsProxies) {
     EXPECT_NEAR(*pad.axis("x"), 16384.0 * 2 / 65534, 1e-9);  // 0.5 -> 16384 of -32767..32767
     EXPECT_TRUE(pad.button("button 2"));
     EXPECT_FALSE(pad.button("button 1"));
+    // An axis is not a button, whatever its value: a pad's axis "x" at 0.5 does not press an
+    // Xbox-style button "x".
+    EXPECT_FALSE(pad.button("x"));
 }
 
 // A driver that makes devices which only say who made them, and one that bursts samples.

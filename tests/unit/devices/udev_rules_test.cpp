@@ -58,7 +58,7 @@ TEST(UdevRules, TheGenericRuleMatchesControllersByTheirDescriptor) {
 
 TEST(UdevRules, TheSupportedDevicesAreTaggedForTheSeat) {
     const std::string text = rules();
-    for (const char* id : {"05c4", "09cc", "0ce6", "054C:05C4", "054C:0CE6", "2833", "256f"})
+    for (const char* id : {"05c4", "09cc", "0ce6", "054C:05C4", "054C:0CE6", "2833", "256f", "028e"})
         EXPECT_NE(text.find(id), std::string::npos) << id;
     EXPECT_NE(text.find("TAG+=\"uaccess\""), std::string::npos);
     EXPECT_NE(text.find("SUBSYSTEM!=\"hidraw\""), std::string::npos);
