@@ -23,8 +23,9 @@ packages=(
   # for the candump format (log2long); umockdev for the hidraw path; clang's libFuzzer
   xvfb xauth xdotool can-utils umockdev libumockdev-dev clang libclang-rt-14-dev
   # the virtual hardware lane (sims/vm): QEMU, an initramfs of busybox and kernel modules,
-  # udevd for the guest (Debian's kernel package itself is fetched into a cache on first use)
-  qemu-system-x86 busybox-static kmod udev
+  # udevd for the guest, ip(8) for its vcan interfaces (Debian's kernel package itself is
+  # fetched into a cache on first use)
+  qemu-system-x86 busybox-static kmod udev iproute2
 )
 
 say() { printf 'bootstrap: %s\n' "$*" >&2; }

@@ -37,6 +37,12 @@ Duration thread_cpu_time() {
     return static_cast<Duration>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
 }
 
+Duration realtime_age(std::int64_t realtime_ns) {
+    timespec ts{};
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return static_cast<Duration>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec - realtime_ns;
+}
+
 PacedClock::PacedClock(Time start, double speed)
     : virtual_(start), start_(start), real_start_(steady_.now()), speed_(speed) {
     if (!(speed > 0)) throw std::invalid_argument("PacedClock: speed must be positive");

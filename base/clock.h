@@ -55,4 +55,8 @@ private:
 // must not count time spent waiting, such as CPU cost per frame. Not a timeline.
 Duration thread_cpu_time();
 
+// How long ago a CLOCK_REALTIME stamp was (kernel receive timestamps, SO_TIMESTAMP), so a
+// driver can place it on its clock's timeline as now() - age. Not a timeline itself.
+Duration realtime_age(std::int64_t realtime_ns);
+
 }  // namespace vergence

@@ -75,6 +75,18 @@ void Device::warn(std::string message) {
     warnings_.push_back(std::move(message));
 }
 
+void Device::set_status(std::string status) {
+    std::lock_guard lock(warnings_mutex_);
+    if (status == status_) return;
+    warnings_.push_back(status.empty() ? "recovered (was " + status_ + ")" : status);
+    status_ = std::move(status);
+}
+
+std::string Device::status() const {
+    std::lock_guard lock(warnings_mutex_);
+    return status_;
+}
+
 std::vector<std::string> Device::take_warnings() {
     std::lock_guard lock(warnings_mutex_);
     return std::exchange(warnings_, {});
@@ -91,12 +103,12 @@ bool ProbeKey::matches(const DeviceDescriptor& d) const {
            (!usage_page || *usage_page == d.usage_page) && (!usage || *usage == d.usage) &&
            (!interface_class || *interface_class == d.interface_class) &&
            (!interface_subclass || *interface_subclass == d.interface_subclass) &&
-           (!interface_protocol || *interface_protocol == d.interface_protocol);
+           (!interface_protocol || *interface_protocol == d.interface_protocol) && (!name || *name == d.name);
 }
 
 int ProbeKey::specificity() const {
     return (vendor ? 8 : 0) + (product ? 4 : 0) + (usage_page ? 2 : 0) + (usage ? 1 : 0) + (interface_class ? 2 : 0) +
-           (interface_subclass ? 1 : 0) + (interface_protocol ? 1 : 0);
+           (interface_subclass ? 1 : 0) + (interface_protocol ? 1 : 0) + (name ? 16 : 0);
 }
 
 }  // namespace vergence::devices

@@ -80,6 +80,10 @@ public:
     // each, taken by the hub into its messages.
     std::vector<std::string> take_warnings();
     void warn(std::string message);  // from the driver, on any thread
+    // The device's condition: empty while all is well, otherwise one word or phrase that
+    // says what is wrong ("stale: ...", "bus-off"). A change is also reported as a warning.
+    void set_status(std::string status);
+    std::string status() const;
 
 protected:
     // Pushes a sample (counting it, or counting the overflow when the ring is full).
@@ -96,8 +100,9 @@ private:
     SpscRing<Sample> ring_;
     std::atomic<std::uint64_t> emitted_{0};
     std::vector<double> last_values_;  // emit_value's, NaN until the first
-    std::mutex warnings_mutex_;
+    mutable std::mutex warnings_mutex_;
     std::vector<std::string> warnings_;
+    std::string status_;
 };
 
 // A raw-channel sample of a transport frame (cut at kMaxRawBytes and flagged when longer).
@@ -109,6 +114,7 @@ struct ProbeKey {
     TransportKind transport = TransportKind::hid;
     std::optional<std::uint16_t> vendor, product, usage_page, usage;
     std::optional<std::uint8_t> interface_class, interface_subclass, interface_protocol;  // USB
+    std::optional<std::string> name;  // the descriptor's name (CAN devices, described by the user)
     bool matches(const DeviceDescriptor& d) const;
     int specificity() const;
 };

@@ -173,6 +173,9 @@ void DeviceHub::drain(Slot& slot, std::uint32_t index) {
     for (std::string& w : slot.device->take_warnings())
         messages_.push_back(slot.device->descriptor().path + ": " + w);
     const DeviceHandle handle{index, slot.generation};
+    const std::string status = slot.device->status();
+    for (DeviceProxy& p : proxies_)
+        if (p.connected() && p.handle() == handle) p.status_ = status;
     Sample s;
     while (slot.device->ring().pop(s)) {
         if (s.channel < slot.last.size()) slot.last[s.channel] = s;
@@ -228,7 +231,8 @@ std::vector<DeviceSummary> DeviceHub::devices() const {
         const Slot& slot = *slots_[i];
         if (!slot.device) continue;
         out.push_back({DeviceHandle{i, slot.generation}, slot.device->descriptor(), slot.device->driver(),
-                       slot.device->channels(), slot.device->emitted(), slot.device->ring().overflows()});
+                       slot.device->channels(), slot.device->emitted(), slot.device->ring().overflows(),
+                       slot.device->status()});
     }
     return out;
 }

@@ -49,6 +49,9 @@ public:
     std::uint64_t binds() const { return binds_; }  // how often it was bound (1 on first plug)
     const DeviceDescriptor& descriptor() const { return descriptor_; }  // of the last device bound
     const std::vector<ChannelInfo>& channels() const { return channels_; }
+    // The bound device's condition as of the last update (empty: all is well; "stale: ..."
+    // when a CAN device's messages stopped coming).
+    const std::string& status() const { return status_; }
 
     // The last value of a channel by name; kept while the device is away.
     std::optional<Sample> last(std::string_view channel) const;
@@ -67,6 +70,7 @@ private:
     bool connected_ = false;
     DeviceHandle handle_;
     std::uint64_t binds_ = 0;
+    std::string status_;
     DeviceDescriptor descriptor_;
     std::vector<ChannelInfo> channels_;
     std::vector<std::optional<Sample>> last_;
@@ -79,6 +83,7 @@ struct DeviceSummary {
     std::string driver;
     std::vector<ChannelInfo> channels;
     std::uint64_t samples = 0, overflows = 0;
+    std::string status;  // Device::status(): empty while all is well
 };
 
 class DeviceHub {

@@ -48,7 +48,8 @@ vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
           unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp unit/devices/device_clock_test.cpp
           unit/devices/hid_decoder_test.cpp unit/devices/hid_drivers_test.cpp unit/devices/imu_filter_test.cpp
-          unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp
+          unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp unit/devices/dbc_test.cpp
+          unit/devices/can_device_test.cpp
   LIBS vergence_sims)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
@@ -91,8 +92,8 @@ add_subdirectory(fuzz)
 # The virtual hardware lane (label kernel): one boot of Debian's kernel under QEMU runs every
 # test of lane_tests against real hidraw, uhid and usbfs nodes. sims/vm/vergence-vm exits 77
 # (a skip, with the reason) where QEMU or the kernel package cannot be had.
-add_executable(lane_tests lane/lane_test.cpp)
-target_link_libraries(lane_tests PRIVATE vergence_sims vergence_test_support GTest::gtest_main vergence_warnings)
+add_executable(lane_tests lane/lane_test.cpp lane/can_lane_test.cpp)
+target_link_libraries(lane_tests PRIVATE vergence_sims vergence_test_support nlohmann_json::nlohmann_json GTest::gtest_main vergence_warnings)
 add_dependencies(lane_tests vergence)
 add_test(NAME kernel_lane
          COMMAND ${PROJECT_SOURCE_DIR}/sims/vm/vergence-vm --rw ${CMAKE_BINARY_DIR} --timeout 800 --

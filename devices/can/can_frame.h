@@ -25,13 +25,16 @@ struct CanFrame {
     bool esi = false;       // FD: error-state indicator
     std::uint8_t len = 0;   // data length in bytes (0..8, FD 0..64); for RTR the requested DLC
     std::array<std::uint8_t, 64> data{};
+    std::int64_t kernel_ns = 0;  // the kernel's receive time (SO_TIMESTAMP, CLOCK_REALTIME ns); 0 when none
 
     std::span<const std::uint8_t> bytes() const { return {data.data(), rtr ? 0u : len}; }
     bool operator==(const CanFrame& o) const;
 };
 
-// SocketCAN's filter: a frame passes when (frame_id & mask) == (id & mask), where the ids
-// carry the EFF/RTR flag bits as in struct can_filter; `inverted` is CAN_INV_FILTER.
+// SocketCAN's filter: a data or remote frame passes when (frame_id & mask) == (id & mask), where the ids
+// carry the EFF/RTR flag bits as in struct can_filter; `inverted` is CAN_INV_FILTER. Error
+// frames always pass: the kernel sends them by CAN_RAW_ERR_FILTER, which these transports
+// leave open.
 struct CanFilter {
     std::uint32_t id = 0, mask = 0;
     bool inverted = false;
@@ -40,6 +43,15 @@ struct CanFilter {
 // The frame's identifier with SocketCAN's flag bits (CAN_EFF_FLAG, CAN_RTR_FLAG, CAN_ERR_FLAG).
 std::uint32_t can_id_with_flags(const CanFrame& f);
 bool filters_pass(std::span<const CanFilter> filters, const CanFrame& f);
+// What an error frame (linux/can/error.h) says: the controller state it reports, if any
+// ("bus-off", "error-passive", "error-warning", "error-active" after recovery, "restarted"),
+// and every condition it carries in words ("lost arbitration at bit 3", "no ACK", ...).
+struct CanErrorReport {
+    std::string state;                    // empty when the frame reports no state change
+    std::vector<std::string> conditions;  // never empty for an error frame
+};
+CanErrorReport describe_error_frame(const CanFrame& f);
+
 // The FD lengths a DLC can encode: 0..8, 12, 16, 20, 24, 32, 48, 64.
 bool valid_fd_length(std::size_t len);
 

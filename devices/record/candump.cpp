@@ -128,6 +128,8 @@ Result<CanLog> parse_candump(std::string_view text, const std::string& origin) {
             ok = e1 == std::errc() && p1 == ts.data() + dot && e2 == std::errc() && p2 == ts.data() + ts.size();
         }
         if (!ok) return fail("the timestamp '" + std::string(ts) + "' is not <seconds>.<6 or 9 digits>");
+        // Nanoseconds in 64 bits reach the year 2262; beyond is not a time (found by fuzzing).
+        if (sec < 0 || sec > 9'000'000'000) return fail("the timestamp '" + std::string(ts) + "' is out of range");
         CanLogEntry e;
         e.t = sec * kNanosPerSecond + (digits == 6 ? frac * 1000 : frac);
         std::string_view rest = l.substr(close + 1);

@@ -241,6 +241,10 @@ std::vector<HotplugEvent> ReplaySource::poll(Time) {
     return out;
 }
 
+std::unique_ptr<CanTransport> make_replay_can(std::string interface, record::CanLog log, Clock& clock, Time start) {
+    return std::make_unique<ReplayCan>(std::move(interface), std::move(log), clock, start);
+}
+
 Result<Transport> ReplaySource::open(const DeviceDescriptor& d) {
     for (const Stream& s : streams_) {
         if ("replay:" + s.device.id != d.path) continue;

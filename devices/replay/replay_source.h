@@ -18,6 +18,10 @@
 
 namespace vergence::devices::replay {
 
+// A candump log played on `interface` at its recorded times, its first frame at `start` (the
+// transport a session's CAN stream replays through; also for a log given on its own).
+std::unique_ptr<CanTransport> make_replay_can(std::string interface, record::CanLog log, Clock& clock, Time start);
+
 class ReplaySource final : public DeviceSource {
 public:
     // Reads session.json and every stream up front, so a bad file fails here, with its name

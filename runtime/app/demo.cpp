@@ -111,6 +111,7 @@ public:
             head.pose.position = {0, 0, rest_distance_m_};
         if (head.origin == devices::PoseOrigin::invalid || !(head.pose.validity & devices::kOrientationValid))
             head.pose.orientation = glm::dquat(1, 0, 0, 0);
+        feed_outputs(head.pose);
         stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
         demo_.scene->collect(items_);
 
@@ -264,12 +265,43 @@ private:
     // Controller axes fly the viewer: x strafes, y moves forward (stick up is negative),
     // rz (a Sony pad's right stick) turns; a 3D mouse's navigation twist moves and turns
     // directly. 0.5 m/s and 45 degrees/s of the tracking space at full deflection.
+    // What a CAN description's outputs are fed from ("from"): the head pose, or a centring
+    // torque of 5 Nm per unit of steering for a force-feedback wheel.
+    void feed_outputs(const devices::Pose& head) {
+        const devices::DeviceProxy& c = *devices_.controller;
+        if (devices_.can_outputs.empty() || !c.connected()) return;
+        const glm::dvec3 e = glm::eulerAngles(head.orientation);  // pitch (x), yaw (y), roll (z)
+        for (const auto& out : devices_.can_outputs) {
+            std::optional<double> v;
+            if (out.from == "steering.centering") v = -5.0 * c.axis("steering").value_or(0);
+            else if (out.from == "head.position.x") v = head.position.x;
+            else if (out.from == "head.position.y") v = head.position.y;
+            else if (out.from == "head.position.z") v = head.position.z;
+            else if (out.from == "head.pitch") v = glm::degrees(e.x);
+            else if (out.from == "head.yaw") v = glm::degrees(e.y);
+            else if (out.from == "head.roll") v = glm::degrees(-e.z);
+            if (!v) continue;
+            if (Status st = devices_.hub->set_output(c.handle(), out.name, *v); !st && !output_warned_) {
+                std::fprintf(stderr, "vergence: %s\n", st.error().message.c_str());
+                output_warned_ = true;
+            }
+        }
+    }
+
     void fly(double dt) {
         const devices::DeviceProxy& c = *devices_.controller;
         if (!c.connected()) return;
         auto axis = [&](const char* a, const char* b) { return c.axis(a).value_or(c.axis(b).value_or(0)); };
+        // A device whose messages stopped (a CAN bus gone quiet) steers nothing.
+        if (c.status().rfind("stale", 0) == 0) return;
         glm::dvec3 move(axis("x", "left x"), 0, axis("y", "left y"));
         double yaw_rate = -axis("rz", "right x");
+        if (const auto steering = c.axis("steering")) {
+            // A wheel and pedals: the wheel turns the view (right is clockwise from above),
+            // the throttle drives forward and the brake backs off.
+            yaw_rate = -*steering;
+            move = {0, 0, -(c.axis("throttle").value_or(0) - c.axis("brake").value_or(0))};
+        }
         if (const auto nav = c.last("navigation")) {
             move = nav->pose.linear_velocity;
             yaw_rate = nav->pose.angular_velocity.y;
@@ -343,6 +375,7 @@ private:
     bool auto_parallax_;
     double rest_distance_m_;
     std::array<bool, 3> buttons_{};
+    bool output_warned_ = false;
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;

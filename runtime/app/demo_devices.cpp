@@ -1,11 +1,13 @@
 #include "runtime/app/demo_devices.h"
 
+#include "devices/can/socketcan.h"
 #include "devices/hid/hid_drivers.h"
 #include "devices/hid/hidraw_source.h"
 #include "devices/hid/dk2_driver.h"
 #include "devices/pose_driver.h"
 #include "devices/usb/libusb_source.h"
 #include "devices/usb/xbox360_driver.h"
+#include "devices/record/candump.h"
 #include "sims/simulated_controller.h"
 #include "sims/tracker_stream.h"
 
@@ -45,7 +47,8 @@ std::optional<std::string> hid_spec(const std::string& s) {
 }  // namespace
 
 bool uses_real_devices(const DemoOptions& o) {
-    return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller) || o.controller == "usb");
+    return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller) || o.controller == "usb" ||
+                                    (!o.can_device.empty() && o.can_log.empty()));
 }
 
 Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
@@ -143,6 +146,33 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             tr.hid = std::move(*t);
             return tr;
         });
+    }
+    if (!o.can_device.empty()) {
+        // A CAN device: its driver knows the description; the bus is the live interface, a
+        // candump log played on it (--can-log), or the session's recording (replay).
+        auto config = devices::can::load_can_device(o.can_device);
+        if (!config) return config.error();
+        for (const std::string& w : config->dbc.warnings) std::fprintf(stderr, "vergence: %s\n", w.c_str());
+        const devices::DeviceDescriptor d = config->descriptor();
+        dd.can_outputs = config->outputs;
+        dd.can_role = config->role;
+        dd.hub->add_driver(std::make_unique<devices::can::CanDriver>(*config, clock));
+        if (!o.replay_dir.empty()) {
+            // The session's CAN stream, through the replay source.
+        } else if (!o.can_log.empty()) {
+            auto log = devices::record::read_candump(o.can_log);
+            if (!log) return log.error();
+            for (const std::string& w : log->warnings) std::fprintf(stderr, "vergence: %s\n", w.c_str());
+            devices::DeviceDescriptor ld = d;
+            ld.path = "log:" + o.can_log;
+            sim->add(ld, [log = std::move(*log), iface = d.path, &clock, epoch]() -> Result<devices::Transport> {
+                devices::Transport tr;
+                tr.can = devices::replay::make_replay_can(iface, log, clock, epoch);
+                return tr;
+            });
+        } else {
+            dd.hub->add_source(std::make_unique<devices::can::SocketCanSource>(std::vector{d}, clock));
+        }
     }
     dd.hub->add_source(std::move(sim));
     if (!o.record_dir.empty()) {

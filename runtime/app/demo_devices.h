@@ -8,6 +8,7 @@
 #include <string>
 
 #include "base/clock.h"
+#include "devices/can/can_device.h"
 #include "devices/hub.h"
 #include "devices/record/recorder.h"
 #include "devices/replay/replay_source.h"
@@ -23,6 +24,9 @@ struct DemoDevices {
     std::unique_ptr<devices::record::SessionRecorder> recorder;
     devices::DeviceProxy* head = nullptr;             // role "head"
     devices::DeviceProxy* controller = nullptr;       // role "controller"
+    // --can: what the description says the runtime feeds its outputs with ("from").
+    std::vector<devices::can::OutputMapping> can_outputs;
+    std::string can_role;
 };
 
 inline constexpr double kTrackerRateHz = 1000.0;

@@ -1,13 +1,16 @@
 // `vergence devices`: what the hub sees, and the session folders `record` writes into.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
+#include "devices/can/can_device.h"
 #include "devices/hid/hid_drivers.h"
+#include "devices/record/text_lines.h"
 #include "devices/hid/hidraw_source.h"
 #include "devices/usb/libusb_source.h"
 #include "devices/usb/xbox360_driver.h"
@@ -139,7 +142,7 @@ Result<std::string> prepare_session_dir(const std::string& path) {
         if (!empty && !fs::exists(p / "session.json"))
             return Error{"session folder " + p.string() + " is not empty and holds no session; choose another --out"};
         // An earlier session: its streams and manifest go, nothing else.
-        static const std::regex ours(R"(.*\.(hid|tum|velocity|log|usb)|session\.json)");
+        static const std::regex ours(R"(.*\.(hid|tum|velocity|log|usb|dbc)|session\.json|can-device\.json)");
         for (const auto& e : fs::directory_iterator(p, ec))
             if (e.is_regular_file() && std::regex_match(e.path().filename().string(), ours)) fs::remove(e.path(), ec);
     } else {
@@ -147,6 +150,24 @@ Result<std::string> prepare_session_dir(const std::string& path) {
         if (ec) return Error{"cannot create session folder " + p.string() + ": " + ec.message()};
     }
     return p.string();
+}
+
+Result<std::string> copy_can_device(const std::string& description, const std::string& session_dir) {
+    auto config = devices::can::load_can_device(description);
+    if (!config) return config.error();
+    auto text = devices::record::read_file(description);
+    if (!text) return text.error();
+    nlohmann::json j = nlohmann::json::parse(*text);  // load_can_device parsed it already
+    const std::string dbc_name = fs::path(config->dbc_path).filename().string();
+    j["dbc"] = dbc_name;
+    std::error_code ec;
+    fs::copy_file(config->dbc_path, fs::path(session_dir) / dbc_name, fs::copy_options::overwrite_existing, ec);
+    if (ec) return Error{"cannot copy " + config->dbc_path + " into the session: " + ec.message()};
+    const std::string name = "can-device.json";
+    std::ofstream out(fs::path(session_dir) / name);
+    out << j.dump(2) << "\n";
+    if (!out) return Error{"cannot write " + session_dir + "/" + name};
+    return name;
 }
 
 }  // namespace vergence::app

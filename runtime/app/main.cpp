@@ -12,6 +12,7 @@
 
 #include "base/version.h"
 #include "devices/record/session.h"
+#include "runtime/app/can_decode.h"
 #include "runtime/app/hid_decode.h"
 #include "runtime/app/options.h"
 
@@ -46,6 +47,8 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
              ->capture_default_str());
     last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
+    last(d.add_option("--can", demo.can_device, "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
+    last(d.add_option("--can-log", demo.can_log, "With --can: play this candump log on the device's interface instead of the live bus"));
     last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
     last(d.add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)"));
     last(d.add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str());
@@ -86,6 +89,7 @@ Status finish_demo_options(app::DemoOptions& demo, const DemoFlags& f, const CLI
     if (!(demo.update_rate_hz > 0 && demo.update_rate_hz <= 10000))
         return Error{"--update-rate must be in (0, 10000] Hz"};
     if (d.count("--frames") && demo.frames < 0) return Error{"--frames must be 0 or more"};
+    if (!demo.can_log.empty() && demo.can_device.empty()) return Error{"--can-log needs --can (the device the log is for)"};
     demo.write_frames = !f.no_frames && !f.no_render;
     demo.render = !f.no_render;
     demo.display = f.headless ? app::Display::headless : (f.window ? app::Display::window : app::Display::automatic);
@@ -208,6 +212,15 @@ int main(int argc, char** argv) {
                  "Decode the input reports too: a recording's E: lines, or a hidraw node's reports as they come");
     hd->add_option("--device", hid_decode.device, "Which device (its D: number) of a recording with several");
 
+    // ---- can-decode ----
+    app::CanDecodeOptions can_decode;
+    auto* cd = cli.add_subcommand("can-decode", "Decode CAN frames from a candump log or a live interface through a DBC");
+    cd->add_option("--dbc", can_decode.dbc, "The DBC file that says what the frames mean (without it: the frames only)");
+    auto* cd_log = cd->add_option("--log", can_decode.log, "A candump -l log (- for standard input; the default)");
+    cd->add_option("--iface", can_decode.iface, "A live SocketCAN interface (vcan0, can0)")->excludes(cd_log);
+    cd->add_flag("--json", can_decode.json, "One JSON object per frame (docs/FORMATS.md)");
+    cd->add_option("--count", can_decode.count, "Live: stop after this many frames");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -253,6 +266,14 @@ int main(int argc, char** argv) {
         auto prepared = app::prepare_session_dir(record_out);
         if (!prepared) return app::fail(prepared.error().message);
         parsed->record_dir = *prepared;
+        if (!parsed->can_device.empty()) {
+            // The session keeps its own copy of the CAN description and DBC, so it replays
+            // wherever it goes; the recorded command names the copy.
+            auto copy = app::copy_can_device(parsed->can_device, *prepared);
+            if (!copy) return app::fail(copy.error().message);
+            for (std::size_t i = 0; i + 1 < record_command.size(); ++i)
+                if (record_command[i] == "--can") record_command[i + 1] = *copy;
+        }
         parsed->command = record_command;
         return app::run_demo(*parsed);
     }
@@ -265,6 +286,9 @@ int main(int argc, char** argv) {
         auto parsed = parse_demo_command(words, "replay");
         if (!parsed) return app::fail(parsed.error().message);
         parsed->replay_dir = replay_dir;
+        // A session's CAN description lives in the session folder.
+        if (!parsed->can_device.empty() && parsed->can_device.find('/') == std::string::npos)
+            parsed->can_device = replay_dir + "/" + parsed->can_device;
         parsed->replay_speed = max_speed ? 0.0 : speed;
         if (!(speed > 0)) return app::fail("--speed must be positive (or use --max-speed)");
         parsed->check_expected = check_file;
@@ -278,5 +302,6 @@ int main(int argc, char** argv) {
         return app::run_devices(dev_opts, devices_json, devices_hid, devices_usb);
     }
     if (*hd) return app::run_hid_decode(hid_decode);
-    return app::fail("a command is needed: demo, rig, record, replay, devices or hid-decode (see vergence --help)");
+    if (*cd) return app::run_can_decode(can_decode);
+    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode or can-decode (see vergence --help)");
 }

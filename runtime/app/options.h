@@ -35,6 +35,8 @@ struct DemoOptions {
     bool write_frames = true;
     bool render = true;           // false: no OpenGL; the loop, devices and rig still run
     std::string controller;       // sim:SCRIPT, hid, hid:/dev/hidrawN
+    std::string can_device;       // a CAN device description (JSON, docs/DEVICES.md)
+    std::string can_log;          // play this candump log on the CAN device's interface instead of the bus
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json
@@ -70,6 +72,9 @@ int run_demo(const DemoOptions& options);
 int run_devices(const DemoOptions& options, bool json, bool hid = false, bool usb = false);
 // Makes (or reuses) a session folder: new, empty, or an earlier session, whose files go.
 Result<std::string> prepare_session_dir(const std::string& path);
+// Copies a CAN device description and its DBC into a session folder (the description's
+// "dbc" pointing at the copy); returns the copy's file name.
+Result<std::string> copy_can_device(const std::string& description, const std::string& session_dir);
 int run_rig(const RigOptions& options);
 void list_demos();
 

@@ -26,26 +26,50 @@ if(VERGENCE_CLANGXX)
   endif()
 endif()
 
-if(fuzz_ok)
-  set(fuzz_hid ${CMAKE_CURRENT_BINARY_DIR}/fuzz_hid)
-  add_custom_command(
-    OUTPUT ${fuzz_hid}
-    COMMAND ${VERGENCE_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
-            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-            -I${PROJECT_SOURCE_DIR} ${fuzz_hid_sources} -o ${fuzz_hid}
-    DEPENDS ${fuzz_hid_sources}
-    COMMENT "Building the HID fuzz target with clang (libFuzzer)"
-    VERBATIM)
-  add_custom_target(fuzz_targets ALL DEPENDS ${fuzz_hid})
-  # New inputs go to the first folder (in the build tree); the seeds are the HID corpus.
-  set(fuzz_work ${CMAKE_CURRENT_BINARY_DIR}/fuzz_hid_corpus)
-  add_test(NAME fuzz_hid
-           COMMAND sh -c "mkdir -p '${fuzz_work}' && exec '${fuzz_hid}' -max_total_time=${fuzz_seconds} -seed=1 -timeout=10 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix='${fuzz_work}/' '${fuzz_work}' '${PROJECT_SOURCE_DIR}/tests/data/hid' '${PROJECT_SOURCE_DIR}/tests/fuzz/seeds'")
-else()
-  add_test(NAME fuzz_hid
-           COMMAND sh -c "echo 'skipped: clang++ with libFuzzer (Debian: clang, libclang-rt-14-dev) was not found'; exit 77")
-  set_tests_properties(fuzz_hid PROPERTIES SKIP_RETURN_CODE 77)
-endif()
-# A small quarantine keeps ASan reusing memory: fresh pages (faults) cost more than the work.
-set_tests_properties(fuzz_hid PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000
-                     ENVIRONMENT "ASAN_OPTIONS=quarantine_size_mb=8:malloc_context_size=4")
+# vergence_fuzz(<name> SOURCES ... CORPUS dir... [MAX_LEN n]): a clang libFuzzer binary run for
+# fuzz_seconds by ctest (label fuzz), new inputs kept in the build tree, seeded with CORPUS.
+function(vergence_fuzz name)
+  cmake_parse_arguments(F "" "MAX_LEN" "SOURCES;CORPUS" ${ARGN})
+  if(NOT F_MAX_LEN)
+    set(F_MAX_LEN 4096)
+  endif()
+  if(fuzz_ok)
+    set(bin ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    add_custom_command(
+      OUTPUT ${bin}
+      COMMAND ${VERGENCE_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
+              -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+              -I${PROJECT_SOURCE_DIR} ${F_SOURCES} -o ${bin}
+      DEPENDS ${F_SOURCES}
+      COMMENT "Building the ${name} fuzz target with clang (libFuzzer)"
+      VERBATIM)
+    add_custom_target(${name}_target ALL DEPENDS ${bin})
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
+    set(corpus)
+    foreach(dir ${F_CORPUS})
+      string(APPEND corpus " '${dir}'")
+    endforeach()
+    add_test(NAME ${name}
+             COMMAND sh -c "mkdir -p '${work}' && exec '${bin}' -max_total_time=${fuzz_seconds} -seed=1 -timeout=10 -rss_limit_mb=2048 -max_len=${F_MAX_LEN} -print_final_stats=1 -artifact_prefix='${work}/' '${work}'${corpus}")
+  else()
+    add_test(NAME ${name}
+             COMMAND sh -c "echo 'skipped: clang++ with libFuzzer (Debian: clang, libclang-rt-14-dev) was not found'; exit 77")
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+  # A small quarantine keeps ASan reusing memory: fresh pages (faults) cost more than the work.
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000
+                       ENVIRONMENT "ASAN_OPTIONS=quarantine_size_mb=8:malloc_context_size=4")
+endfunction()
+
+vergence_fuzz(fuzz_hid SOURCES ${fuzz_hid_sources}
+              CORPUS ${PROJECT_SOURCE_DIR}/tests/data/hid ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds)
+vergence_fuzz(fuzz_dbc
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dbc.cpp ${PROJECT_SOURCE_DIR}/devices/can/dbc.cpp
+          ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp
+          ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/data/can
+  MAX_LEN 16384)
+vergence_fuzz(fuzz_candump
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_candump.cpp ${PROJECT_SOURCE_DIR}/devices/record/candump.cpp
+          ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds)

@@ -31,6 +31,7 @@
 #include "sims/uhid_device.h"
 #include "sims/usb_gadget.h"
 #include "sims/xbox360_peer.h"
+#include "tests/lane/lane.h"
 #include "tests/support/process.h"
 
 namespace vergence {
@@ -38,10 +39,6 @@ namespace {
 
 using namespace devices;
 
-bool in_lane() { return std::getenv("VERGENCE_VM") != nullptr; }
-
-#define REQUIRE_LANE() \
-    if (!in_lane()) GTEST_SKIP() << "runs inside the virtual hardware lane (sims/vm/vergence-vm)"
 
 std::vector<std::uint8_t> file_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

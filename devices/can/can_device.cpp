@@ -1,0 +1,534 @@
+#include "devices/can/can_device.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include "devices/record/text_lines.h"
+
+namespace vergence::devices::can {
+namespace {
+
+using nlohmann::json;
+
+// Errors name the file and the entry: "wheel.json: axes[1].signal: ...".
+struct ConfigReader {
+    const std::string& path;
+
+    Error error(const std::string& where, const std::string& what) const {
+        return Error{path + ": " + (where.empty() ? "" : where + ": ") + what};
+    }
+    Result<std::string> string(const json& j, const char* key, const std::string& where, bool required = true) const {
+        if (!j.contains(key)) {
+            if (!required) return std::string();
+            return error(where, std::string("needs \"") + key + "\"");
+        }
+        if (!j[key].is_string()) return error(where + (where.empty() ? "" : ".") + key, "expected a string");
+        return j[key].get<std::string>();
+    }
+    Result<std::pair<double, double>> pair(const json& j, const char* key, const std::string& where) const {
+        const json& v = j[key];
+        if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+            return error(where + "." + key, "expected [low, high]");
+        const double lo = v[0].get<double>(), hi = v[1].get<double>();
+        if (!(lo != hi)) return error(where + "." + key, "low and high must differ");
+        return std::pair{lo, hi};
+    }
+    // A signal by message and signal name; without a message, the one message that has it.
+    Result<std::pair<const Message*, const Signal*>> resolve(const Database& db, const json& j, const std::string& where,
+                                                             const char* key = "signal") const {
+        auto sig = string(j, key, where);
+        if (!sig) return sig.error();
+        auto msg = string(j, "message", where, false);
+        if (!msg) return msg.error();
+        if (!msg->empty()) {
+            const Message* m = db.message(*msg);
+            if (!m) return error(where + ".message", "the DBC has no message " + *msg);
+            const Signal* s = m->signal(*sig);
+            if (!s) return error(where + "." + key, "message " + *msg + " has no signal " + *sig);
+            return std::pair{m, s};
+        }
+        std::pair<const Message*, const Signal*> found{nullptr, nullptr};
+        for (const Message& m : db.messages)
+            if (const Signal* s = m.signal(*sig)) {
+                if (found.first)
+                    return error(where, "signal " + *sig + " is in " + found.first->name + " and " + m.name +
+                                            ": name the \"message\"");
+                found = {&m, s};
+            }
+        if (!found.first) return error(where + "." + key, "the DBC has no signal " + *sig);
+        return found;
+    }
+};
+
+glm::dquat yaw_pitch_roll(double yaw, double pitch, double roll) {
+    return glm::angleAxis(yaw, glm::dvec3(0, 1, 0)) * glm::angleAxis(pitch, glm::dvec3(1, 0, 0)) *
+           glm::angleAxis(roll, glm::dvec3(0, 0, -1));
+}
+
+double metres_per_unit(const std::string& unit) {
+    if (unit == "mm") return 0.001;
+    if (unit == "cm") return 0.01;
+    return 1.0;
+}
+
+double radians_per_unit(const std::string& unit) {
+    if (unit == "rad" || unit == "radian" || unit == "radians") return 1.0;
+    return glm::pi<double>() / 180.0;  // degrees, DBC's usual unit for angles
+}
+
+}  // namespace
+
+DeviceDescriptor CanDeviceConfig::descriptor() const {
+    DeviceDescriptor d;
+    d.path = interface;
+    d.name = name;
+    d.role = role;
+    d.transport = TransportKind::can;
+    return d;
+}
+
+std::vector<const Message*> CanDeviceConfig::input_messages() const {
+    std::vector<const Message*> out;
+    auto add = [&](const std::string& message_name) {
+        const Message* m = dbc.message(message_name);
+        if (m && std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+    };
+    for (const auto& a : axes) add(a.source.message);
+    for (const auto& b : buttons) add(b.source.message);
+    for (const auto& p : poses) add(p.message);
+    return out;
+}
+
+Result<CanDeviceConfig> parse_can_device(std::string_view text, const std::string& path) {
+    ConfigReader r{path};
+    json j;
+    try {
+        j = json::parse(text);
+    } catch (const json::parse_error& e) {
+        return Error{path + ": not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what()};
+    }
+    if (!j.is_object()) return r.error("", "expected a JSON object");
+    CanDeviceConfig c;
+    c.path = path;
+    for (auto [key, out] : {std::pair{"name", &c.name}, {"interface", &c.interface}, {"dbc", &c.dbc_path}}) {
+        auto v = r.string(j, key, "");
+        if (!v) return v.error();
+        *out = *v;
+    }
+    auto role = r.string(j, "role", "", false);
+    if (!role) return role.error();
+    c.role = role->empty() ? "controller" : *role;
+    if (c.interface.empty() || c.interface.size() >= 16) return r.error("interface", "expected an interface name (1 to 15 characters)");
+    for (const auto& [key, v] : j.items())
+        if (key != "name" && key != "role" && key != "interface" && key != "dbc" && key != "axes" && key != "buttons" &&
+            key != "poses" && key != "outputs" && key != "stale_after_ms")
+            return r.error(key, "unknown key (expected name, role, interface, dbc, axes, buttons, poses, outputs, stale_after_ms)");
+    std::filesystem::path dbc = c.dbc_path;
+    if (dbc.is_relative()) dbc = std::filesystem::path(path).parent_path() / dbc;
+    c.dbc_path = dbc.lexically_normal().string();
+    auto db = read_dbc(c.dbc_path);
+    if (!db) return db.error();
+    c.dbc = std::move(*db);
+    if (j.contains("stale_after_ms")) {
+        if (!j["stale_after_ms"].is_number() || j["stale_after_ms"].get<double>() <= 0)
+            return r.error("stale_after_ms", "expected a positive number of milliseconds");
+        c.stale_after_ms = j["stale_after_ms"].get<double>();
+    }
+    auto list = [&](const char* key) -> Result<json> {
+        if (!j.contains(key)) return json::array();
+        if (!j[key].is_array()) return r.error(key, "expected a list");
+        return j[key];
+    };
+    std::vector<std::string> channels;
+    auto channel = [&](const json& e, const std::string& where) -> Result<std::string> {
+        auto ch = r.string(e, "channel", where);
+        if (!ch) return ch.error();
+        if (ch->empty()) return r.error(where + ".channel", "must not be empty");
+        if (std::find(channels.begin(), channels.end(), *ch) != channels.end())
+            return r.error(where + ".channel", "\"" + *ch + "\" is used twice");
+        channels.push_back(*ch);
+        return ch;
+    };
+    auto axes = list("axes");
+    if (!axes) return axes.error();
+    for (std::size_t i = 0; i < axes->size(); ++i) {
+        const json& e = (*axes)[i];
+        const std::string where = "axes[" + std::to_string(i) + "]";
+        AxisMapping a;
+        auto ch = channel(e, where);
+        if (!ch) return ch.error();
+        a.channel = *ch;
+        auto ms = r.resolve(c.dbc, e, where);
+        if (!ms) return ms.error();
+        a.source = {ms->first->name, ms->second->name};
+        if (e.contains("range")) {
+            auto p = r.pair(e, "range", where);
+            if (!p) return p.error();
+            std::tie(a.from_min, a.from_max) = *p;
+        } else if (ms->second->has_range()) {
+            a.from_min = ms->second->min;
+            a.from_max = ms->second->max;
+        } else {
+            return r.error(where, "signal " + a.source.signal + " has no [min|max] in the DBC: give \"range\"");
+        }
+        if (e.contains("to")) {
+            auto p = r.pair(e, "to", where);
+            if (!p) return p.error();
+            std::tie(a.to_min, a.to_max) = *p;
+        }
+        c.axes.push_back(a);
+    }
+    auto buttons = list("buttons");
+    if (!buttons) return buttons.error();
+    for (std::size_t i = 0; i < buttons->size(); ++i) {
+        const json& e = (*buttons)[i];
+        const std::string where = "buttons[" + std::to_string(i) + "]";
+        ButtonMapping b;
+        auto ch = channel(e, where);
+        if (!ch) return ch.error();
+        b.channel = *ch;
+        auto ms = r.resolve(c.dbc, e, where);
+        if (!ms) return ms.error();
+        b.source = {ms->first->name, ms->second->name};
+        if (e.contains("threshold") == e.contains("value"))
+            return r.error(where, "give either \"threshold\" (pressed at or above it) or \"value\" (pressed at it)");
+        if (e.contains("threshold")) {
+            if (!e["threshold"].is_number()) return r.error(where + ".threshold", "expected a number");
+            b.threshold = e["threshold"].get<double>();
+        } else if (e["value"].is_number()) {
+            b.value = e["value"].get<double>();
+        } else if (e["value"].is_string()) {
+            const std::string label = e["value"].get<std::string>();
+            for (const ValueLabel& l : ms->second->labels)
+                if (l.label == label) b.value = static_cast<double>(l.value);
+            if (!b.value) return r.error(where + ".value", "signal " + b.source.signal + " has no value labelled " + label);
+        } else {
+            return r.error(where + ".value", "expected a raw value or one of the signal's labels");
+        }
+        c.buttons.push_back(b);
+    }
+    auto poses = list("poses");
+    if (!poses) return poses.error();
+    for (std::size_t i = 0; i < poses->size(); ++i) {
+        const json& e = (*poses)[i];
+        const std::string where = "poses[" + std::to_string(i) + "]";
+        PoseMapping p;
+        auto ch = channel(e, where);
+        if (!ch) return ch.error();
+        p.channel = *ch;
+        auto msg = r.string(e, "message", where);
+        if (!msg) return msg.error();
+        const Message* m = c.dbc.message(*msg);
+        if (!m) return r.error(where + ".message", "the DBC has no message " + *msg);
+        p.message = *msg;
+        bool any = false;
+        for (auto [key, into] : {std::pair{"position", &p.position}, {"orientation", &p.orientation}}) {
+            if (!e.contains(key)) continue;
+            const json& v = e[key];
+            if (!v.is_array() || v.size() != 3)
+                return r.error(where + "." + key, std::string("expected three signal names (") +
+                                                      (into == &p.position ? "x, y, z" : "yaw, pitch, roll") +
+                                                      "; \"\" for none)");
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (!v[k].is_string()) return r.error(where + "." + key, "expected signal names");
+                const std::string s = v[k].get<std::string>();
+                if (!s.empty() && !m->signal(s)) return r.error(where + "." + key, "message " + *msg + " has no signal " + s);
+                (*into)[k] = s;
+                any |= !s.empty();
+            }
+        }
+        if (!any) return r.error(where, "needs \"position\" or \"orientation\" signals");
+        c.poses.push_back(p);
+    }
+    auto outputs = list("outputs");
+    if (!outputs) return outputs.error();
+    for (std::size_t i = 0; i < outputs->size(); ++i) {
+        const json& e = (*outputs)[i];
+        const std::string where = "outputs[" + std::to_string(i) + "]";
+        OutputMapping o;
+        auto name = r.string(e, "name", where);
+        if (!name) return name.error();
+        o.name = *name;
+        for (const auto& prev : c.outputs)
+            if (prev.name == o.name) return r.error(where + ".name", "\"" + o.name + "\" is used twice");
+        auto ms = r.resolve(c.dbc, e, where);
+        if (!ms) return ms.error();
+        if (ms->second->multiplexed) return r.error(where, "multiplexed signals cannot be outputs");
+        o.target = {ms->first->name, ms->second->name};
+        auto from = r.string(e, "from", where, false);
+        if (!from) return from.error();
+        o.from = *from;
+        c.outputs.push_back(o);
+    }
+    if (c.axes.empty() && c.buttons.empty() && c.poses.empty() && c.outputs.empty())
+        return r.error("", "maps no signals: give axes, buttons, poses or outputs");
+    return c;
+}
+
+Result<CanDeviceConfig> load_can_device(const std::string& path) {
+    auto text = record::read_file(path);
+    if (!text) return text.error();
+    return parse_can_device(*text, path);
+}
+
+std::vector<ProbeKey> CanDriver::probes() const {
+    ProbeKey k;
+    k.transport = TransportKind::can;
+    k.name = config_->name;
+    return {k};
+}
+
+Result<std::unique_ptr<Device>> CanDriver::open(const DeviceDescriptor& d, Transport t) {
+    if (!t.can) return Error{d.path + ": the CAN driver needs a CAN transport"};
+    auto dev = CanDevice::open(d, config_, std::move(t.can), clock_);
+    if (!dev) return dev.error();
+    return std::unique_ptr<Device>(std::move(*dev));
+}
+
+namespace {
+std::vector<ChannelInfo> channels_of(const CanDeviceConfig& c) {
+    std::vector<ChannelInfo> out;
+    for (const auto& a : c.axes) out.push_back({ChannelKind::axis, a.channel, "", std::min(a.to_min, a.to_max), std::max(a.to_min, a.to_max)});
+    for (const auto& b : c.buttons) out.push_back({ChannelKind::button, b.channel, "", 0, 1});
+    for (const auto& p : c.poses) out.push_back({ChannelKind::pose, p.channel, "", 0, 0});
+    out.push_back({ChannelKind::raw, "frame", "", 0, 0});
+    return out;
+}
+}  // namespace
+
+CanDevice::CanDevice(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceConfig> config,
+                     std::unique_ptr<CanTransport> t, Clock& clock)
+    : Device(d, "can-dbc", channels_of(*config), 4096), config_(std::move(config)), transport_(std::move(t)),
+      clock_(clock) {
+    const CanDeviceConfig& c = *config_;
+    raw_channel_ = channel_index("frame");
+    const Time now = clock_.now();
+    for (const Message* m : c.input_messages()) {
+        InputMessage in{m, std::nullopt, std::nullopt, false};
+        if (c.stale_after_ms)
+            in.stale_after = static_cast<Duration>(*c.stale_after_ms * kNanosPerMilli);
+        else if (m->cycle_time_ms)
+            in.stale_after = static_cast<Duration>(3 * *m->cycle_time_ms * kNanosPerMilli);
+        in.last_seen = now;  // counted from the open: a bus that never says anything goes stale too
+        inputs_.push_back(in);
+    }
+    for (const OutputMapping& o : c.outputs) {
+        const Message* m = c.dbc.message(o.target.message);
+        auto it = std::find_if(out_messages_.begin(), out_messages_.end(), [&](const OutputMessage& x) { return x.message == m; });
+        if (it != out_messages_.end()) continue;
+        OutputMessage om;
+        om.message = m;
+        if (m->cycle_time_ms) om.cycle = static_cast<Duration>(*m->cycle_time_ms * kNanosPerMilli);
+        // Start values: GenSigStartValue (raw) where the DBC gives one, else raw 0.
+        for (const Signal& s : m->signals) {
+            std::uint64_t bits = 0;
+            if (auto a = s.attributes.find("GenSigStartValue"); a != s.attributes.end() && std::holds_alternative<double>(a->second))
+                bits = static_cast<std::uint64_t>(static_cast<std::int64_t>(std::get<double>(a->second))) &
+                       bit_span(s).mask;
+            om.bits.push_back(bits);
+        }
+        om.next_due = now;
+        om.dirty = !om.cycle;  // event-driven messages are sent once with their start values
+        out_messages_.push_back(std::move(om));
+    }
+}
+
+Result<std::unique_ptr<CanDevice>> CanDevice::open(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceConfig> config,
+                                                   std::unique_ptr<CanTransport> t, Clock& clock) {
+    std::vector<CanFilter> filters;
+    for (const Message* m : config->input_messages()) {
+        // Exact id and id width (the EFF flag in the mask), data frames only (RTR in the mask).
+        constexpr std::uint32_t kEff = 0x80000000u, kRtr = 0x40000000u;
+        const std::uint32_t id = m->id | (m->extended ? kEff : 0);
+        filters.push_back({id, (m->extended ? 0x1FFFFFFFu : 0x7FFu) | kEff | kRtr, false});
+    }
+    // Only outputs: receive nothing but error frames (a filter no data frame passes).
+    if (filters.empty()) filters.push_back({0, 0xFFFFFFFFu, false});
+    if (Status s = t->set_filters(filters); !s) return s.error();
+    return std::unique_ptr<CanDevice>(new CanDevice(d, std::move(config), std::move(t), clock));
+}
+
+std::vector<ChannelInfo> CanDevice::outputs() const {
+    std::vector<ChannelInfo> out;
+    for (const OutputMapping& o : config_->outputs) {
+        const Signal* s = config_->dbc.message(o.target.message)->signal(o.target.signal);
+        out.push_back({ChannelKind::axis, o.name, s->unit, s->has_range() ? s->min : -HUGE_VAL, s->has_range() ? s->max : HUGE_VAL});
+    }
+    return out;
+}
+
+Status CanDevice::set_output(std::string_view name, double value) {
+    for (const OutputMapping& o : config_->outputs) {
+        if (o.name != name) continue;
+        const Message* m = config_->dbc.message(o.target.message);
+        const Signal* s = m->signal(o.target.signal);
+        auto bits = encode_value(*s, value);
+        if (!bits) return Error{descriptor().path + ": output " + o.name + ": " + bits.error().message};
+        std::lock_guard lock(outputs_mutex_);
+        for (OutputMessage& om : out_messages_) {
+            if (om.message != m) continue;
+            const std::size_t i = static_cast<std::size_t>(s - m->signals.data());
+            if (om.bits[i] != *bits) om.dirty = true;
+            om.bits[i] = *bits;
+        }
+        return {};
+    }
+    return Device::set_output(name, value);
+}
+
+Status CanDevice::send_due(Time now) {
+    std::vector<CanFrame> frames;
+    {
+        std::lock_guard lock(outputs_mutex_);
+        for (OutputMessage& om : out_messages_) {
+            const bool due = om.cycle ? now >= om.next_due : om.dirty;
+            if (!due) continue;
+            CanFrame f;
+            f.id = om.message->id;
+            f.extended = om.message->extended;
+            f.fd = om.message->fd;
+            f.len = static_cast<std::uint8_t>(om.message->size);
+            for (std::size_t i = 0; i < om.message->signals.size(); ++i)
+                insert_bits(bit_span(om.message->signals[i]), {f.data.data(), f.len}, om.bits[i]);
+            frames.push_back(f);
+            om.dirty = false;
+            if (om.cycle) {
+                // On the cycle's grid; a device read late skips the slots it missed.
+                om.next_due += *om.cycle;
+                if (om.next_due <= now) om.next_due = now + *om.cycle;
+            }
+        }
+    }
+    for (const CanFrame& f : frames) {
+        // A frame that cannot go out (a full queue, the interface down) is reported, not
+        // fatal: the next cycle sends the values again, and a vanished interface shows in
+        // the next read.
+        if (Status s = transport_->write(f); !s) {
+            if (s.error().message != last_send_error_) warn("output " + std::string(f.fd ? "FD " : "") + "frame not sent: " + s.error().message);
+            last_send_error_ = s.error().message;
+            continue;
+        }
+        last_send_error_.clear();
+        ++sent_;
+    }
+    return {};
+}
+
+Duration CanDevice::wait_limit(Time now, Duration timeout) const {
+    Duration limit = timeout;
+    for (const OutputMessage& om : out_messages_)
+        if (om.cycle) limit = std::min(limit, std::max<Duration>(0, om.next_due - now));
+    for (const InputMessage& in : inputs_)
+        if (in.stale_after && in.last_seen && !in.stale)
+            limit = std::min(limit, std::max<Duration>(0, *in.last_seen + *in.stale_after + 1 - now));
+    return limit;
+}
+
+void CanDevice::check_stale(Time now) {
+    std::string stale;
+    for (InputMessage& in : inputs_) {
+        in.stale = in.stale_after && in.last_seen && now - *in.last_seen > *in.stale_after;
+        if (in.stale && stale.empty())
+            stale = "stale: no " + in.message->name + " for more than " +
+                    std::to_string(*in.stale_after / kNanosPerMilli) + " ms";
+    }
+    // Both can hold at once: a controller gone bus-off is also silent.
+    set_status(bus_state_.empty() ? stale : stale.empty() ? bus_state_ : bus_state_ + ", " + stale);
+}
+
+void CanDevice::handle_error(const CanFrame& f) {
+    const CanErrorReport r = describe_error_frame(f);
+    std::string conditions;
+    for (const std::string& c : r.conditions) conditions += (conditions.empty() ? "" : ", ") + c;
+    if (!r.state.empty()) bus_state_ = r.state == "error-active" || r.state == "restarted" ? "" : r.state;
+    // States become the status; events (lost arbitration, protocol errors) are reported
+    // as they come.
+    if (r.state.empty()) warn("CAN error frame: " + conditions);
+}
+
+void CanDevice::handle(const CanFrame& f) {
+    if (raw_channel_ >= 0) {
+        std::array<std::uint8_t, 68> frame{};
+        const std::uint32_t id = can_id_with_flags(f);
+        for (int i = 0; i < 4; ++i) frame[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(id >> (8 * i));
+        std::copy_n(f.data.begin(), f.len, frame.begin() + 4);
+        emit(raw_sample(static_cast<std::uint16_t>(raw_channel_), f.arrival, {frame.data(), 4u + f.len}));
+    }
+    if (f.error) {
+        handle_error(f);
+        return;
+    }
+    if (f.rtr) return;
+    auto in = std::find_if(inputs_.begin(), inputs_.end(), [&](const InputMessage& x) {
+        return x.message->id == f.id && x.message->extended == f.extended;
+    });
+    if (in == inputs_.end()) return;
+    in->last_seen = f.arrival;
+    const DecodedMessage dm = decode_message(*in->message, f);
+    const Message& m = *in->message;
+    auto value_of = [&](const std::string& signal) -> const DecodedSignal* {
+        for (const DecodedSignal& d : dm.signals)
+            if (d.signal->name == signal) return &d;
+        return nullptr;
+    };
+    const CanDeviceConfig& c = *config_;
+    std::uint16_t ch = 0;
+    for (const AxisMapping& a : c.axes) {
+        if (a.source.message == m.name)
+            if (const DecodedSignal* d = value_of(a.source.signal)) {
+                const double u = std::clamp((d->value - a.from_min) / (a.from_max - a.from_min), 0.0, 1.0);
+                emit_value(ch, a.to_min + u * (a.to_max - a.to_min), f.arrival);
+            }
+        ++ch;
+    }
+    for (const ButtonMapping& b : c.buttons) {
+        if (b.source.message == m.name)
+            if (const DecodedSignal* d = value_of(b.source.signal)) {
+                const bool pressed = b.threshold ? d->value >= *b.threshold : static_cast<double>(d->raw) == *b.value;
+                emit_value(ch, pressed ? 1.0 : 0.0, f.arrival);
+            }
+        ++ch;
+    }
+    for (const PoseMapping& p : c.poses) {
+        if (p.message == m.name) {
+            Sample s;
+            s.kind = ChannelKind::pose;
+            s.channel = ch;
+            s.arrival = f.arrival;
+            double angle[3] = {0, 0, 0};
+            bool have_position = false, have_orientation = false;
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (const DecodedSignal* d = p.position[k].empty() ? nullptr : value_of(p.position[k])) {
+                    s.pose.position[static_cast<int>(k)] = d->value * metres_per_unit(d->signal->unit);
+                    have_position = true;
+                }
+                if (const DecodedSignal* d = p.orientation[k].empty() ? nullptr : value_of(p.orientation[k])) {
+                    angle[k] = d->value * radians_per_unit(d->signal->unit);
+                    have_orientation = true;
+                }
+            }
+            s.pose.orientation = yaw_pitch_roll(angle[0], angle[1], angle[2]);
+            s.pose.validity = (have_position ? kPositionValid : 0u) | (have_orientation ? kOrientationValid : 0u);
+            if (s.pose.validity) emit(s);
+        }
+        ++ch;
+    }
+}
+
+Result<bool> CanDevice::read_input(Duration timeout) {
+    Time now = clock_.now();
+    (void)send_due(now);
+    auto f = transport_->read(wait_limit(now, timeout));
+    if (!f) return f.error();
+    now = clock_.now();
+    if (*f) handle(**f);
+    (void)send_due(now);
+    check_stale(now);
+    return f->has_value();
+}
+
+}  // namespace vergence::devices::can

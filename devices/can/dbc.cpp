@@ -1,0 +1,742 @@
+#include "devices/can/dbc.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+
+#include "devices/record/text_lines.h"
+
+namespace vergence::devices::can {
+namespace {
+
+// ---- Tokens -------------------------------------------------------------------------------
+
+struct Token {
+    enum class Kind { end, identifier, number, string, punct } kind = Kind::end;
+    std::string text;  // identifier, string contents, number as written, punctuation char
+    int line = 1, column = 1;
+};
+
+class Lexer {
+public:
+    Lexer(std::string_view text, std::string origin) : text_(text), origin_(std::move(origin)) {}
+
+    Result<std::vector<Token>> tokens() {
+        std::vector<Token> out;
+        while (true) {
+            skip_space_and_comments();
+            Token t;
+            t.line = line_;
+            t.column = column_;
+            if (pos_ >= text_.size()) {
+                out.push_back(t);
+                return out;
+            }
+            const char c = text_[pos_];
+            if (c == '"') {
+                auto s = string_literal();
+                if (!s) return s.error();
+                t.kind = Token::Kind::string;
+                t.text = std::move(*s);
+            } else if (is_ident_start(c)) {
+                t.kind = Token::Kind::identifier;
+                while (pos_ < text_.size() && is_ident(text_[pos_])) t.text += take();
+            } else if (std::isdigit(static_cast<unsigned char>(c)) ||
+                       ((c == '-' || c == '+' || c == '.') && starts_number(pos_))) {
+                t.kind = Token::Kind::number;
+                t.text = number_text();
+            } else if (std::string_view(":;|@()[],+-").find(c) != std::string_view::npos) {
+                t.kind = Token::Kind::punct;
+                t.text = std::string(1, take());
+            } else {
+                return Error{where(t.line, t.column) + ": unexpected character '" + std::string(1, c) + "'"};
+            }
+            out.push_back(std::move(t));
+        }
+    }
+
+    std::string where(int line, int column) const {
+        return origin_ + ":" + std::to_string(line) + ":" + std::to_string(column);
+    }
+
+private:
+    static bool is_ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+    static bool is_ident(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+    bool starts_number(std::size_t p) const {
+        if (text_[p] == '-' || text_[p] == '+') ++p;
+        if (p < text_.size() && text_[p] == '.') ++p;
+        return p < text_.size() && std::isdigit(static_cast<unsigned char>(text_[p]));
+    }
+
+    char take() {
+        const char c = text_[pos_++];
+        if (c == '\n') {
+            ++line_;
+            column_ = 1;
+        } else {
+            ++column_;
+        }
+        return c;
+    }
+
+    void skip_space_and_comments() {
+        while (pos_ < text_.size()) {
+            const char c = text_[pos_];
+            if (std::isspace(static_cast<unsigned char>(c))) {
+                take();
+            } else if (c == '/' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '/') {
+                while (pos_ < text_.size() && text_[pos_] != '\n') take();
+            } else {
+                return;
+            }
+        }
+    }
+
+    std::string number_text() {
+        std::string s;
+        if (text_[pos_] == '-' || text_[pos_] == '+') s += take();
+        if (text_.substr(pos_, 2) == "0x" || text_.substr(pos_, 2) == "0X") {
+            s += take();
+            s += take();
+            while (pos_ < text_.size() && std::isxdigit(static_cast<unsigned char>(text_[pos_]))) s += take();
+            return s;
+        }
+        while (pos_ < text_.size()) {
+            const char c = text_[pos_];
+            if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+                s += take();
+            } else if ((c == 'e' || c == 'E') && pos_ + 1 < text_.size() &&
+                       (std::isdigit(static_cast<unsigned char>(text_[pos_ + 1])) ||
+                        ((text_[pos_ + 1] == '-' || text_[pos_ + 1] == '+') && pos_ + 2 < text_.size() &&
+                         std::isdigit(static_cast<unsigned char>(text_[pos_ + 2]))))) {
+                s += take();
+                if (text_[pos_] == '-' || text_[pos_] == '+') s += take();
+            } else {
+                break;
+            }
+        }
+        return s;
+    }
+
+    Result<std::string> string_literal() {
+        const int line = line_, column = column_;
+        take();  // the opening quote
+        std::string s;
+        while (pos_ < text_.size()) {
+            const char c = take();
+            if (c == '"') return s;
+            if (c == '\\' && pos_ < text_.size() && (text_[pos_] == '"' || text_[pos_] == '\\')) {
+                s += take();
+                continue;
+            }
+            s += c;
+        }
+        return Error{where(line, column) + ": string not closed before the end of the file"};
+    }
+
+    std::string_view text_;
+    std::string origin_;
+    std::size_t pos_ = 0;
+    int line_ = 1, column_ = 1;
+};
+
+// ---- Parser -------------------------------------------------------------------------------
+
+// Keywords that open a section; a skipped section ends at ';' or at one of these starting a line.
+bool is_section_keyword(const std::string& s) {
+    static const char* const kKeywords[] = {
+        "VERSION", "NS_", "BS_", "BU_", "BO_", "CM_", "BA_DEF_", "BA_DEF_DEF_", "BA_", "VAL_", "VAL_TABLE_",
+        "SIG_VALTYPE_", "BO_TX_BU_", "EV_", "ENVVAR_DATA_", "SGTYPE_", "SIG_GROUP_", "SIG_TYPE_REF_",
+        "CAT_DEF_", "CAT_", "FILTER", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_", "BA_DEF_SGTYPE_",
+        "BA_SGTYPE_", "SGTYPE_VAL_", "SG_MUL_VAL_", "SIGTYPE_VALTYPE_", "BU_SG_REL_", "BU_EV_REL_",
+        "BU_BO_REL_", "NS_DESC_", "EV_DATA_"};
+    return std::find(std::begin(kKeywords), std::end(kKeywords), s) != std::end(kKeywords);
+}
+
+class Parser {
+public:
+    Parser(std::vector<Token> tokens, const Lexer& lexer) : t_(std::move(tokens)), lexer_(lexer) {}
+
+    Result<Database> parse() {
+        while (!at_end()) {
+            const Token& k = peek();
+            if (k.kind != Token::Kind::identifier) return error_here("expected a section keyword");
+            Status s = section();
+            if (!s) return s.error();
+        }
+        return finish();
+    }
+
+private:
+    // -- token helpers
+    const Token& peek(std::size_t ahead = 0) const { return t_[std::min(i_ + ahead, t_.size() - 1)]; }
+    bool at_end() const { return peek().kind == Token::Kind::end; }
+    const Token& next() { return t_[i_ < t_.size() - 1 ? i_++ : i_]; }
+    bool is_punct(const char* p) const { return peek().kind == Token::Kind::punct && peek().text == p; }
+    bool is_ident(const char* s) const { return peek().kind == Token::Kind::identifier && peek().text == s; }
+
+    Error error_at(const Token& t, const std::string& what) const {
+        std::string found = t.kind == Token::Kind::end ? "the end of the file"
+                            : t.kind == Token::Kind::string ? "\"" + t.text + "\""
+                                                            : "'" + t.text + "'";
+        return Error{lexer_.where(t.line, t.column) + ": " + what + ", found " + found};
+    }
+    Error error_here(const std::string& what) const { return error_at(peek(), what); }
+
+    Status punct(const char* p) {
+        if (!is_punct(p)) return error_here(std::string("expected '") + p + "'");
+        next();
+        return {};
+    }
+    Result<std::string> identifier(const char* what) {
+        if (peek().kind != Token::Kind::identifier) return error_here(std::string("expected ") + what);
+        return next().text;
+    }
+    Result<std::string> string(const char* what) {
+        if (peek().kind != Token::Kind::string) return error_here(std::string("expected ") + what + " (a quoted string)");
+        return next().text;
+    }
+    Result<double> number(const char* what) {
+        if (peek().kind != Token::Kind::number) return error_here(std::string("expected ") + what);
+        const Token& tok = next();
+        std::string s = tok.text;
+        if (!s.empty() && s[0] == '+') s.erase(0, 1);
+        double v = 0;
+        const bool hex = s.find("0x") != std::string::npos || s.find("0X") != std::string::npos;
+        if (hex) {
+            const bool neg = s[0] == '-';
+            std::uint64_t u = 0;
+            const char* b = s.data() + (neg ? 3 : 2);
+            const auto r = std::from_chars(b, s.data() + s.size(), u, 16);
+            if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return error_at(tok, std::string("expected ") + what);
+            v = neg ? -static_cast<double>(u) : static_cast<double>(u);
+        } else {
+            const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+            if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return error_at(tok, std::string("expected ") + what);
+        }
+        return v;
+    }
+    // A whole number in [lo, hi] (integers as DBC writes them, beyond 2^53 exactly).
+    Result<std::uint64_t> unsigned_integer(const char* what, std::uint64_t hi) {
+        if (peek().kind != Token::Kind::number) return error_here(std::string("expected ") + what);
+        const Token& tok = next();
+        std::uint64_t u = 0;
+        const std::string& s = tok.text;
+        const char* b = s.data() + (s[0] == '+' ? 1 : 0);
+        const auto r = std::from_chars(b, s.data() + s.size(), u, 10);
+        if (r.ec != std::errc() || r.ptr != s.data() + s.size() || u > hi)
+            return error_at(tok, std::string("expected ") + what + " (a whole number up to " + std::to_string(hi) + ")");
+        return u;
+    }
+    Result<std::int64_t> signed_integer(const char* what) {
+        if (peek().kind != Token::Kind::number) return error_here(std::string("expected ") + what);
+        const Token& tok = next();
+        std::int64_t v = 0;
+        const std::string& s = tok.text;
+        const char* b = s.data() + (s[0] == '+' ? 1 : 0);
+        const auto r = std::from_chars(b, s.data() + s.size(), v, 10);
+        if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return v;
+        // Some tools write labels' values as 4294967295 for -1 and the like: take them as
+        // unsigned 64-bit values.
+        std::uint64_t u = 0;
+        const auto ru = std::from_chars(b, s.data() + s.size(), u, 10);
+        if (ru.ec == std::errc() && ru.ptr == s.data() + s.size()) return static_cast<std::int64_t>(u);
+        return error_at(tok, std::string("expected ") + what + " (a whole number)");
+    }
+
+    // Skips an unknown or ignored section: to its ';', or to the next section keyword that
+    // starts a line.
+    void skip_section(const Token& keyword, bool warn) {
+        if (warn) warnings_.push_back(lexer_.where(keyword.line, keyword.column) + ": " + keyword.text + " skipped");
+        while (!at_end()) {
+            if (is_punct(";")) {
+                next();
+                return;
+            }
+            const Token& t = peek();
+            if (t.kind == Token::Kind::identifier && t.column == 1 && is_section_keyword(t.text)) return;
+            next();
+        }
+    }
+
+    // -- sections
+    Status section() {
+        const Token k = next();
+        const std::string& s = k.text;
+        if (s == "VERSION") {
+            auto v = string("the version");
+            if (!v) return v.error();
+            db_.version = *v;
+        } else if (s == "NS_") {
+            if (Status st = punct(":"); !st) return st;
+            // The new-symbols list: indented keywords up to the next line that starts a section.
+            while (!at_end() && peek().column > 1) next();
+        } else if (s == "BS_") {
+            if (Status st = punct(":"); !st) return st;
+            // Optional "baudrate : BTR1 , BTR2", obsolete; nothing to keep.
+            while (!at_end() && peek().line == k.line) next();
+        } else if (s == "BU_") {
+            if (Status st = punct(":"); !st) return st;
+            while (!at_end() && peek().kind == Token::Kind::identifier &&
+                   !(peek().column == 1 && is_section_keyword(peek().text)))
+                db_.nodes.push_back(next().text);
+        } else if (s == "BO_") {
+            return message(k);
+        } else if (s == "SG_") {
+            return Error{lexer_.where(k.line, k.column) + ": SG_ outside a message (no BO_ before it)"};
+        } else if (s == "CM_") {
+            return comment();
+        } else if (s == "BA_DEF_") {
+            return attribute_definition();
+        } else if (s == "BA_DEF_DEF_") {
+            return attribute_default();
+        } else if (s == "BA_") {
+            return attribute_value();
+        } else if (s == "VAL_TABLE_") {
+            return value_table();
+        } else if (s == "VAL_") {
+            return value_labels();
+        } else if (s == "SIG_VALTYPE_") {
+            return signal_value_type();
+        } else if (s == "BO_TX_BU_" || s == "EV_" || s == "ENVVAR_DATA_" || s == "SIG_GROUP_" || s == "SGTYPE_" ||
+                   s == "SIG_TYPE_REF_" || s == "CAT_DEF_" || s == "CAT_" || s == "FILTER" || s == "BA_DEF_REL_" ||
+                   s == "BA_REL_" || s == "BA_DEF_DEF_REL_" || s == "BA_DEF_SGTYPE_" || s == "BA_SGTYPE_" ||
+                   s == "SGTYPE_VAL_" || s == "SG_MUL_VAL_" || s == "SIGTYPE_VALTYPE_" || s == "BU_SG_REL_" ||
+                   s == "BU_EV_REL_" || s == "BU_BO_REL_" || s == "EV_DATA_") {
+            // Known sections this runtime has no use for (transmitters, environment variables,
+            // signal groups, relation attributes, extended multiplexing ranges).
+            skip_section(k, s == "SG_MUL_VAL_");
+        } else {
+            skip_section(k, true);
+        }
+        return {};
+    }
+
+    Status message(const Token& k) {
+        Message m;
+        m.line = k.line;
+        auto id = unsigned_integer("the message id", 0xFFFFFFFFu);
+        if (!id) return id.error();
+        auto name = identifier("the message name");
+        if (!name) return name.error();
+        if (Status st = punct(":"); !st) return st;
+        auto size = unsigned_integer("the message size in bytes", 64);
+        if (!size) return size.error();
+        auto sender = identifier("the sending node");
+        if (!sender) return sender.error();
+        m.extended = (*id & 0x80000000u) != 0;
+        m.id = static_cast<std::uint32_t>(*id & (m.extended ? 0x1FFFFFFFu : 0x7FFFFFFFu));
+        if (!m.extended && m.id > 0x7FF) {
+            // Vector's pseudo-message for signals without a message has id 0xC0000000 (with
+            // the extended bit); an 11-bit id above 0x7FF is a mistake.
+            return Error{lexer_.where(k.line, k.column) + ": message id " + std::to_string(m.id) +
+                         " is over 0x7FF without the extended flag (bit 31)"};
+        }
+        m.name = *name;
+        m.size = static_cast<std::uint32_t>(*size);
+        m.sender = *sender;
+        while (is_ident("SG_")) {
+            const Token sg = next();
+            auto sig = signal(m, sg);
+            if (!sig) return sig.error();
+            m.signals.push_back(std::move(*sig));
+        }
+        const bool pseudo = m.extended && m.id == 0 && *id == 0xC0000000u;
+        if (pseudo) return {};  // VECTOR__INDEPENDENT_SIG_MSG
+        if (std::any_of(db_.messages.begin(), db_.messages.end(),
+                        [&](const Message& o) { return o.id == m.id && o.extended == m.extended; }))
+            return Error{lexer_.where(k.line, k.column) + ": message id " + std::to_string(*id) + " defined twice"};
+        db_.messages.push_back(std::move(m));
+        return {};
+    }
+
+    Result<Signal> signal(const Message& m, const Token& sg) {
+        Signal s;
+        s.line = sg.line;
+        auto name = identifier("the signal name");
+        if (!name) return name.error();
+        s.name = *name;
+        // Multiplexing: "M", "m<k>" or "m<k>M" before the colon.
+        if (peek().kind == Token::Kind::identifier) {
+            const Token& mux = next();
+            const std::string& x = mux.text;
+            if (x == "M") {
+                s.multiplexor = true;
+            } else if (x.size() >= 2 && x[0] == 'm' && std::isdigit(static_cast<unsigned char>(x[1]))) {
+                std::size_t end = 1;
+                while (end < x.size() && std::isdigit(static_cast<unsigned char>(x[end]))) ++end;
+                std::uint64_t k = 0;
+                std::from_chars(x.data() + 1, x.data() + end, k);
+                s.multiplexed = k;
+                if (end < x.size()) {
+                    if (x.substr(end) != "M") return error_at(mux, "expected M, m<k> or m<k>M");
+                    s.multiplexor = true;
+                }
+            } else {
+                return error_at(mux, "expected ':' or a multiplexer indicator (M, m<k>)");
+            }
+        }
+        if (Status st = punct(":"); !st) return st.error();
+        auto start = unsigned_integer("the start bit", 511);
+        if (!start) return start.error();
+        if (Status st = punct("|"); !st) return st.error();
+        auto length = unsigned_integer("the signal length in bits", 64);
+        if (!length) return length.error();
+        if (Status st = punct("@"); !st) return st.error();
+        if (peek().kind != Token::Kind::number || (peek().text != "0" && peek().text != "1"))
+            return error_here("expected the byte order (0 Motorola, 1 Intel)");
+        s.order = next().text == "1" ? ByteOrder::intel : ByteOrder::motorola;
+        if (!is_punct("+") && !is_punct("-")) return error_here("expected the sign (+ unsigned, - signed)");
+        s.is_signed = next().text == "-";
+        if (Status st = punct("("); !st) return st.error();
+        auto factor = number("the factor");
+        if (!factor) return factor.error();
+        if (Status st = punct(","); !st) return st.error();
+        auto offset = number("the offset");
+        if (!offset) return offset.error();
+        if (Status st = punct(")"); !st) return st.error();
+        if (Status st = punct("["); !st) return st.error();
+        auto mn = number("the minimum");
+        if (!mn) return mn.error();
+        if (Status st = punct("|"); !st) return st.error();
+        auto mx = number("the maximum");
+        if (!mx) return mx.error();
+        if (Status st = punct("]"); !st) return st.error();
+        auto unit = string("the unit");
+        if (!unit) return unit.error();
+        s.start_bit = static_cast<std::uint32_t>(*start);
+        s.length = static_cast<std::uint32_t>(*length);
+        s.factor = *factor;
+        s.offset = *offset;
+        s.min = *mn;
+        s.max = *mx;
+        s.unit = *unit;
+        if (s.length == 0) return Error{lexer_.where(sg.line, sg.column) + ": signal " + s.name + " has length 0"};
+        if (s.factor == 0) return Error{lexer_.where(sg.line, sg.column) + ": signal " + s.name + " has factor 0"};
+        // Receivers: node names separated by commas (some tools use spaces), up to the next
+        // SG_ or section.
+        while (peek().kind == Token::Kind::identifier && !is_ident("SG_") &&
+               !(peek().column == 1 && is_section_keyword(peek().text))) {
+            s.receivers.push_back(next().text);
+            if (is_punct(",")) next();
+        }
+        if (Status st = check_bits(m, s, sg); !st) return st.error();
+        return s;
+    }
+
+    // The signal must lie inside the message's bytes.
+    Status check_bits(const Message& m, const Signal& s, const Token& at) const {
+        const std::uint32_t total = m.size * 8;
+        std::uint32_t lo = 0, hi = 0;  // bit span in the big-endian or little-endian numbering
+        if (s.order == ByteOrder::intel) {
+            lo = s.start_bit;
+            hi = s.start_bit + s.length - 1;
+        } else {
+            lo = (s.start_bit / 8) * 8 + (7 - s.start_bit % 8);  // big-endian index of the msb
+            hi = lo + s.length - 1;
+        }
+        if (hi >= total)
+            return Error{lexer_.where(at.line, at.column) + ": signal " + s.name + " (start bit " +
+                         std::to_string(s.start_bit) + ", " + std::to_string(s.length) + " bits) does not fit in " +
+                         m.name + "'s " + std::to_string(m.size) + " bytes"};
+        (void)lo;
+        return {};
+    }
+
+    Message* find_message(std::uint64_t dbc_id) {
+        const bool ext = (dbc_id & 0x80000000u) != 0;
+        const auto id = static_cast<std::uint32_t>(dbc_id & (ext ? 0x1FFFFFFFu : 0x7FFFFFFFu));
+        for (Message& m : db_.messages)
+            if (m.id == id && m.extended == ext) return &m;
+        return nullptr;
+    }
+    Signal* find_signal(Message* m, const std::string& name) {
+        if (!m) return nullptr;
+        for (Signal& s : m->signals)
+            if (s.name == name) return &s;
+        return nullptr;
+    }
+    // "BO_ <id>" or "SG_ <id> <name>": the message and signal referred to, with a warning (not
+    // an error) when they do not exist, as other tools do.
+    struct Target {
+        Message* message = nullptr;
+        Signal* signal = nullptr;
+        bool found = true;
+    };
+    Result<Target> message_or_signal_target(const std::string& kind, const Token& at) {
+        Target t;
+        auto id = unsigned_integer("the message id", 0xFFFFFFFFu);
+        if (!id) return id.error();
+        t.message = find_message(*id);
+        std::string what = "message " + std::to_string(*id);
+        if (kind == "SG_") {
+            auto name = identifier("the signal name");
+            if (!name) return name.error();
+            t.signal = find_signal(t.message, *name);
+            what = "signal " + *name + " of " + what;
+            t.found = t.signal != nullptr;
+        } else {
+            t.found = t.message != nullptr;
+        }
+        if (!t.found) warnings_.push_back(lexer_.where(at.line, at.column) + ": " + what + " is not defined; ignored");
+        return t;
+    }
+
+    Status comment() {
+        const Token at = peek();
+        std::string* into = nullptr;
+        std::string sink;
+        if (is_ident("BO_") || is_ident("SG_")) {
+            const std::string kind = next().text;
+            auto t = message_or_signal_target(kind, at);
+            if (!t) return t.error();
+            into = t->signal ? &t->signal->comment : t->message && kind == "BO_" ? &t->message->comment : &sink;
+        } else if (is_ident("BU_") || is_ident("EV_")) {
+            next();
+            auto n = identifier("a name");
+            if (!n) return n.error();
+            into = &sink;
+        } else {
+            into = &sink;  // the database's own comment
+        }
+        auto text = string("the comment");
+        if (!text) return text.error();
+        *into = *text;
+        return punct(";");
+    }
+
+    Status attribute_definition() {
+        AttributeDefinition d;
+        if (is_ident("BU_") || is_ident("BO_") || is_ident("SG_") || is_ident("EV_")) d.object = next().text;
+        auto name = string("the attribute name");
+        if (!name) return name.error();
+        d.name = *name;
+        auto type = identifier("the attribute type (INT, HEX, FLOAT, STRING, ENUM)");
+        if (!type) return type.error();
+        d.type = *type;
+        if (d.type == "INT" || d.type == "HEX" || d.type == "FLOAT") {
+            auto lo = number("the attribute minimum");
+            if (!lo) return lo.error();
+            auto hi = number("the attribute maximum");
+            if (!hi) return hi.error();
+        } else if (d.type == "ENUM") {
+            while (peek().kind == Token::Kind::string) {
+                d.enum_values.push_back(next().text);
+                if (is_punct(",")) next();
+            }
+        } else if (d.type != "STRING") {
+            return Error{lexer_.where(peek(0).line, peek(0).column) + ": unknown attribute type " + d.type};
+        }
+        db_.attributes.push_back(std::move(d));
+        return punct(";");
+    }
+
+    Result<AttributeValue> attribute_literal(const AttributeDefinition* def) {
+        if (peek().kind == Token::Kind::string) {
+            std::string s = next().text;
+            return AttributeValue(std::move(s));
+        }
+        auto v = number("the attribute value");
+        if (!v) return v.error();
+        if (def && def->type == "ENUM") {
+            const auto i = static_cast<std::size_t>(*v);
+            if (*v >= 0 && i < def->enum_values.size()) return AttributeValue(def->enum_values[i]);
+        }
+        return AttributeValue(*v);
+    }
+
+    const AttributeDefinition* definition(const std::string& name) const {
+        for (const auto& d : db_.attributes)
+            if (d.name == name) return &d;
+        return nullptr;
+    }
+
+    Status attribute_default() {
+        auto name = string("the attribute name");
+        if (!name) return name.error();
+        auto v = attribute_literal(definition(*name));
+        if (!v) return v.error();
+        for (auto& d : db_.attributes)
+            if (d.name == *name) d.default_value = *v;
+        return punct(";");
+    }
+
+    Status attribute_value() {
+        const Token at = peek();
+        auto name = string("the attribute name");
+        if (!name) return name.error();
+        std::map<std::string, AttributeValue>* into = nullptr;
+        std::map<std::string, AttributeValue> sink;
+        if (is_ident("BO_") || is_ident("SG_")) {
+            const std::string kind = next().text;
+            auto t = message_or_signal_target(kind, at);
+            if (!t) return t.error();
+            into = t->signal ? &t->signal->attributes : t->message && kind == "BO_" ? &t->message->attributes : &sink;
+        } else if (is_ident("BU_") || is_ident("EV_")) {
+            next();
+            auto n = identifier("a name");
+            if (!n) return n.error();
+            into = &sink;
+        } else {
+            into = &sink;
+        }
+        auto v = attribute_literal(definition(*name));
+        if (!v) return v.error();
+        (*into)[*name] = *v;
+        return punct(";");
+    }
+
+    Result<std::vector<ValueLabel>> labels() {
+        std::vector<ValueLabel> out;
+        while (peek().kind == Token::Kind::number) {
+            auto v = signed_integer("a value");
+            if (!v) return v.error();
+            auto l = string("the value's label");
+            if (!l) return l.error();
+            out.push_back({*v, *l});
+        }
+        if (Status st = punct(";"); !st) return st.error();
+        return out;
+    }
+
+    Status value_table() {
+        auto name = identifier("the value table name");
+        if (!name) return name.error();
+        auto l = labels();
+        if (!l) return l.error();
+        db_.value_tables[*name] = std::move(*l);
+        return {};
+    }
+
+    Status value_labels() {
+        const Token at = peek();
+        if (peek().kind == Token::Kind::identifier) {
+            // VAL_ for an environment variable: "VAL_ name 0 "a" ... ;".
+            next();
+            auto l = labels();
+            return l ? Status() : Status(l.error());
+        }
+        auto id = unsigned_integer("the message id", 0xFFFFFFFFu);
+        if (!id) return id.error();
+        auto name = identifier("the signal name");
+        if (!name) return name.error();
+        auto l = labels();
+        if (!l) return l.error();
+        if (Signal* s = find_signal(find_message(*id), *name))
+            s->labels = std::move(*l);
+        else
+            warnings_.push_back(lexer_.where(at.line, at.column) + ": VAL_ for signal " + *name + " of message " +
+                                std::to_string(*id) + ", which is not defined; ignored");
+        return {};
+    }
+
+    Status signal_value_type() {
+        const Token at = peek();
+        auto id = unsigned_integer("the message id", 0xFFFFFFFFu);
+        if (!id) return id.error();
+        auto name = identifier("the signal name");
+        if (!name) return name.error();
+        if (is_punct(":")) next();  // written with and without the colon
+        auto type = unsigned_integer("the value type (0 integer, 1 float, 2 double)", 3);
+        if (!type) return type.error();
+        if (Signal* s = find_signal(find_message(*id), *name)) {
+            if (*type == 1 || *type == 2) {
+                const std::uint32_t want = *type == 1 ? 32 : 64;
+                if (s->length != want)
+                    return Error{lexer_.where(at.line, at.column) + ": signal " + *name + " is " +
+                                 std::to_string(s->length) + " bits; a " + (*type == 1 ? "float" : "double") +
+                                 " needs " + std::to_string(want)};
+                s->type = *type == 1 ? ValueType::float32 : ValueType::float64;
+            } else if (*type == 3) {
+                return Error{lexer_.where(at.line, at.column) + ": value type 3 is not defined"};
+            }
+        } else {
+            warnings_.push_back(lexer_.where(at.line, at.column) + ": SIG_VALTYPE_ for signal " + *name +
+                                ", which is not defined; ignored");
+        }
+        return punct(";");
+    }
+
+    // Defaults, cycle times, FD flags; a message's multiplexing checked.
+    Result<Database> finish() {
+        const AttributeDefinition* cycle = definition("GenMsgCycleTime");
+        for (Message& m : db_.messages) {
+            std::optional<AttributeValue> v;
+            if (auto it = m.attributes.find("GenMsgCycleTime"); it != m.attributes.end())
+                v = it->second;
+            else if (cycle && cycle->default_value)
+                v = cycle->default_value;
+            if (v && std::holds_alternative<double>(*v) && std::get<double>(*v) > 0) m.cycle_time_ms = std::get<double>(*v);
+            m.fd = m.size > 8;
+            if (auto it = m.attributes.find("VFrameFormat"); it != m.attributes.end() &&
+                                                             std::holds_alternative<std::string>(it->second))
+                m.fd = m.fd || std::get<std::string>(it->second).find("FD") != std::string::npos;
+            const auto muxes = std::count_if(m.signals.begin(), m.signals.end(),
+                                             [](const Signal& s) { return s.multiplexor && !s.multiplexed; });
+            if (muxes > 1)
+                return Error{lexer_.where(m.line, 1) + ": message " + m.name + " has " + std::to_string(muxes) +
+                             " multiplexor signals (M); at most one"};
+            for (const Signal& s : m.signals)
+                if (s.multiplexed && muxes == 0)
+                    return Error{lexer_.where(s.line, 1) + ": signal " + s.name + " is multiplexed (m" +
+                                 std::to_string(*s.multiplexed) + ") but " + m.name + " has no multiplexor (M)"};
+        }
+        db_.warnings = std::move(warnings_);
+        return std::move(db_);
+    }
+
+    std::vector<Token> t_;
+    const Lexer& lexer_;
+    std::size_t i_ = 0;
+    Database db_;
+    std::vector<std::string> warnings_;
+};
+
+}  // namespace
+
+const std::string* Signal::label_of(std::int64_t raw) const {
+    for (const ValueLabel& l : labels)
+        if (l.value == raw) return &l.label;
+    return nullptr;
+}
+
+const Signal* Message::signal(std::string_view n) const {
+    for (const Signal& s : signals)
+        if (s.name == n) return &s;
+    return nullptr;
+}
+
+const Signal* Message::multiplexor() const {
+    for (const Signal& s : signals)
+        if (s.multiplexor && !s.multiplexed) return &s;
+    return nullptr;
+}
+
+const Message* Database::message(std::uint32_t id, bool extended) const {
+    for (const Message& m : messages)
+        if (m.id == id && m.extended == extended) return &m;
+    return nullptr;
+}
+
+const Message* Database::message(std::string_view n) const {
+    for (const Message& m : messages)
+        if (m.name == n) return &m;
+    return nullptr;
+}
+
+Result<Database> parse_dbc(std::string_view text, const std::string& origin) {
+    Lexer lexer(text, origin);
+    auto tokens = lexer.tokens();
+    if (!tokens) return tokens.error();
+    return Parser(std::move(*tokens), lexer).parse();
+}
+
+Result<Database> read_dbc(const std::string& path) {
+    auto text = record::read_file(path);
+    if (!text) return text.error();
+    return parse_dbc(*text, path);
+}
+
+}  // namespace vergence::devices::can

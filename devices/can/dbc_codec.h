@@ -1,0 +1,86 @@
+// Decoding and encoding CAN frames through a DBC: raw bits at a signal's place in either byte
+// order, sign extension, IEEE floats, physical = raw * factor + offset, value labels and
+// multiplexing. A CompiledMessage turns a message's signals into flat bit spans once, so
+// decoding a frame is a loop of a few byte loads and shifts per signal.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "base/result.h"
+#include "devices/can/can_frame.h"
+#include "devices/can/dbc.h"
+
+namespace vergence::devices::can {
+
+// Where a signal's bits are: the bytes it touches and how to shift them into place.
+struct BitSpan {
+    std::uint16_t first_byte = 0, last_byte = 0;  // inclusive
+    std::uint8_t shift = 0;                       // right shift of the assembled bytes
+    std::uint8_t length = 1;
+    bool motorola = false;
+    std::uint64_t mask = 1;
+};
+BitSpan bit_span(const Signal& s);
+
+std::uint64_t extract_bits(const BitSpan& b, std::span<const std::uint8_t> data);  // data holds the span
+void insert_bits(const BitSpan& b, std::span<std::uint8_t> data, std::uint64_t bits);
+
+// The raw value as an integer (sign-extended for signed signals).
+std::int64_t raw_integer(const Signal& s, std::uint64_t bits);
+// The physical value of raw bits: floats reinterpreted, integers scaled.
+double physical_value(const Signal& s, std::uint64_t bits);
+// The raw bits for a physical value: checked against the signal's [min|max] (when it has
+// one) and against what its bits can hold; rounded to the nearest raw step.
+Result<std::uint64_t> encode_value(const Signal& s, double physical);
+
+struct DecodedSignal {
+    const Signal* signal = nullptr;
+    std::uint64_t bits = 0;
+    std::int64_t raw = 0;       // raw_integer (for floats, the bits as an integer)
+    double value = 0;           // physical
+    const std::string* label = nullptr;  // VAL_ of the raw value, or nullptr
+};
+
+struct DecodedMessage {
+    const Message* message = nullptr;
+    std::vector<DecodedSignal> signals;  // in the DBC's order; multiplexed ones only when selected
+};
+
+// The message a frame carries (by id and id width) and its signals that lie within the
+// frame's data; nullopt for frames the DBC does not describe, remote and error frames.
+std::optional<DecodedMessage> decode_frame(const Database& db, const CanFrame& f);
+DecodedMessage decode_message(const Message& m, const CanFrame& f);
+
+// A frame of message `m` with the given physical values (signals not named are raw 0; a
+// multiplexed message needs its multiplexor's value, and only the signals it selects may be
+// named). Errors name the signal and the limit.
+Result<CanFrame> encode_message(const Message& m, const std::map<std::string, double>& values);
+
+// A message's signals as bit spans, for decoding many frames of one message fast.
+class CompiledMessage {
+public:
+    explicit CompiledMessage(const Message& m);
+    const Message& message() const { return *message_; }
+    // Physical values of every non-multiplexed signal, in the DBC's order, into `out` (one
+    // per signal). The frame must hold the message's bytes; false when it is shorter.
+    bool decode(std::span<const std::uint8_t> data, std::span<double> out) const;
+    std::size_t size() const { return fields_.size(); }
+
+private:
+    struct Field {
+        BitSpan span;
+        double factor, offset;
+        std::uint64_t sign_bit;  // 0 for unsigned
+        ValueType type;
+    };
+    const Message* message_;
+    std::vector<Field> fields_;
+    std::size_t min_bytes_ = 0;
+};
+
+}  // namespace vergence::devices::can

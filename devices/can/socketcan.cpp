@@ -1,0 +1,261 @@
+#include "devices/can/socketcan.h"
+
+// glibc's net/if.h before any linux/ header: both define the IFF_ flags.
+#include <net/if.h>
+#include <net/if_arp.h>
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace vergence::devices::can {
+namespace {
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+std::string no_interface_hint(const std::string& iface) {
+    return "no CAN interface " + iface + " (`ip link show` lists them; a virtual one for testing: `modprobe vcan && "
+           "ip link add dev " + iface + " type vcan && ip link set up " + iface + "`)";
+}
+
+// Interface facts through ioctls on any socket: index, flags, hardware type, MTU.
+struct InterfaceInfo {
+    int index = 0;
+    bool up = false, is_can = false;
+    int mtu = 0;
+};
+
+std::optional<InterfaceInfo> interface_info(int sock, const std::string& iface) {
+    ifreq ifr{};
+    if (iface.size() >= sizeof ifr.ifr_name) return std::nullopt;
+    std::memcpy(ifr.ifr_name, iface.c_str(), iface.size() + 1);
+    InterfaceInfo info;
+    if (ioctl(sock, SIOCGIFINDEX, &ifr) < 0) return std::nullopt;
+    info.index = ifr.ifr_ifindex;
+    if (ioctl(sock, SIOCGIFFLAGS, &ifr) == 0) info.up = (ifr.ifr_flags & IFF_UP) != 0;
+    if (ioctl(sock, SIOCGIFHWADDR, &ifr) == 0) info.is_can = ifr.ifr_hwaddr.sa_family == ARPHRD_CAN;
+    if (ioctl(sock, SIOCGIFMTU, &ifr) == 0) info.mtu = ifr.ifr_mtu;
+    return info;
+}
+
+CanFrame from_kernel(const canfd_frame& k, bool fd) {
+    CanFrame f;
+    f.extended = (k.can_id & CAN_EFF_FLAG) != 0;
+    f.rtr = (k.can_id & CAN_RTR_FLAG) != 0;
+    f.error = (k.can_id & CAN_ERR_FLAG) != 0;
+    f.id = k.can_id & (f.error ? CAN_ERR_MASK : f.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+    f.fd = fd;
+    f.len = std::min<std::uint8_t>(k.len, fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN);
+    if (fd) {
+        f.brs = (k.flags & CANFD_BRS) != 0;
+        f.esi = (k.flags & CANFD_ESI) != 0;
+    }
+    if (!f.rtr) std::memcpy(f.data.data(), k.data, f.len);
+    return f;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<SocketCanTransport>> SocketCanTransport::open(const std::string& iface, Clock& clock,
+                                                                     SocketCanOptions o) {
+    const int s = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+    if (s < 0) {
+        const int e = errno;
+        if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
+            return Error{"this kernel has no CAN sockets (" + errno_text(e) +
+                         "): load them with `modprobe can-raw`; for testing without hardware also `modprobe vcan`"};
+        if (e == EPERM || e == EACCES)
+            return Error{"permission denied opening a CAN socket for " + iface + " (" + errno_text(e) + ")"};
+        return Error{"cannot open a CAN socket for " + iface + ": " + errno_text(e)};
+    }
+    auto fail = [&](std::string message) {
+        ::close(s);
+        return Error{std::move(message)};
+    };
+    const auto info = interface_info(s, iface);
+    if (!info) return fail(no_interface_hint(iface));
+    if (!info->is_can) return fail(iface + " is not a CAN interface");
+    if (!info->up) return fail("CAN interface " + iface + " is down: `ip link set up " + iface + "`");
+    const bool fd = o.fd && info->mtu == CANFD_MTU;
+    const int on = 1, off = 0;
+    if (fd && setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) < 0)
+        return fail("cannot enable CAN FD frames on " + iface + ": " + errno_text(errno));
+    if (o.error_frames) {
+        const can_err_mask_t all = CAN_ERR_MASK;
+        if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &all, sizeof all) < 0)
+            return fail("cannot receive error frames on " + iface + ": " + errno_text(errno));
+    }
+    if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, o.receive_own ? &on : &off, sizeof on) < 0)
+        return fail("CAN_RAW_RECV_OWN_MSGS on " + iface + ": " + errno_text(errno));
+    if (setsockopt(s, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on) < 0)
+        return fail("SO_TIMESTAMP on " + iface + ": " + errno_text(errno));
+    setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);  // drop counts; best effort
+    // Past net.core.rmem_max only with CAP_NET_ADMIN (SO_RCVBUFFORCE); otherwise up to it.
+    if (o.receive_buffer_bytes > 0 &&
+        setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &o.receive_buffer_bytes, sizeof o.receive_buffer_bytes) < 0)
+        setsockopt(s, SOL_SOCKET, SO_RCVBUF, &o.receive_buffer_bytes, sizeof o.receive_buffer_bytes);
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = info->index;
+    if (bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
+        const int e = errno;
+        if (e == EPERM || e == EACCES) return fail("permission denied binding to " + iface + " (" + errno_text(e) + ")");
+        if (e == ENODEV) return fail(no_interface_hint(iface));
+        return fail("cannot bind to " + iface + ": " + errno_text(e));
+    }
+    return std::unique_ptr<SocketCanTransport>(new SocketCanTransport(s, iface, info->index, fd, clock));
+}
+
+SocketCanTransport::~SocketCanTransport() { ::close(sock_); }
+
+Result<std::optional<CanFrame>> SocketCanTransport::read(Duration timeout) {
+    pollfd p{sock_, POLLIN, 0};
+    const int ms = timeout <= 0 ? 0 : static_cast<int>((timeout + kNanosPerMilli - 1) / kNanosPerMilli);
+    const int n = ::poll(&p, 1, ms);
+    if (n < 0) {
+        if (errno == EINTR) return std::optional<CanFrame>();
+        return Error{interface_ + ": poll failed: " + errno_text(errno)};
+    }
+    if (n == 0) return std::optional<CanFrame>();
+    canfd_frame k{};
+    iovec iov{&k, sizeof k};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t got = recvmsg(sock_, &msg, MSG_DONTWAIT);
+    if (got < 0) {
+        const int e = errno;
+        if (e == EAGAIN || e == EINTR) return std::optional<CanFrame>();
+        // The kernel reports a bound interface that goes down (ENETDOWN) once, and keeps the
+        // socket bound: traffic resumes when it comes back up. ENODEV: it is gone.
+        if (e == ENETDOWN) return std::optional<CanFrame>();
+        if (e == ENODEV) return Error{"CAN interface " + interface_ + " went away"};
+        return Error{interface_ + ": read failed: " + errno_text(e)};
+    }
+    if (got != CAN_MTU && got != CANFD_MTU)
+        return Error{interface_ + ": a read of " + std::to_string(got) + " bytes is neither a CAN (16) nor a CAN FD (72) frame"};
+    CanFrame f = from_kernel(k, got == CANFD_MTU);
+    const Time now = clock_.now();
+    f.arrival = now;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level != SOL_SOCKET) continue;
+        if (c->cmsg_type == SO_TIMESTAMP) {
+            timeval tv{};
+            std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+            f.kernel_ns = static_cast<std::int64_t>(tv.tv_sec) * kNanosPerSecond + tv.tv_usec * 1000;
+            // On the timeline: as long before now as the kernel stamp is before the wall clock.
+            // The two clock reads are not one instant: keep arrivals in the kernel's order.
+            f.arrival = std::max(last_arrival_, now - std::max<Duration>(0, realtime_age(f.kernel_ns)));
+        } else if (c->cmsg_type == SO_RXQ_OVFL) {
+            std::uint32_t dropped = 0;
+            std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+            drops_.store(dropped, std::memory_order_relaxed);
+        }
+    }
+    last_arrival_ = f.arrival;
+    received_.fetch_add(1, std::memory_order_relaxed);
+    return std::optional<CanFrame>(f);
+}
+
+Status SocketCanTransport::write(const CanFrame& f) {
+    if (f.fd && !fd_) return Error{interface_ + " does not take CAN FD frames: `ip link set " + interface_ + " mtu 72`"};
+    if (f.fd ? (f.len > CANFD_MAX_DLEN || !valid_fd_length(f.len)) : f.len > CAN_MAX_DLEN)
+        return Error{interface_ + ": cannot send a frame of " + std::to_string(f.len) + " bytes"};
+    canfd_frame k{};
+    k.can_id = can_id_with_flags(f);
+    k.len = f.len;
+    if (f.fd) k.flags = static_cast<std::uint8_t>((f.brs ? CANFD_BRS : 0) | (f.esi ? CANFD_ESI : 0));
+    if (!f.rtr) std::memcpy(k.data, f.data.data(), f.len);
+    const std::size_t size = f.fd ? CANFD_MTU : CAN_MTU;
+    // Back-pressure: a full transmit queue says ENOBUFS (poll does not wait for room on CAN
+    // sockets), so wait a little and retry, for up to 100 ms.
+    for (int attempt = 0; attempt < 200; ++attempt) {
+        const ssize_t n = ::send(sock_, &k, size, MSG_DONTWAIT);
+        if (n == static_cast<ssize_t>(size)) {
+            sent_.fetch_add(1, std::memory_order_relaxed);
+            return {};
+        }
+        const int e = n < 0 ? errno : EIO;
+        if (e == ENOBUFS || e == EAGAIN) {
+            retries_.fetch_add(1, std::memory_order_relaxed);
+            pollfd p{sock_, POLLOUT, 0};
+            ::poll(&p, 1, 0);
+            timespec ts{0, 500'000};
+            nanosleep(&ts, nullptr);
+            continue;
+        }
+        if (e == EINTR) continue;
+        if (e == ENETDOWN) return Error{"CAN interface " + interface_ + " is down: `ip link set up " + interface_ + "`"};
+        if (e == ENODEV || e == ENXIO) return Error{"CAN interface " + interface_ + " went away"};
+        return Error{interface_ + ": send failed: " + errno_text(e)};
+    }
+    failures_.fetch_add(1, std::memory_order_relaxed);
+    return Error{interface_ + ": transmit queue full for 100 ms (ENOBUFS); frame " + std::to_string(f.id) + " not sent"};
+}
+
+Status SocketCanTransport::set_filters(std::span<const CanFilter> filters) {
+    std::vector<can_filter> k;
+    for (const CanFilter& f : filters)
+        k.push_back({f.inverted ? (f.id | CAN_INV_FILTER) : f.id, f.mask});
+    // No filters: everything (SocketCAN's default is one filter that passes all).
+    if (k.empty()) k.push_back({0, 0});
+    if (setsockopt(sock_, SOL_CAN_RAW, CAN_RAW_FILTER, k.data(), static_cast<socklen_t>(k.size() * sizeof(can_filter))) < 0)
+        return Error{interface_ + ": cannot set " + std::to_string(k.size()) + " filters: " + errno_text(errno)};
+    return {};
+}
+
+SocketCanCounters SocketCanTransport::counters() const {
+    return {received_.load(), sent_.load(), retries_.load(), failures_.load(), drops_.load()};
+}
+
+int can_interface_up(const std::string& iface) {
+    const int s = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (s < 0) return 0;
+    const auto info = interface_info(s, iface);
+    ::close(s);
+    return info && info->up && info->is_can ? info->index : 0;
+}
+
+SocketCanSource::SocketCanSource(std::vector<DeviceDescriptor> devices, Clock& clock, SocketCanOptions options,
+                                 Duration poll_interval)
+    : clock_(clock), options_(options), interval_(poll_interval) {
+    for (auto& d : devices) {
+        d.transport = TransportKind::can;
+        d.source = "socketcan";
+        entries_.push_back({std::move(d), 0});
+    }
+}
+
+std::vector<HotplugEvent> SocketCanSource::poll(Time now) {
+    std::vector<HotplugEvent> out;
+    if (checked_ && now < next_check_) return out;
+    checked_ = true;
+    next_check_ = now + interval_;
+    for (Entry& e : entries_) {
+        const int index = can_interface_up(e.device.path);
+        if (index == e.ifindex) continue;
+        if (e.ifindex) out.push_back({HotplugEvent::Kind::removed, e.device});
+        if (index) out.push_back({HotplugEvent::Kind::added, e.device});
+        e.ifindex = index;
+    }
+    return out;
+}
+
+Result<Transport> SocketCanSource::open(const DeviceDescriptor& d) {
+    auto t = SocketCanTransport::open(d.path, clock_, options_);
+    if (!t) return t.error();
+    Transport tr;
+    tr.can = std::move(*t);
+    return tr;
+}
+
+}  // namespace vergence::devices::can

@@ -1,0 +1,25 @@
+// libFuzzer target for candump logs: the reader, and for every frame it accepts, the frame
+// written back in candump's notation must read back as the same frame (else abort). Error
+// frames are described too. Seeded with examples/can/drive.log and tests/fuzz/seeds.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "devices/can/can_frame.h"
+#include "devices/record/candump.h"
+
+using namespace vergence::devices;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    const std::string_view text(reinterpret_cast<const char*>(data), size);
+    auto log = record::parse_candump(text, "fuzz.log");
+    if (!log) return 0;
+    for (const record::CanLogEntry& e : log->entries) {
+        const std::string again = record::format_can_frame(e.frame);
+        auto back = record::parse_can_frame(again);
+        if (!back || !(*back == e.frame)) std::abort();
+        if (e.frame.error) (void)describe_error_frame(e.frame);
+    }
+    return 0;
+}

@@ -1,0 +1,322 @@
+// The DBC parser and codec against the shared DBC examples and tests/data/can/hard_cases.dbc,
+// whose expected values are worked out by hand in the file's comments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "devices/can/dbc.h"
+#include "devices/can/dbc_codec.h"
+#include "tests/support/process.h"
+
+using namespace vergence;
+using namespace vergence::devices;
+using namespace vergence::devices::can;
+
+namespace {
+
+Database load(const std::string& name) {
+    auto db = read_dbc(test::source_dir() + "/tests/data/can/" + name);
+    EXPECT_TRUE(db) << db.error().message;
+    return db ? std::move(*db) : Database{};
+}
+
+CanFrame frame(std::uint32_t id, std::vector<std::uint8_t> bytes, bool extended = false) {
+    CanFrame f;
+    f.id = id;
+    f.extended = extended;
+    f.len = static_cast<std::uint8_t>(bytes.size());
+    f.fd = bytes.size() > 8;
+    std::copy(bytes.begin(), bytes.end(), f.data.begin());
+    return f;
+}
+
+double value(const DecodedMessage& m, const std::string& signal) {
+    for (const auto& s : m.signals)
+        if (s.signal->name == signal) return s.value;
+    ADD_FAILURE() << "no signal " << signal;
+    return NAN;
+}
+
+bool has(const DecodedMessage& m, const std::string& signal) {
+    for (const auto& s : m.signals)
+        if (s.signal->name == signal) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(Dbc, MotohawkExampleMessage) {
+    const Database db = load("motohawk.dbc");
+    EXPECT_EQ(db.version, "1.0");
+    EXPECT_EQ(db.nodes, (std::vector<std::string>{"PCM1", "FOO"}));
+    ASSERT_EQ(db.messages.size(), 1u);
+    const Message& m = db.messages[0];
+    EXPECT_EQ(m.id, 496u);
+    EXPECT_EQ(m.name, "ExampleMessage");
+    EXPECT_EQ(m.comment, "Example message used as template in MotoHawk models.");
+    EXPECT_FALSE(m.cycle_time_ms);  // GenMsgCycleTime defaults to 0: none
+    const Signal* t = m.signal("Temperature");
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->order, ByteOrder::motorola);
+    EXPECT_TRUE(t->is_signed);
+    EXPECT_EQ(t->receivers, (std::vector<std::string>{"PCM1", "FOO"}));
+    EXPECT_EQ(t->unit, "degK");
+    // The issue's example: c0 06 e0 00 00 00 00 00 is Temperature 250.55, AverageRadius 3.2,
+    // Enable 1 ("Enabled").
+    const auto d = decode_frame(db, frame(496, {0xc0, 0x06, 0xe0, 0, 0, 0, 0, 0}));
+    ASSERT_TRUE(d);
+    EXPECT_NEAR(value(*d, "Temperature"), 250.55, 1e-9);
+    EXPECT_NEAR(value(*d, "AverageRadius"), 3.2, 1e-12);
+    EXPECT_EQ(value(*d, "Enable"), 1.0);
+    for (const auto& s : d->signals)
+        if (s.signal->name == "Enable") {
+            ASSERT_TRUE(s.label);
+            EXPECT_EQ(*s.label, "Enabled");
+        }
+}
+
+TEST(Dbc, SocialledgeSignedEnumsAndMultiplexing) {
+    const Database db = load("socialledge.dbc");
+    EXPECT_EQ(db.nodes.size(), 5u);
+    EXPECT_EQ(db.messages.size(), 5u);
+    EXPECT_EQ(db.message("DRIVER_HEARTBEAT")->comment, "Sync message used to synchronize the controllers");
+    EXPECT_EQ(db.message("DRIVER_HEARTBEAT")->cycle_time_ms, 1000.0);
+    EXPECT_EQ(db.message("MOTOR_CMD")->cycle_time_ms, 100.0);
+    // MOTOR_CMD 0x35: steer = low nibble 5, signed 4 bits, offset -5 -> 0; drive = 3.
+    auto d = decode_frame(db, frame(101, {0x35}));
+    ASSERT_TRUE(d);
+    EXPECT_EQ(value(*d, "MOTOR_CMD_steer"), 0.0);
+    EXPECT_EQ(value(*d, "MOTOR_CMD_drive"), 3.0);
+    // 0x3A: steer nibble 0xA = -6 -> -11.
+    d = decode_frame(db, frame(101, {0x3A}));
+    EXPECT_EQ(value(*d, "MOTOR_CMD_steer"), -11.0);
+    // SENSOR_SONARS, mux 0: err_count = 1 (bits 4..15), left = 0x064 = 100 -> 10.0.
+    d = decode_frame(db, frame(200, {0x10, 0x00, 0x64, 0x00, 0, 0, 0, 0}));
+    ASSERT_TRUE(d);
+    EXPECT_EQ(value(*d, "SENSOR_SONARS_mux"), 0.0);
+    EXPECT_EQ(value(*d, "SENSOR_SONARS_err_count"), 1.0);
+    EXPECT_NEAR(value(*d, "SENSOR_SONARS_left"), 10.0, 1e-12);
+    EXPECT_FALSE(has(*d, "SENSOR_SONARS_no_filt_left"));
+    // Mux 1 selects the no_filt signals instead.
+    d = decode_frame(db, frame(200, {0x01, 0x00, 0x64, 0x00, 0, 0, 0, 0}));
+    EXPECT_TRUE(has(*d, "SENSOR_SONARS_no_filt_left"));
+    EXPECT_FALSE(has(*d, "SENSOR_SONARS_left"));
+    // Value labels.
+    d = decode_frame(db, frame(100, {0x02}));
+    ASSERT_TRUE(d->signals[0].label);
+    EXPECT_EQ(*d->signals[0].label, "DRIVER_HEARTBEAT_cmd_REBOOT");
+}
+
+TEST(Dbc, HardCasesWorkedOutByHand) {
+    const Database db = load("hard_cases.dbc");
+    EXPECT_TRUE(db.warnings.empty());
+    const auto d = decode_frame(db, frame(0x123, {0x0A, 0xCC, 0xFF, 0x30, 0x50, 0x34, 0x02, 0x80}));
+    ASSERT_TRUE(d);
+    EXPECT_EQ(value(*d, "MotoCross"), 691.0);
+    EXPECT_EQ(value(*d, "MotoSigned"), -16.5);
+    EXPECT_NEAR(value(*d, "IntelCross"), 90.29, 1e-9);
+    EXPECT_EQ(value(*d, "IntelSigned"), -128.0);
+    EXPECT_EQ(db.message("Mixed")->cycle_time_ms, 10.0);
+    EXPECT_EQ(db.message("Mixed")->signal("MotoSigned")->comment, "A signed Motorola signal");
+
+    // The 29-bit id, and a float: an 11-bit frame with the same low bits is another message.
+    const Message* ext = db.message("Extended");
+    ASSERT_TRUE(ext);
+    EXPECT_TRUE(ext->extended);
+    EXPECT_EQ(ext->id, 0x18FF1234u);
+    EXPECT_EQ(ext->cycle_time_ms, 100.0);  // the default
+    auto e = decode_frame(db, frame(0x18FF1234u, {0x00, 0x00, 0x48, 0x41, 7, 0, 0, 0}, true));
+    ASSERT_TRUE(e);
+    EXPECT_EQ(value(*e, "Speed"), 12.5);
+    EXPECT_EQ(value(*e, "Flags"), 7.0);
+    EXPECT_FALSE(decode_frame(db, frame(0x234, {0, 0, 0, 0, 0, 0, 0, 0})));
+
+    auto p = decode_frame(db, frame(300, {0xC0, 0x02, 0, 0, 0, 0, 0, 0}));
+    ASSERT_TRUE(p);
+    EXPECT_EQ(value(*p, "Value"), -2.25);
+
+    auto m = decode_frame(db, frame(512, {0x02, 0xF6, 0xFF, 0, 0, 0, 0, 0x07}));
+    ASSERT_TRUE(m);
+    EXPECT_EQ(value(*m, "Sel"), 2.0);
+    EXPECT_NEAR(value(*m, "B"), -1.0, 1e-12);
+    EXPECT_EQ(value(*m, "Always"), 7.0);
+    EXPECT_FALSE(has(*m, "A"));
+    EXPECT_FALSE(db.message("Muxed")->cycle_time_ms);  // its own 0 overrides the default 100
+
+    const Message* fd = db.message("FdBig");
+    ASSERT_TRUE(fd);
+    EXPECT_TRUE(fd->fd);
+    std::vector<std::uint8_t> big(64, 0);
+    big[62] = 0xB0;
+    big[63] = 0xA9;
+    big[60] = 0x12;
+    big[61] = 0x34;
+    big[0] = 0x0F;
+    auto f = decode_frame(db, frame(1024, big));
+    ASSERT_TRUE(f);
+    EXPECT_EQ(value(*f, "Far"), 2715.0);
+    EXPECT_EQ(value(*f, "FarMoto"), 4660.0);
+    for (const auto& s : f->signals)
+        if (s.signal->name == "Gear") {
+            ASSERT_TRUE(s.label);
+            EXPECT_EQ(*s.label, "Invalid");
+        }
+    EXPECT_EQ(std::get<double>(fd->signal("Gear")->attributes.at("GenSigStartValue")), 3.0);
+    EXPECT_EQ(db.value_tables.at("Gears").size(), 3u);
+    // A classic frame shorter than the message: only the signals inside it decode.
+    auto shortf = decode_frame(db, frame(0x123, {0x0A, 0xCC}));
+    ASSERT_TRUE(shortf);
+    EXPECT_EQ(value(*shortf, "MotoCross"), 691.0);
+    EXPECT_FALSE(has(*shortf, "IntelSigned"));
+}
+
+TEST(Dbc, EncodeWritesTheHandWorkedBytes) {
+    const Database db = load("hard_cases.dbc");
+    auto f = encode_message(*db.message("Mixed"),
+                            {{"MotoCross", 691}, {"MotoSigned", -16.5}, {"IntelCross", 90.29}, {"IntelSigned", -128}});
+    ASSERT_TRUE(f) << f.error().message;
+    const std::vector<std::uint8_t> want{0x0A, 0xCC, 0xFF, 0x30, 0x50, 0x34, 0x02, 0x80};
+    EXPECT_EQ(std::vector<std::uint8_t>(f->data.begin(), f->data.begin() + f->len), want);
+    auto m = encode_message(*db.message("Muxed"), {{"Sel", 2}, {"B", -1.0}, {"Always", 7}});
+    ASSERT_TRUE(m);
+    EXPECT_EQ(std::vector<std::uint8_t>(m->data.begin(), m->data.begin() + 8),
+              (std::vector<std::uint8_t>{0x02, 0xF6, 0xFF, 0, 0, 0, 0, 0x07}));
+    // A signal the multiplexor does not select, a value out of range, a value too big for
+    // the bits: each an error that names the signal.
+    auto wrong = encode_message(*db.message("Muxed"), {{"Sel", 2}, {"A", 5}});
+    ASSERT_FALSE(wrong);
+    EXPECT_NE(wrong.error().message.find("only when the multiplexor is 1"), std::string::npos);
+    auto range = encode_message(*db.message("Mixed"), {{"MotoCross", 1024}});
+    ASSERT_FALSE(range);
+    EXPECT_NE(range.error().message.find("MotoCross"), std::string::npos);
+    EXPECT_NE(range.error().message.find("outside its range"), std::string::npos);
+    const Database sl = load("socialledge.dbc");
+    auto bits = encode_message(*sl.message("IO_DEBUG"), {{"IO_DEBUG_test_unsigned", 256}});  // [0|0]: no range, 8 bits
+    ASSERT_FALSE(bits);
+    EXPECT_NE(bits.error().message.find("beyond its 8 unsigned bits"), std::string::npos);
+    auto fd = encode_message(*db.message("FdBig"), {{"Far", 2715}, {"FarMoto", 4660}});
+    ASSERT_TRUE(fd);
+    EXPECT_TRUE(fd->fd);
+    EXPECT_EQ(fd->len, 64);
+    EXPECT_EQ(fd->data[62], 0xB0);
+    EXPECT_EQ(fd->data[63], 0xA9);
+    EXPECT_EQ(fd->data[60], 0x12);
+    EXPECT_EQ(fd->data[61], 0x34);
+}
+
+// Every signal of every database: encoded at its minimum, its maximum and random values in
+// between, then decoded, gives the value back (to half a raw step), and leaves every other
+// signal's bits alone.
+TEST(Dbc, RoundTripEverySignal) {
+    std::mt19937_64 rng(7);
+    for (const char* file : {"motohawk.dbc", "socialledge.dbc", "hard_cases.dbc"}) {
+        const Database db = load(file);
+        for (const Message& m : db.messages) {
+            for (const Signal& s : m.signals) {
+                SCOPED_TRACE(std::string(file) + " " + m.name + "." + s.name);
+                // What the bits hold (52 bits of a double at most, for the test's arithmetic),
+                // within the DBC's range where it has one: socialledge's MOTOR_CMD_steer says
+                // [-5|5] but its 4 signed bits with offset -5 reach only -13..2.
+                const int n = static_cast<int>(std::min<std::uint32_t>(s.length, 52));
+                const double rlo = s.is_signed ? -std::ldexp(1.0, n - 1) : 0,
+                             rhi = s.is_signed ? std::ldexp(1.0, n - 1) - 1 : std::ldexp(1.0, n) - 1;
+                double lo = rlo * s.factor + s.offset, hi = rhi * s.factor + s.offset;
+                if (lo > hi) std::swap(lo, hi);
+                if (s.type != ValueType::integer) lo = -1e6, hi = 1e6;
+                if (s.has_range()) lo = std::max(lo, s.min), hi = std::min(hi, s.max);
+                std::vector<double> values{lo, hi};
+                std::uniform_real_distribution<double> u(lo, hi);
+                for (int i = 0; i < 20; ++i) values.push_back(u(rng));
+                for (double v : values) {
+                    std::map<std::string, double> in{{s.name, v}};
+                    if (s.multiplexed) in[m.multiplexor()->name] = static_cast<double>(*s.multiplexed);
+                    // Random bytes under the signal: its neighbours must survive.
+                    auto bits = encode_value(s, v);
+                    ASSERT_TRUE(bits) << bits.error().message << " at " << v;
+                    CanFrame f;
+                    f.len = static_cast<std::uint8_t>(m.size);
+                    for (std::size_t k = 0; k < m.size; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
+                    const CanFrame before = f;
+                    insert_bits(bit_span(s), {f.data.data(), f.len}, *bits);
+                    const double back = physical_value(s, extract_bits(bit_span(s), f.bytes()));
+                    const double step = s.type == ValueType::integer ? std::abs(s.factor) / 2 : std::abs(v) * 1e-6;
+                    EXPECT_NEAR(back, v, step + 1e-9) << "at " << v;
+                    // Bits outside the signal unchanged: clear the signal in both and compare.
+                    CanFrame a = f, b = before;
+                    insert_bits(bit_span(s), {a.data.data(), a.len}, 0);
+                    insert_bits(bit_span(s), {b.data.data(), b.len}, 0);
+                    EXPECT_EQ(a, b);
+                    auto whole = encode_message(m, in);
+                    ASSERT_TRUE(whole) << whole.error().message;
+                    const DecodedMessage d = decode_message(m, *whole);
+                    EXPECT_NEAR(value(d, s.name), v, step + 1e-9);
+                }
+            }
+        }
+    }
+}
+
+TEST(Dbc, CompiledDecodeAgreesWithTheSignalDecoder) {
+    const Database db = load("hard_cases.dbc");
+    std::mt19937 rng(3);
+    for (const Message& m : db.messages) {
+        const CompiledMessage c(m);
+        std::vector<double> out(c.size());
+        for (int i = 0; i < 200; ++i) {
+            CanFrame f;
+            f.len = static_cast<std::uint8_t>(m.size);
+            for (std::size_t k = 0; k < m.size; ++k) f.data[k] = static_cast<std::uint8_t>(rng());
+            ASSERT_TRUE(c.decode(f.bytes(), out));
+            const DecodedMessage d = decode_message(m, f);
+            std::size_t j = 0;
+            for (const Signal& s : m.signals) {
+                if (s.multiplexed) continue;
+                const double want = value(d, s.name);
+                if (std::isnan(want))
+                    EXPECT_TRUE(std::isnan(out[j]));
+                else
+                    EXPECT_EQ(out[j], want) << m.name << "." << s.name;
+                ++j;
+            }
+        }
+    }
+}
+
+TEST(Dbc, MalformedInputNamesLineAndColumn) {
+    auto bad_order = parse_dbc("BO_ 1 Foo: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n", "bad.dbc");
+    ASSERT_FALSE(bad_order);
+    EXPECT_EQ(bad_order.error().message.rfind("bad.dbc:2:14: expected the byte order", 0), 0u) << bad_order.error().message;
+    auto unclosed = parse_dbc("VERSION \"1.0\n", "u.dbc");
+    ASSERT_FALSE(unclosed);
+    EXPECT_EQ(unclosed.error().message.rfind("u.dbc:1:9: string not closed", 0), 0u) << unclosed.error().message;
+    auto no_colon = parse_dbc("VERSION \"\"\nBO_ 5 Foo 8 X\n", "c.dbc");
+    ASSERT_FALSE(no_colon);
+    EXPECT_EQ(no_colon.error().message, "c.dbc:2:11: expected ':', found '8'");
+    auto too_long = parse_dbc("BO_ 5 Foo: 2 X\n SG_ S : 8|9@1+ (1,0) [0|0] \"\" X\n", "l.dbc");
+    ASSERT_FALSE(too_long);
+    EXPECT_NE(too_long.error().message.find("does not fit in Foo's 2 bytes"), std::string::npos);
+    auto moto_out = parse_dbc("BO_ 5 Foo: 1 X\n SG_ S : 3|5@0+ (1,0) [0|0] \"\" X\n", "m.dbc");
+    ASSERT_FALSE(moto_out);  // msb bit 3, 5 bits downwards: bits 3..0 then byte 1
+    auto big_id = parse_dbc("BO_ 4096 Foo: 1 X\n", "i.dbc");
+    ASSERT_FALSE(big_id);
+    EXPECT_NE(big_id.error().message.find("over 0x7FF without the extended flag"), std::string::npos);
+    auto bad_float = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|16@1+ (1,0) [0|0] \"\" X\nSIG_VALTYPE_ 5 S : 1;\n", "f.dbc");
+    ASSERT_FALSE(bad_float);
+    EXPECT_NE(bad_float.error().message.find("needs 32"), std::string::npos);
+    auto stray = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n$\n", "s.dbc");
+    ASSERT_FALSE(stray);
+    EXPECT_EQ(stray.error().message, "s.dbc:3:1: unexpected character '$'");
+}
+
+TEST(Dbc, UnknownSectionsAreSkippedNotFatal) {
+    auto db = parse_dbc("VERSION \"\"\nBO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
+                        "EV_ Env: 0 [0|1] \"\" 0 1 DUMMY_NODE_VECTOR0 Vector__XXX;\n"
+                        "SOMETHING_NEW_ 1 2 \"three\";\nSIG_GROUP_ 5 G 1 : S;\nBO_TX_BU_ 5 : X,Y;\n"
+                        "CM_ SG_ 5 S \"kept\";\n",
+                        "u.dbc");
+    ASSERT_TRUE(db) << db.error().message;
+    EXPECT_EQ(db->messages[0].signals[0].comment, "kept");
+    ASSERT_EQ(db->warnings.size(), 1u);
+    EXPECT_EQ(db->warnings[0], "u.dbc:5:1: SOMETHING_NEW_ skipped");
+}
