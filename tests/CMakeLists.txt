@@ -56,7 +56,7 @@ vergence_test(integration_render
   LIBS vergence_sims LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
-          integration/hid_decode_cli_test.cpp
+          integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS cli)
 
 add_test(NAME module_includes

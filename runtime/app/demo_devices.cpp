@@ -171,6 +171,10 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
                 return tr;
             });
         } else {
+            // Say now why the device may not come (no CAN in the kernel, no such interface,
+            // down); the source binds it whenever the interface is there and up.
+            if (auto probe = devices::can::SocketCanTransport::open(d.path, clock); !probe)
+                std::fprintf(stderr, "vergence: warning: %s; the demo runs and waits for it\n", probe.error().message.c_str());
             dd.hub->add_source(std::make_unique<devices::can::SocketCanSource>(std::vector{d}, clock));
         }
     }

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -162,6 +163,65 @@ TEST(CommittedSessions, ControllerFlightPassesItsCheck) {
                              scratch_dir("committed_controller_flight")});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("check: all 113 frames equal"), std::string::npos) << r.out;
+}
+
+// The example wheel and pedals (examples/can) drive the demo from a candump log; the
+// recording carries the CAN stream, the description and the DBC, and replays pixel for pixel.
+TEST(CanSession, TheExampleWheelDrivesTheDemoAndReplaysIdentically) {
+    const std::string dir = scratch_dir("can_session"), ex = source_dir() + "/examples/can/";
+    const auto rec = vergence({"record", "--out", dir + "/session", "--duration", "3", "--", "demo", "helicopter", "--can",
+                               ex + "wheel.json", "--can-log", ex + "drive.log", "--size", "96x54", "--no-frames",
+                               "--headless", "--out", dir + "/live"});
+    ASSERT_EQ(rec.exit_code, 0) << rec.err;
+    const json session = load(dir + "/session/session.json");
+    ASSERT_EQ(session["devices"].size(), 2u);
+    EXPECT_EQ(session["devices"][1]["kind"], "can");
+    EXPECT_EQ(session["devices"][1]["interface"], "vcan0");
+    EXPECT_EQ(session["devices"][1]["stream"], "controller.log");
+    EXPECT_TRUE(std::ifstream(dir + "/session/wheel.dbc").good());
+    EXPECT_EQ(load(dir + "/session/can-device.json")["dbc"], "wheel.dbc");
+
+    const auto rp = vergence({"replay", dir + "/session", "--max-speed", "--write-expected", dir + "/expected.json", "--out",
+                              dir + "/replay"});
+    ASSERT_EQ(rp.exit_code, 0) << rp.err;
+    const json live = load(dir + "/live/stats.json"), replay = load(dir + "/replay/stats.json");
+    ASSERT_EQ(live["frame_hashes"].size(), 270u);
+    EXPECT_EQ(replay["frame_hashes"], live["frame_hashes"]);
+
+    // Frame 180 opens at 2 s: the last WheelState before it is k = 199 of make_drive_log.py
+    // (the frames at exactly 2.0 s arrive with the slot), 90 sin(2 pi t / 8) degrees onto [-450, 450] -> [-1, 1].
+    const json e = load(dir + "/expected.json");
+    const double steering = e["frames"][180]["channels"]["controller/steering"].get<double>();
+    bool matched = false;
+    for (int k : {199, 200}) {
+        const double deg = std::round(90 * std::sin(2 * M_PI * (k / 100.0) / 8) / 0.1) * 0.1;
+        matched |= std::abs(steering - ((deg + 450) / 900 * 2 - 1)) < 1e-9;
+    }
+    EXPECT_TRUE(matched) << steering;
+    // The right paddle (2.0 s to 2.1 s) is button 1: the output mode moved on.
+    EXPECT_EQ(replay["per_frame"][0]["mode"], "anaglyph");
+    EXPECT_EQ(replay["per_frame"].back()["mode"], "anaglyph-plain");
+    // And the wheel moved the viewer: without it the last frame differs.
+    const auto still = vergence({"demo", "helicopter", "--frames", "270", "--size", "96x54", "--no-frames", "--headless",
+                                 "--out", dir + "/still"});
+    ASSERT_EQ(still.exit_code, 0) << still.err;
+    EXPECT_NE(load(dir + "/still/stats.json")["frame_hashes"].back(), live["frame_hashes"].back());
+    EXPECT_EQ(load(dir + "/still/stats.json")["frame_hashes"][0], live["frame_hashes"][0]);
+}
+
+TEST(CanSession, ACanLogNeedsItsDevice) {
+    const auto r = vergence({"demo", "helicopter", "--can-log", source_dir() + "/examples/can/drive.log", "--frames", "1",
+                             "--no-render"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--can-log needs --can"), std::string::npos) << r.err;
+}
+
+TEST(CanSession, AMissingInterfaceIsSaidAndTheDemoRunsOn) {
+    const auto r = vergence({"demo", "helicopter", "--can", source_dir() + "/examples/can/wheel.json", "--frames", "3",
+                             "--no-render", "--headless", "--out", scratch_dir("can_missing")});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("vergence: warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("the demo runs and waits for it"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "base/clock.h"
 #include "devices/can/can_device.h"
+#include "devices/can/socketcan.h"
 #include "sims/simulated_can_bus.h"
 #include "tests/support/process.h"
 
@@ -216,4 +217,17 @@ TEST(CanDevice, DescriptionErrorsNameTheEntry) {
     auto json = parse_can_device("{\"name\": ", dir + "x.json");
     ASSERT_FALSE(json);
     EXPECT_NE(json.error().message.find("not valid JSON"), std::string::npos);
+}
+
+// On a machine without CAN in its kernel (this project's CI) or without the interface, the
+// error says what to do.
+TEST(SocketCan, OpeningWithoutTheInterfaceSaysWhatToDo) {
+    SteadyClock clock;
+    auto t = SocketCanTransport::open("vgnone0", clock);
+    ASSERT_FALSE(t);
+    const std::string& m = t.error().message;
+    const bool no_can = m == "this kernel has no CAN sockets (Address family not supported by protocol): load them with "
+                             "`modprobe can-raw`; for testing without hardware also `modprobe vcan`";
+    const bool no_iface = m.rfind("no CAN interface vgnone0 (`ip link show` lists them", 0) == 0;
+    EXPECT_TRUE(no_can || no_iface) << m;
 }

@@ -1,0 +1,160 @@
+// `vergence can-decode`: candump logs decoded through the shared DBC examples and the
+// project's own, as text (cantools' single-line form) and as JSON with exactly the fields
+// of docs/FORMATS.md; every expected value worked out by hand or from the log's generator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/process.h"
+
+namespace vergence::test {
+namespace {
+
+std::string dbc(const std::string& name) { return source_dir() + "/tests/data/can/" + name; }
+
+std::string write_log(const std::string& name, const std::string& text) {
+    const std::string path = scratch_dir("can_decode_" + name) + "/" + name + ".log";
+    std::ofstream(path) << text;
+    return path;
+}
+
+ProcessResult can_decode(std::vector<std::string> args) {
+    args.insert(args.begin(), {vergence_binary(), "can-decode"});
+    return run_process(args);
+}
+
+TEST(CanDecode, MotohawkAsText) {
+    const std::string log = write_log("motohawk", "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
+                                                  "(1436509052.250000) vcan0 0F0#01\n");
+    const auto r = can_decode({"--dbc", dbc("motohawk.dbc"), "--log", log});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto l = lines(r.out);
+    ASSERT_EQ(l.size(), 2u);
+    // Temperature: raw 55 * 0.01 + 250; AverageRadius 32 * 0.1; Enable 1 = "Enabled".
+    EXPECT_EQ(l[0], "(1436509052.249713) vcan0 1F0#C006E00000000000 :: ExampleMessage(Temperature: 250.55 degK, "
+                    "AverageRadius: 3.2 m, Enable: 'Enabled' -)");
+    EXPECT_EQ(l[1], "(1436509052.250000) vcan0 0F0#01");  // not in the DBC: the frame only
+}
+
+TEST(CanDecode, JsonHasExactlyTheDocumentedFields) {
+    const std::string log = write_log("json", "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
+                                              "(1436509053.000000) can1 18FF1234#0000484107000000\n"
+                                              "(1436509053.500000) can1 123#R4\n"
+                                              "(1436509054.000000) can1 20000040#0000000000000000\n"
+                                              "(1436509055.000000) can1 400##3" + std::string(124, '0') + "B0A9\n");
+    const auto r = can_decode({"--dbc", dbc("hard_cases.dbc"), "--log", log, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto l = lines(r.out);
+    ASSERT_EQ(l.size(), 5u);
+    const std::vector<std::string> keys{"t", "iface", "id", "extended", "rtr", "fd", "brs", "esi", "error",
+                                        "len", "data", "message", "signals", "labels"};
+    std::vector<nlohmann::json> j;
+    for (const auto& line : l) {
+        const auto ordered = nlohmann::ordered_json::parse(line);
+        j.push_back(nlohmann::json::parse(line));
+        std::vector<std::string> got;
+        for (const auto& [k, v] : ordered.items()) got.push_back(k);
+        EXPECT_EQ(got, keys) << line;
+    }
+    // 0x1F0 is not in hard_cases.dbc.
+    EXPECT_TRUE(j[0]["message"].is_null());
+    EXPECT_EQ(j[0]["id"], 496);
+    EXPECT_EQ(j[0]["len"], 8);
+    EXPECT_EQ(j[0]["data"], "c006e00000000000");
+    EXPECT_DOUBLE_EQ(j[0]["t"].get<double>(), 1436509052.249713);
+    EXPECT_TRUE(j[0]["signals"].empty());
+    // The 29-bit message with a float: 00 00 48 41 = 12.5f.
+    EXPECT_EQ(j[1]["message"], "Extended");
+    EXPECT_EQ(j[1]["id"], 0x18FF1234);
+    EXPECT_EQ(j[1]["extended"], true);
+    EXPECT_EQ(j[1]["iface"], "can1");
+    EXPECT_EQ(j[1]["signals"]["Speed"], 12.5);
+    EXPECT_EQ(j[1]["signals"]["Flags"], 7);
+    EXPECT_EQ(j[2]["rtr"], true);
+    EXPECT_EQ(j[2]["len"], 4);
+    EXPECT_EQ(j[2]["data"], "");
+    EXPECT_EQ(j[3]["error"], true);
+    EXPECT_EQ(j[3]["id"], 0x40);
+    EXPECT_TRUE(j[3]["message"].is_null());
+    // A 64-byte FD frame (##3: BRS and ESI): Far = 0xA9B = 2715 from bytes 62 and 63.
+    EXPECT_EQ(j[4]["fd"], true);
+    EXPECT_EQ(j[4]["brs"], true);
+    EXPECT_EQ(j[4]["esi"], true);
+    EXPECT_EQ(j[4]["len"], 64);
+    EXPECT_EQ(j[4]["message"], "FdBig");
+    EXPECT_EQ(j[4]["signals"]["Far"], 2715);
+    EXPECT_EQ(j[4]["signals"]["Gear"], 0);
+    EXPECT_EQ(j[4]["labels"]["Gear"], "Neutral");
+}
+
+TEST(CanDecode, SocialledgeMultiplexedAndSigned) {
+    // SENSOR_SONARS mux 0: err_count 1, left 0x064 = 100 * 0.1; MOTOR_CMD 0x3A: steer -6 - 5.
+    const std::string log = write_log("sonars", "(0000000001.000000) vcan0 0C8#1000640000000000\n"
+                                                "(0000000001.010000) vcan0 065#3A\n");
+    const auto r = can_decode({"--dbc", dbc("socialledge.dbc"), "--log", log, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto l = lines(r.out);
+    ASSERT_EQ(l.size(), 2u);
+    const auto a = nlohmann::json::parse(l[0]), b = nlohmann::json::parse(l[1]);
+    EXPECT_EQ(a["message"], "SENSOR_SONARS");
+    EXPECT_EQ(a["signals"]["SENSOR_SONARS_mux"], 0);
+    EXPECT_EQ(a["signals"]["SENSOR_SONARS_err_count"], 1);
+    EXPECT_NEAR(a["signals"]["SENSOR_SONARS_left"].get<double>(), 10.0, 1e-12);
+    EXPECT_FALSE(a["signals"].contains("SENSOR_SONARS_no_filt_left"));
+    EXPECT_EQ(b["signals"]["MOTOR_CMD_steer"], -11);
+    EXPECT_EQ(b["signals"]["MOTOR_CMD_drive"], 3);
+}
+
+TEST(CanDecode, TheExampleDriveLogFromStandardInput) {
+    const std::string ex = source_dir() + "/examples/can/";
+    const auto r = run_process({"/bin/sh", "-c", vergence_binary() + " can-decode --dbc " + ex + "wheel.dbc --json < " + ex + "drive.log"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto l = lines(r.out);
+    ASSERT_EQ(l.size(), 1600u);
+    // Frame 2k is WheelState k of make_drive_log.py: 90 sin(2 pi t / 8) degrees at t = k / 100,
+    // in steps of 0.1 degree; frame 2k + 1 the pedals, throttle min(60, 30 t) % until 6 s.
+    for (int k : {0, 123, 400, 650, 799}) {
+        const double t = k / 100.0;
+        const auto w = nlohmann::json::parse(l[static_cast<std::size_t>(2 * k)]);
+        EXPECT_EQ(w["message"], "WheelState");
+        EXPECT_NEAR(w["signals"]["SteeringAngle"].get<double>(), std::round(90 * std::sin(2 * M_PI * t / 8) / 0.1) * 0.1, 1e-9);
+        EXPECT_EQ(w["signals"]["Counter"], k % 16);
+        EXPECT_EQ(w["labels"]["Mode"], "Sport");
+        const auto p = nlohmann::json::parse(l[static_cast<std::size_t>(2 * k + 1)]);
+        EXPECT_EQ(p["message"], "Pedals");
+        EXPECT_NEAR(p["signals"]["Throttle"].get<double>(), t < 6 ? std::round(std::min(60.0, 30 * t) / 0.1) * 0.1 : 0.0, 1e-9);
+        EXPECT_NEAR(p["signals"]["Brake"].get<double>(), t >= 6.5 ? 80.0 : 0.0, 1e-9);
+    }
+}
+
+TEST(CanDecode, WithoutADbcTheFramesOnly) {
+    const std::string log = write_log("plain", "(1436509052.249713) vcan0 1F0#C006E00000000000\n");
+    const auto r = can_decode({"--log", log});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "(1436509052.249713) vcan0 1F0#C006E00000000000\n");
+}
+
+TEST(CanDecode, BadInputIsOneClearLine) {
+    const std::string bad = scratch_dir("can_decode_bad") + "/bad.dbc";
+    std::ofstream(bad) << "VERSION \"\"\nBO_ 5 Foo 8 X\n";
+    const std::string log = write_log("ok", "(1.000000) vcan0 123#00\n");
+    auto r = can_decode({"--dbc", bad, "--log", log});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "vergence: error: " + bad + ":2:11: expected ':', found '8'\n");
+    const std::string badlog = write_log("badlog", "(1.000000) vcan0 123#00\n(2.000000) vcan0 12#00\n");
+    r = can_decode({"--log", badlog});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(badlog + ":2:"), std::string::npos) << r.err;
+    r = can_decode({"--log", log, "--iface", "vcan0"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+    r = can_decode({"--dbc", "/nonexistent.dbc", "--log", log});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("/nonexistent.dbc"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vergence::test
