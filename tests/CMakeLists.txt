@@ -90,12 +90,13 @@ set_tests_properties(hidraw_umockdev PROPERTIES LABELS umockdev SKIP_REGULAR_EXP
 add_subdirectory(fuzz)
 
 # The virtual hardware lane (label kernel): one boot of Debian's kernel under QEMU runs every
-# test of lane_tests against real hidraw, uhid and usbfs nodes. sims/vm/vergence-vm exits 77
-# (a skip, with the reason) where QEMU or the kernel package cannot be had.
+# test of lane_tests against real hidraw, uhid, usbfs and vcan nodes. sims/vm/vergence-vm exits
+# 77 (a skip, with the reason) where QEMU or the kernel package cannot be had. It runs alone
+# (RUN_SERIAL): QEMU emulates on the host's cores, and the CAN load test needs them both.
 add_executable(lane_tests lane/lane_test.cpp lane/can_lane_test.cpp)
 target_link_libraries(lane_tests PRIVATE vergence_sims vergence_test_support nlohmann_json::nlohmann_json GTest::gtest_main vergence_warnings)
 add_dependencies(lane_tests vergence)
 add_test(NAME kernel_lane
          COMMAND ${PROJECT_SOURCE_DIR}/sims/vm/vergence-vm --rw ${CMAKE_BINARY_DIR} --timeout 800 --
                  $<TARGET_FILE:lane_tests>)
-set_tests_properties(kernel_lane PROPERTIES LABELS kernel SKIP_RETURN_CODE 77 TIMEOUT 900 COST 2000)
+set_tests_properties(kernel_lane PROPERTIES LABELS kernel SKIP_RETURN_CODE 77 TIMEOUT 900 COST 2000 RUN_SERIAL TRUE)
