@@ -23,6 +23,7 @@ find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 
 # ---- The module DAG of ../shared/DESIGN.md ("Layout"), enforced at configure time ----------
 # A module may link only the modules listed here; vergence_module() refuses anything else,

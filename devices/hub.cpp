@@ -79,6 +79,9 @@ const PoseHistory* DeviceProxy::poses(std::string_view channel) const {
 DeviceHub::DeviceHub(Clock& clock, Mode mode) : clock_(clock), mode_(mode) {}
 
 DeviceHub::~DeviceHub() {
+    // The listener's owner may be going too (a member declared after the hub): the last
+    // samples drained while the devices close are not handed out.
+    listener_ = nullptr;
     for (std::uint32_t i = 0; i < slots_.size(); ++i)
         if (slots_[i]->device) unbind(i, "");
 }

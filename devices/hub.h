@@ -100,7 +100,8 @@ public:
     void add_driver(std::unique_ptr<Driver> driver);
     void add_source(std::unique_ptr<DeviceSource> source);
     void set_tap(TransportTap* tap) { tap_ = tap; }
-    // Sees every sample as update() drains it, in order (tests, tools that log a stream).
+    // Sees every sample as update() drains it, in order (tests, tools that log a stream);
+    // not called while the hub is destroyed.
     using SampleListener = std::function<void(DeviceHandle, const Sample&)>;
     void set_sample_listener(SampleListener l) { listener_ = std::move(l); }
     // Sends an output (rumble, a LED) to a live device: what its driver names in outputs().

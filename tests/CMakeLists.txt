@@ -40,6 +40,7 @@ vergence_test(unit_stereo
 vergence_test(unit_runtime
   SOURCES unit/runtime/frame_loop_test.cpp unit/runtime/alpha_test.cpp
           unit/runtime/scene_test.cpp unit/runtime/shapes_test.cpp unit/runtime/stats_test.cpp
+          unit/runtime/skinning_test.cpp
   LIBS vergence_runtime)
 vergence_test(unit_sims
   SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp unit/sims/simulated_devices_test.cpp
@@ -57,6 +58,7 @@ vergence_test(integration_render
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
           integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp
+          integration/skin_cli_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS cli)
 
 add_test(NAME module_includes

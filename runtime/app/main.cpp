@@ -221,6 +221,17 @@ int main(int argc, char** argv) {
     cd->add_flag("--json", can_decode.json, "One JSON object per frame (docs/FORMATS.md)");
     cd->add_option("--count", can_decode.count, "Live: stop after this many frames");
 
+    // ---- skin ----
+    app::SkinOptions skin;
+    auto* sk = cli.add_subcommand("skin", "Print a glTF model's CPU-skinned meshes at a time");
+    sk->add_option("--model", skin.model, "A glTF 2.0 file (.gltf or .glb)")->required();
+    sk->add_option("--clip", skin.clip, "The animation (default: the model's first)");
+    sk->add_option("--time", skin.time_s, "Seconds into the clip")->required();
+    sk->add_option("--method", skin.method, "lbs (linear blend) or dqs (dual quaternion)")
+        ->check(CLI::IsMember({"lbs", "dqs"}))
+        ->capture_default_str();
+    sk->add_flag("--json", skin.json, "Print {\"meshes\": [{\"name\", \"positions\", \"normals\"}]}");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -303,5 +314,6 @@ int main(int argc, char** argv) {
     }
     if (*hd) return app::run_hid_decode(hid_decode);
     if (*cd) return app::run_can_decode(can_decode);
-    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode or can-decode (see vergence --help)");
+    if (*sk) return app::run_skin(skin);
+    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode or skin (see vergence --help)");
 }

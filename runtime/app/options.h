@@ -57,6 +57,13 @@ struct RigOptions {
     std::optional<std::array<double, 4>> fov_deg;  // L, R, U, D
 };
 
+struct SkinOptions {
+    std::string model, clip, method = "lbs";
+    double time_s = 0;
+    bool json = false;
+};
+int run_skin(const SkinOptions& options);
+
 inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
 
 // "960x540"
