@@ -4,7 +4,7 @@ vergence_module(runtime
     scene/bounds.cpp scene/mesh.cpp scene/shapes.cpp scene/node.cpp scene/scene.cpp
     scene/depth_range.cpp
     animation/alpha.cpp animation/interpolators.cpp
-    dynamic/skinning.cpp gltf/gltf_model.cpp
+    dynamic/skinning.cpp dynamic/morph.cpp gltf/gltf_model.cpp gltf/gltf_scene.cpp
     render/egl_context.cpp render/glfw_window.cpp render/gl_program.cpp
     render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
   MODULES base stereo devices

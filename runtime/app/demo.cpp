@@ -397,14 +397,24 @@ private:
 void list_demos() {
     for (const auto& d : sims::demo_scenes())
         std::printf("%-12s %s\n", std::string(d.name).c_str(), std::string(d.description).c_str());
+    std::printf("%-12s %s\n", "gltf", "any glTF 2.0 model (--model FILE [--clip NAME]), animated");
 }
 
 int run_demo(const DemoOptions& o) {
     const sims::DemoInfo* info = sims::find_demo(o.scene);
-    if (!info) {
+    if (!info && o.scene != "gltf") {
         std::string names;
         for (const auto& d : sims::demo_scenes()) names += (names.empty() ? "" : ", ") + std::string(d.name);
-        return fail("unknown scene '" + o.scene + "'; choose one of: " + names + " (vergence demo --list)");
+        return fail("unknown scene '" + o.scene + "'; choose one of: " + names + ", gltf (vergence demo --list)");
+    }
+    if (o.scene == "gltf" && o.model.empty()) return fail("demo gltf needs --model FILE (a .gltf or .glb)");
+    if (o.scene != "gltf" && (!o.model.empty() || !o.clip.empty())) return fail("--model and --clip are for demo gltf");
+    // The model first: a bad file fails before any window opens.
+    std::optional<sims::DemoScene> gltf_scene;
+    if (o.scene == "gltf") {
+        auto s = sims::build_gltf(o.model, o.clip, o.skinning == "dqs");
+        if (!s) return fail(s.error().message);
+        gltf_scene = std::move(*s);
     }
     bool window = o.display == Display::window;
     if (o.display == Display::automatic) window = runtime::display_available();
@@ -468,7 +478,7 @@ int run_demo(const DemoOptions& o) {
     std::unique_ptr<runtime::GlContext> gl;
     std::unique_ptr<runtime::Renderer> renderer;
     std::unique_ptr<runtime::Compositor> compositor;
-    sims::DemoScene demo = info->build();
+    sims::DemoScene demo = gltf_scene ? std::move(*gltf_scene) : info->build();
     if (o.render) {
         auto ctx = Result<std::unique_ptr<runtime::GlContext>>(Error{""});
         if (window) {

@@ -49,6 +49,10 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
     last(d.add_option("--can", demo.can_device, "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
     last(d.add_option("--can-log", demo.can_log, "With --can: play this candump log on the device's interface instead of the live bus"));
+    last(d.add_option("--model", demo.model, "demo gltf: a glTF 2.0 model (.gltf or .glb)"));
+    last(d.add_option("--clip", demo.clip, "demo gltf: the animation to play (default: the model's first)"));
+    last(d.add_option("--skinning", demo.skinning, "demo gltf: lbs (linear blend, on the GPU) or dqs (dual quaternion, on the CPU)")
+             ->check(CLI::IsMember({"lbs", "dqs"})));
     last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
     last(d.add_option("--frames", demo.frames, "Frames to run (headless default 180; window: until closed)"));
     last(d.add_option("--rate", demo.rate_hz, "Display rate, Hz")->capture_default_str());

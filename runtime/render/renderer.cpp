@@ -13,21 +13,39 @@
 namespace vergence::runtime {
 namespace {
 
-constexpr const char* kVertexShader = R"(#version 330 core
+// Compiled with SKINNED and TEXTURED defined in front. A skinned vertex is moved by the
+// blend of its four joints' matrices (linear blend skinning, the same matrices the CPU path
+// uses), then by the shape's model matrix.
+constexpr const char* kVertexShader = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec4 a_color;
+layout(location = 3) in vec2 a_uv;
+#if SKINNED
+layout(location = 4) in uvec4 a_joints;
+layout(location = 5) in vec4 a_weights;
+uniform mat4 u_joints[64];
+#endif
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 uniform mat4 u_view_projection;
 out vec3 v_world;
 out vec3 v_normal;
 out vec4 v_color;
+out vec2 v_uv;
 void main() {
+#if SKINNED
+    mat4 skin = a_weights.x * u_joints[a_joints.x] + a_weights.y * u_joints[a_joints.y] +
+                a_weights.z * u_joints[a_joints.z] + a_weights.w * u_joints[a_joints.w];
+    vec4 w = u_model * (skin * vec4(a_position, 1.0));
+    v_normal = u_normal_matrix * (mat3(skin) * a_normal);
+#else
     vec4 w = u_model * vec4(a_position, 1.0);
-    v_world = w.xyz;
     v_normal = u_normal_matrix * a_normal;
+#endif
+    v_world = w.xyz;
     v_color = a_color;
+    v_uv = a_uv;
     gl_Position = u_view_projection * w;
 }
 )";
@@ -38,6 +56,10 @@ constexpr const char* kFragmentShader = R"(
 in vec3 v_world;
 in vec3 v_normal;
 in vec4 v_color;
+in vec2 v_uv;
+#if TEXTURED
+uniform sampler2D u_base_color;
+#endif
 uniform vec3 u_eye;
 uniform vec3 u_ambient_light;
 uniform vec3 u_directional_dir[4];
@@ -77,6 +99,11 @@ void main() {
     vec3 kd = u_diffuse;
     vec3 ka = u_ambient;
 #endif
+#if TEXTURED
+    vec3 tex = texture(u_base_color, v_uv).rgb;  // an sRGB texture: sampled as linear
+    kd *= tex;
+    ka *= tex;
+#endif
     vec3 c = u_emissive + ka * u_ambient_light;
 #if N_DIR > 0
     for (int i = 0; i < N_DIR; ++i)
@@ -102,22 +129,35 @@ void main() {
 }
 )";
 
-// A variant key: 3 bits each for the light counts, 2 for the fog mode, 1 each for specular
-// and vertex colour.
-std::uint32_t variant_key(const Scene& scene, const Material& m) {
+// A variant key: 3 bits each for the light counts, 2 for the fog mode, 1 each for specular,
+// vertex colour, skinning and a texture.
+constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11;
+constexpr std::size_t kMaxGpuJoints = 64;
+
+bool gpu_skinned(const Shape& shape) {
+    return shape.joints() && !shape.mesh()->joints.empty() && shape.joints()->size() <= kMaxGpuJoints;
+}
+
+std::uint32_t variant_key(const Scene& scene, const Shape& shape) {
+    const Material& m = shape.material();
     const auto nd = static_cast<std::uint32_t>(std::min<std::size_t>(scene.directional_lights.size(),
                                                                      kMaxDirectionalLights));
     const auto np = static_cast<std::uint32_t>(std::min<std::size_t>(scene.point_lights.size(), kMaxPointLights));
     const bool specular = m.specular != glm::vec3(0.0f);
     return nd | np << 3 | static_cast<std::uint32_t>(scene.fog.mode) << 6 | (specular ? 1u : 0u) << 8 |
-           (m.vertex_color ? 1u : 0u) << 9;
+           (m.vertex_color ? 1u : 0u) << 9 | (gpu_skinned(shape) ? kSkinnedBit : 0u) | (m.texture ? kTexturedBit : 0u);
+}
+
+std::string vertex_source(std::uint32_t key) {
+    return "#version 330 core\n#define SKINNED " + std::to_string(key >> 10 & 1) + "\n#define TEXTURED " +
+           std::to_string(key >> 11 & 1) + "\n" + kVertexShader;
 }
 
 std::string variant_source(std::uint32_t key) {
     return "#version 330 core\n#define N_DIR " + std::to_string(key & 7) + "\n#define N_POINT " +
            std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) +
            "\n#define SPECULAR " + std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " +
-           std::to_string(key >> 9 & 1) + "\n" + kFragmentShader;
+           std::to_string(key >> 9 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n" + kFragmentShader;
 }
 
 using Plane = glm::dvec4;
@@ -143,22 +183,22 @@ bool outside(const std::array<Plane, 6>& planes, const BoundingSphere& s) {
 Result<std::unique_ptr<Renderer>> Renderer::create() {
     std::unique_ptr<Renderer> r(new Renderer());
     // Compile the richest variant now, so that a shader error shows at start-up.
-    auto p = r->program_for(kMaxDirectionalLights | kMaxPointLights << 3 | 3u << 6 | 1u << 8 | 1u << 9);
+    auto p = r->program_for(kMaxDirectionalLights | kMaxPointLights << 3 | 3u << 6 | 1u << 8 | 1u << 9 | kSkinnedBit | kTexturedBit);
     if (!p) return p.error();
     return r;
 }
 
 Status Renderer::prepare(const Scene& scene, std::span<const DrawItem> items) {
     for (const DrawItem& item : items)
-        if (auto p = program_for(variant_key(scene, item.shape->material())); !p) return p.error();
+        if (auto p = program_for(variant_key(scene, *item.shape)); !p) return p.error();
     return {};
 }
 
 Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
     auto it = programs_.find(key);
     if (it != programs_.end()) return it->second.get();
-    const std::string fs = variant_source(key);
-    auto program = GlProgram::build("scene", kVertexShader, fs.c_str());
+    const std::string fs = variant_source(key), vs = vertex_source(key);
+    auto program = GlProgram::build("scene", vs.c_str(), fs.c_str());
     if (!program) return program.error();
     auto p = std::make_unique<Program>();
     p->program = std::move(*program);
@@ -168,7 +208,8 @@ Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
             u("u_directional_color"), u("u_point_position"),  u("u_point_color"),
             u("u_point_attenuation"), u("u_ambient"),         u("u_diffuse"),
             u("u_specular"),        u("u_emissive"),          u("u_shininess"),
-            u("u_fog_color"),       u("u_fog_params")};
+            u("u_fog_color"),       u("u_fog_params"),        u("u_joints"),
+            u("u_base_color")};
     return programs_.emplace(key, std::move(p)).first->second.get();
 }
 
@@ -177,14 +218,46 @@ Renderer::~Renderer() {
         glDeleteVertexArrays(1, &m.vao);
         glDeleteBuffers(1, &m.vbo);
         glDeleteBuffers(1, &m.ibo);
+        glDeleteBuffers(1, &m.skin_vbo);
     }
+    for (auto& [_, t] : textures_) glDeleteTextures(1, &t.id);
+}
+
+GLuint Renderer::texture(const std::shared_ptr<const TextureImage>& image) {
+    auto it = textures_.find(image.get());
+    if (it != textures_.end()) return it->second.id;
+    GpuTexture t;
+    t.image = image;
+    glGenTextures(1, &t.id);
+    glBindTexture(GL_TEXTURE_2D, t.id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // glTF's uv (0, 0) is the image's top-left: the first row uploaded is v = 0.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, image->width, image->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 image->rgba.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    return textures_.emplace(image.get(), std::move(t)).first->second.id;
 }
 
 const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mesh) {
     auto it = meshes_.find(mesh.get());
-    if (it != meshes_.end()) return it->second;
+    if (it != meshes_.end()) {
+        GpuMesh& g = it->second;
+        if (g.revision != mesh->revision) {
+            // A deforming mesh: same topology, new vertices.
+            glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->vertices.size() * sizeof(Vertex)),
+                         mesh->vertices.data(), GL_DYNAMIC_DRAW);
+            g.revision = mesh->revision;
+        }
+        return g;
+    }
     GpuMesh g;
     g.mesh = mesh;
+    g.revision = mesh->revision;
     g.index_count = static_cast<GLsizei>(mesh->indices.size());
     glGenVertexArrays(1, &g.vao);
     glBindVertexArray(g.vao);
@@ -207,6 +280,24 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
                           reinterpret_cast<void*>(offsetof(Vertex, color)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    if (!mesh->joints.empty() && mesh->joints.size() == mesh->vertices.size() && mesh->weights.size() == mesh->vertices.size()) {
+        // Joints (four unsigned shorts) and weights (four floats) side by side per vertex.
+        struct SkinAttr {
+            glm::u16vec4 joints;
+            glm::vec4 weights;
+        };
+        std::vector<SkinAttr> attrs(mesh->vertices.size());
+        for (std::size_t i = 0; i < attrs.size(); ++i) attrs[i] = {mesh->joints[i], mesh->weights[i]};
+        glGenBuffers(1, &g.skin_vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, g.skin_vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(attrs.size() * sizeof(SkinAttr)), attrs.data(), GL_STATIC_DRAW);
+        glEnableVertexAttribArray(4);
+        glVertexAttribIPointer(4, 4, GL_UNSIGNED_SHORT, sizeof(SkinAttr), reinterpret_cast<void*>(offsetof(SkinAttr, joints)));
+        glEnableVertexAttribArray(5);
+        glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(SkinAttr), reinterpret_cast<void*>(offsetof(SkinAttr, weights)));
+    }
     glBindVertexArray(0);
     return meshes_.emplace(mesh.get(), std::move(g)).first->second;
 }
@@ -283,7 +374,7 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
             if (culling_faces) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
         }
-        auto program = program_for(variant_key(scene, m));
+        auto program = program_for(variant_key(scene, *item->shape));
         if (!program) throw std::runtime_error(program.error().message);  // a bug in our source
         if (*program != current) {
             current = *program;
@@ -300,10 +391,18 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
         glUniform3fv(u.specular, 1, glm::value_ptr(m.specular));
         glUniform3fv(u.emissive, 1, glm::value_ptr(m.emissive));
         glUniform1f(u.shininess, m.shininess);
+        if (gpu_skinned(*item->shape)) {
+            const auto& joints = *item->shape->joints();
+            glUniformMatrix4fv(u.joints, static_cast<GLsizei>(joints.size()), GL_FALSE, glm::value_ptr(joints[0]));
+        }
+        if (m.texture) {
+            glActiveTexture(GL_TEXTURE0);
+            glBindTexture(GL_TEXTURE_2D, texture(m.texture));
+            glUniform1i(u.base_color, 0);
+        }
         glBindVertexArray(g.vao);
         glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
         ++counts.drawn;
-        counts.triangles += g.index_count / 3;
         counts.triangles += g.index_count / 3;
     }
     glBindVertexArray(0);

@@ -49,8 +49,13 @@ public:
 private:
     struct GpuMesh {
         std::shared_ptr<const Mesh> mesh;  // kept alive while uploaded
-        GLuint vao = 0, vbo = 0, ibo = 0;
+        GLuint vao = 0, vbo = 0, ibo = 0, skin_vbo = 0;
         GLsizei index_count = 0;
+        std::uint64_t revision = 0;  // of the vertices uploaded
+    };
+    struct GpuTexture {
+        std::shared_ptr<const TextureImage> image;
+        GLuint id = 0;
     };
     struct Uniforms {
         GLint model, normal_matrix, view_projection, eye, ambient_light;
@@ -58,6 +63,7 @@ private:
         GLint point_position, point_color, point_attenuation;
         GLint ambient, diffuse, specular, emissive, shininess;
         GLint fog_color, fog_params;
+        GLint joints, base_color;
     };
     struct Program {
         GlProgram program;
@@ -66,6 +72,7 @@ private:
     };
     Renderer() = default;
     const GpuMesh& upload(const std::shared_ptr<const Mesh>& mesh);
+    GLuint texture(const std::shared_ptr<const TextureImage>& image);
     // The program for a variant key, compiled on first use.
     Result<Program*> program_for(std::uint32_t key);
     void set_frame_uniforms(Program& p, const Scene& scene, const EyeCamera& eye);
@@ -73,6 +80,7 @@ private:
     std::unordered_map<std::uint32_t, std::unique_ptr<Program>> programs_;
     std::uint64_t serial_ = 0;
     std::unordered_map<const Mesh*, GpuMesh> meshes_;
+    std::unordered_map<const TextureImage*, GpuTexture> textures_;
     std::vector<std::pair<double, const DrawItem*>> visible_;  // reused each eye
 };
 

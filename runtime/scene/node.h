@@ -14,6 +14,12 @@
 
 namespace vergence::runtime {
 
+// An image for texturing: sRGB-encoded RGBA8, top row first.
+struct TextureImage {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;
+};
+
 // Surface appearance for Blinn-Phong lighting, colours in linear RGB.
 struct Material {
     glm::vec3 ambient{0.2f};
@@ -23,6 +29,9 @@ struct Material {
     float shininess = 32.0f;       // Blinn-Phong exponent
     bool vertex_color = false;     // use the mesh's vertex colours for ambient and diffuse
     bool two_sided = false;        // light and draw back faces (open surfaces)
+    // Base colour texture (sRGB RGBA8, top row first), multiplying the diffuse and ambient
+    // colours; sampled at the mesh's uv.
+    std::shared_ptr<const TextureImage> texture;
 };
 
 class Group;
@@ -112,9 +121,19 @@ public:
     void set_material(const Material& m) { material_ = m; }
     const Aabb& local_box() const { return local_box_; }
     const BoundingSphere& local_sphere() const { return local_sphere_; }
+    // A deforming mesh's bounds change: its owner says where they are now.
+    void set_local_bounds(const Aabb& box, const BoundingSphere& sphere) {
+        local_box_ = box;
+        local_sphere_ = sphere;
+    }
+    // A skinned mesh drawn on the GPU: the joint matrices (world from bind space) its
+    // vertex shader blends. The shape's own world matrix still applies after them.
+    void set_joints(std::shared_ptr<const std::vector<glm::mat4>> joints) { joints_ = std::move(joints); }
+    const std::shared_ptr<const std::vector<glm::mat4>>& joints() const { return joints_; }
 
 private:
     std::shared_ptr<const Mesh> mesh_;
+    std::shared_ptr<const std::vector<glm::mat4>> joints_;
     Material material_;
     Aabb local_box_;
     BoundingSphere local_sphere_;

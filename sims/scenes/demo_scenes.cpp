@@ -5,13 +5,15 @@
 namespace vergence::sims {
 namespace {
 
-constexpr std::array<DemoInfo, 2> kDemos = {{
+constexpr std::array<DemoInfo, 4> kDemos = {{
     {"helicopter",
      "the textbook's scene of elementary objects: a helicopter with spinning rotors "
      "hovering over a helipad among trees",
      &build_helicopter},
     {"landscape", "the function surface z = x sin(7x) cos(4y) under exponential-squared fog",
      &build_landscape},
+    {"morph", "a sphere morphing into a cube and back (Morph weights driven by an Alpha)", &build_morph},
+    {"skinned", "the textbook's arm: a skeleton of three bones bending a cylinder skin", &build_skinned},
 }};
 
 }  // namespace

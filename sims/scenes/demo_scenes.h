@@ -4,7 +4,10 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
+
+#include "base/result.h"
 
 #include "runtime/scene/scene.h"
 #include "runtime/view_platform.h"
@@ -28,5 +31,9 @@ const DemoInfo* find_demo(std::string_view name);  // nullptr when unknown
 // The scenes themselves (sims/scenes/<name>.cpp).
 DemoScene build_helicopter();
 DemoScene build_landscape();
+DemoScene build_morph();
+DemoScene build_skinned();
+// `vergence demo gltf --model FILE [--clip NAME]`: any glTF 2.0 model, its clip looping.
+Result<DemoScene> build_gltf(const std::string& path, const std::string& clip, bool dqs = false);
 
 }  // namespace vergence::sims

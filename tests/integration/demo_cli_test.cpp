@@ -103,5 +103,40 @@ TEST(DemoCli, MonoRendersOneEye) {
               st["per_frame"][0]["drawn"].get<int>() + st["per_frame"][0]["culled"].get<int>());
 }
 
+// The dynamic-surface demos animate (the frames change) and repeat exactly (the same run,
+// the same hashes); a glTF model plays its clip.
+TEST(DemoCli, MorphSkinnedAndGltfAnimateDeterministically) {
+    const std::string fox = source_dir() + "/tests/data/gltf/Fox.glb";
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"morph"}, {"skinned"}, {"gltf", "--model", fox, "--clip", "Walk"},
+             {"gltf", "--model", source_dir() + "/tests/data/gltf/SimpleSkin.gltf"},
+             {"gltf", "--model", fox, "--skinning", "dqs"}}) {
+        SCOPED_TRACE(args[0] + (args.size() > 2 ? " " + args[2] : ""));
+        std::vector<std::string> a = args;
+        a.insert(a.end(), {"--frames", "45", "--size", "96x54", "--no-frames"});
+        const json one = run_demo(scratch_dir("dyn_a"), a), two = run_demo(scratch_dir("dyn_b"), a);
+        ASSERT_EQ(one["frame_hashes"].size(), 45u);
+        EXPECT_EQ(one["frame_hashes"], two["frame_hashes"]);
+        EXPECT_NE(one["frame_hashes"][0], one["frame_hashes"][44]);
+    }
+}
+
+TEST(DemoCli, GltfNeedsAReadableModelAndAKnownClip) {
+    auto r = run_process({vergence_binary(), "demo", "gltf", "--headless", "--frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "vergence: error: demo gltf needs --model FILE (a .gltf or .glb)\n");
+    const std::string fox = source_dir() + "/tests/data/gltf/Fox.glb";
+    r = run_process({vergence_binary(), "demo", "gltf", "--model", fox, "--clip", "Sit", "--headless", "--frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "vergence: error: " + fox + ": no clip 'Sit'; the model has: Survey, Walk, Run\n");
+    const std::string bad = scratch_dir("bad_gltf") + "/bad.gltf";
+    std::ofstream(bad) << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 3}}]}], "nodes": [{"mesh": 0}]})";
+    r = run_process({vergence_binary(), "demo", "gltf", "--model", bad, "--headless", "--frames", "1", "--out", scratch_dir("bad_out")});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(bad + ": "), std::string::npos) << r.err;
+    r = run_process({vergence_binary(), "demo", "helicopter", "--model", fox, "--headless", "--frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace vergence::test
