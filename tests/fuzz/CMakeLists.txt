@@ -29,7 +29,7 @@ endif()
 # vergence_fuzz(<name> SOURCES ... CORPUS dir... [MAX_LEN n]): a clang libFuzzer binary run for
 # fuzz_seconds by ctest (label fuzz), new inputs kept in the build tree, seeded with CORPUS.
 function(vergence_fuzz name)
-  cmake_parse_arguments(F "" "MAX_LEN" "SOURCES;CORPUS" ${ARGN})
+  cmake_parse_arguments(F "" "MAX_LEN" "SOURCES;CORPUS;LINK" ${ARGN})
   if(NOT F_MAX_LEN)
     set(F_MAX_LEN 4096)
   endif()
@@ -39,7 +39,7 @@ function(vergence_fuzz name)
       OUTPUT ${bin}
       COMMAND ${VERGENCE_CLANGXX} -std=c++20 -O1 -g -fno-omit-frame-pointer
               -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-              -I${PROJECT_SOURCE_DIR} ${F_SOURCES} -o ${bin}
+              -I${PROJECT_SOURCE_DIR} ${F_SOURCES} ${F_LINK} -o ${bin}
       DEPENDS ${F_SOURCES}
       COMMENT "Building the ${name} fuzz target with clang (libFuzzer)"
       VERBATIM)
@@ -73,3 +73,10 @@ vergence_fuzz(fuzz_candump
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_candump.cpp ${PROJECT_SOURCE_DIR}/devices/record/candump.cpp
           ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds)
+# The glTF path links Debian's tinygltf (a shared library: its own code is not instrumented).
+vergence_fuzz(fuzz_gltf
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_gltf.cpp ${PROJECT_SOURCE_DIR}/runtime/gltf/gltf_model.cpp
+          ${PROJECT_SOURCE_DIR}/runtime/dynamic/skinning.cpp
+  LINK -ltinygltf
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_gltf
+  MAX_LEN 65536)
