@@ -1,3 +1,5 @@
-# Picking, collision detection (Bullet) and behaviours arrive with the interaction issue;
-# until then the module is an empty room with its place in the DAG.
-vergence_module(interaction MODULES base stereo devices runtime)
+# Picking (Bullet's collision world mirroring the scene); collisions and behaviours follow.
+vergence_module(interaction
+  SOURCES pick_world.cpp
+  MODULES base stereo devices runtime
+  PRIVATE_LIBS PkgConfig::BULLET)

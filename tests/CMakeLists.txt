@@ -52,6 +52,8 @@ vergence_test(unit_devices
           unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp unit/devices/dbc_test.cpp
           unit/devices/can_device_test.cpp
   LIBS vergence_sims)
+vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp
+  LIBS vergence_interaction nlohmann_json::nlohmann_json)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
           integration/skinning_render_test.cpp
@@ -59,7 +61,7 @@ vergence_test(integration_render
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
           integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp
-          integration/skin_cli_test.cpp
+          integration/skin_cli_test.cpp integration/pick_cli_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS cli)
 
 add_test(NAME module_includes

@@ -1,6 +1,6 @@
 # The vergence executable: the CLI over every module (the top of the DAG).
 add_library(vergence_app STATIC options.cpp output_dir.cpp stats_report.cpp demo.cpp demo_devices.cpp expected.cpp
-            devices_command.cpp hid_decode_command.cpp can_decode_command.cpp skin_command.cpp
+            devices_command.cpp hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
             rig_command.cpp)
 target_link_libraries(vergence_app PUBLIC vergence_sims vergence_interaction vergence_runtime
                       vergence_stereo vergence_devices vergence_base nlohmann_json::nlohmann_json

@@ -236,6 +236,18 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sk->add_flag("--json", skin.json, "Print {\"meshes\": [{\"name\", \"positions\", \"normals\"}]}");
 
+    // ---- pick ----
+    app::PickOptions pick;
+    auto* pk = cli.add_subcommand("pick", "Cast one ray into a demo scene or a glTF model and print the hits");
+    pk->add_option("scene", pick.scene, "A demo scene (vergence demo --list)");
+    pk->add_option("--model", pick.model, "A glTF 2.0 model instead of a scene");
+    pk->add_option("--clip", pick.clip, "The model's animation (default: its first)");
+    pk->add_option("--time", pick.time_s, "Seconds into the scene or clip")->capture_default_str();
+    pk->add_option("--ray", pick.ray, "OX,OY,OZ,DX,DY,DZ in world coordinates")->required();
+    pk->add_flag("--all", pick.all, "Every hit, nearest first (default: the nearest)");
+    pk->add_flag("--both-sides", pick.both_sides, "Hit single-sided faces from behind too");
+    pk->add_flag("--json", pick.json, "Print {\"hits\": [{\"node\", \"distance\", \"point\", \"normal\", \"triangle\"}]}");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -319,5 +331,6 @@ int main(int argc, char** argv) {
     if (*hd) return app::run_hid_decode(hid_decode);
     if (*cd) return app::run_can_decode(can_decode);
     if (*sk) return app::run_skin(skin);
-    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode or skin (see vergence --help)");
+    if (*pk) return app::run_pick(pick);
+    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode, skin or pick (see vergence --help)");
 }

@@ -54,6 +54,7 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
 
 template Result<std::array<double, 3>> parse_numbers<3>(const std::string&, const std::string&);
 template Result<std::array<double, 4>> parse_numbers<4>(const std::string&, const std::string&);
+template Result<std::array<double, 6>> parse_numbers<6>(const std::string&, const std::string&);
 
 Result<stereo::OutputMode> parse_mode(const std::string& text) {
     if (auto m = stereo::parse_output_mode(text)) return *m;

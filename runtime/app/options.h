@@ -66,6 +66,13 @@ struct SkinOptions {
 };
 int run_skin(const SkinOptions& options);
 
+struct PickOptions {
+    std::string scene, model, clip, ray;
+    double time_s = 0;
+    bool all = false, both_sides = false, json = false;
+};
+int run_pick(const PickOptions& options);
+
 inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
 
 // "960x540"

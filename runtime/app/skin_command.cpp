@@ -11,15 +11,11 @@
 namespace vergence::app {
 
 int run_skin(const SkinOptions& o) {
-    auto model = runtime::GltfModel::load(o.model);
-    if (!model) return fail(model.error().message);
-    for (const std::string& w : model->warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
-    int clip = -1;
-    if (!model->animations.empty() || !o.clip.empty()) {
-        auto a = model->find_animation(o.clip);
-        if (!a) return fail(o.model + ": " + a.error().message);
-        clip = *a;
-    }
+    auto loaded = runtime::load_model_and_clip(o.model, o.clip);
+    if (!loaded) return fail(loaded.error().message);
+    for (const std::string& w : loaded->model.warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
+    const runtime::GltfModel* model = &loaded->model;
+    const int clip = loaded->clip;
     const auto posed = model->pose_skinned(clip, o.time_s, o.method == "dqs" ? runtime::SkinningMethod::dqs
                                                                              : runtime::SkinningMethod::lbs);
     if (posed.empty()) return fail(o.model + ": no skinned mesh (no node has both a mesh with joints and a skin)");

@@ -465,6 +465,18 @@ Result<GltfModel> GltfModel::load(const std::string& path) {
     return load_from_memory(bytes, std::filesystem::path(path).parent_path().string(), path);
 }
 
+Result<GltfModelAndClip> load_model_and_clip(const std::string& path, const std::string& clip) {
+    auto model = GltfModel::load(path);
+    if (!model) return model.error();
+    GltfModelAndClip out{std::move(*model), -1};
+    if (!out.model.animations.empty() || !clip.empty()) {
+        auto a = out.model.find_animation(clip);
+        if (!a) return Error{path + ": " + a.error().message};
+        out.clip = *a;
+    }
+    return out;
+}
+
 Result<int> GltfModel::find_animation(const std::string& name) const {
     if (animations.empty()) return Error{"the model has no animations"};
     if (name.empty()) return 0;

@@ -122,6 +122,15 @@ public:
     std::vector<PosedPrimitive> pose_skinned(int animation, double t, SkinningMethod method) const;
 };
 
+// A model and the clip a command asked for (empty: the first; -1 when the model has none),
+// loaded together: what `vergence skin`, `pick` and `demo gltf` start from. Errors name the
+// file.
+struct GltfModelAndClip {
+    GltfModel model;
+    int clip = -1;
+};
+Result<GltfModelAndClip> load_model_and_clip(const std::string& path, const std::string& clip);
+
 // A sampler's value at time t: clamped outside its keys, LINEAR lerp (slerp for
 // rotations), STEP, or CUBICSPLINE Hermite; rotations normalized.
 glm::dvec4 sample(const GltfSampler& s, double t, bool rotation);

@@ -83,7 +83,8 @@ GltfAnimator* GltfAnimator::add(Scene& scene, Group& parent, std::shared_ptr<con
             const GltfMesh& mesh = m.meshes[static_cast<std::size_t>(n.mesh)];
             for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
                 const GltfPrimitive& p = mesh.primitives[k];
-                const std::string name = (mesh.name.empty() ? "mesh " + std::to_string(n.mesh) : mesh.name) +
+                // Shapes are named after their glTF node (what a pick reports), else the mesh.
+                const std::string name = (!n.name.empty() ? n.name : mesh.name.empty() ? "mesh " + std::to_string(n.mesh) : mesh.name) +
                                          (mesh.primitives.size() > 1 ? "#" + std::to_string(k) : "");
                 auto data = gltf_mesh(p);
                 const Material mat = gltf_material(m, p.material, !p.colors.empty());
@@ -168,6 +169,7 @@ void GltfAnimator::pose(double seconds) {
             ++part.mesh_data->revision;
         }
         part.shape->set_local_bounds(box, sphere_around(box));
+        part.shape->set_deformed(&part.deformed.positions);
     }
 }
 

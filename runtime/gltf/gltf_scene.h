@@ -29,6 +29,9 @@ public:
     static GltfAnimator* add(Scene& scene, Group& parent, std::shared_ptr<const GltfModel> model,
                              const GltfSceneOptions& options);
     void update(Time t) override;  // t: the scene's time; the clip loops over its duration
+    // Poses the model at `seconds` into its clip without looping (times outside the keys
+    // clamp), as `vergence skin` and `vergence pick` do.
+    void pose_at(double seconds) { pose(seconds); }
 
     struct SkinnedPart {
         int node = -1, mesh = -1, primitive = -1;

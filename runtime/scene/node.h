@@ -130,10 +130,22 @@ public:
     // vertex shader blends. The shape's own world matrix still applies after them.
     void set_joints(std::shared_ptr<const std::vector<glm::mat4>> joints) { joints_ = std::move(joints); }
     const std::shared_ptr<const std::vector<glm::mat4>>& joints() const { return joints_; }
+    // A deforming shape's vertices as they are now (CPU-skinned, in the shape's space; the
+    // mesh's triangles), for picking and collision; nullptr: the mesh's own vertices.
+    // `deformed_revision` changes whenever they do.
+    void set_deformed(const std::vector<glm::vec3>* positions) { deformed_ = positions; ++deformed_revision_; }
+    const std::vector<glm::vec3>* deformed() const { return deformed_; }
+    std::uint64_t deformed_revision() const { return deformed_revision_; }
+    // Which pick layers the shape is on (a bit mask; default layer 1).
+    void set_layers(std::uint32_t layers) { layers_ = layers; }
+    std::uint32_t layers() const { return layers_; }
 
 private:
     std::shared_ptr<const Mesh> mesh_;
     std::shared_ptr<const std::vector<glm::mat4>> joints_;
+    const std::vector<glm::vec3>* deformed_ = nullptr;
+    std::uint64_t deformed_revision_ = 0;
+    std::uint32_t layers_ = 1;
     Material material_;
     Aabb local_box_;
     BoundingSphere local_sphere_;

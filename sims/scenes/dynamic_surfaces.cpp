@@ -179,21 +179,16 @@ DemoScene build_skinned() {
 }
 
 Result<DemoScene> build_gltf(const std::string& path, const std::string& clip, bool dqs) {
-    auto model = runtime::GltfModel::load(path);
-    if (!model) return model.error();
-    for (const std::string& w : model->warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
-    int index = -1;
-    if (!model->animations.empty() || !clip.empty()) {
-        auto a = model->find_animation(clip);
-        if (!a) return Error{path + ": " + a.error().message};
-        index = *a;
-    }
+    auto loaded = runtime::load_model_and_clip(path, clip);
+    if (!loaded) return loaded.error();
+    for (const std::string& w : loaded->model.warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
+    const int index = loaded->clip;
     auto scene = std::make_unique<runtime::Scene>();
     light(*scene, {0.30f, 0.33f, 0.38f});
     runtime::GltfSceneOptions o;
     o.clip = index;
     o.method = dqs ? runtime::SkinningMethod::dqs : runtime::SkinningMethod::lbs;
-    auto shared = std::make_shared<const runtime::GltfModel>(std::move(*model));
+    auto shared = std::make_shared<const runtime::GltfModel>(std::move(loaded->model));
     auto* animator = runtime::GltfAnimator::add(*scene, scene->root(), shared, o);
     if (animator->bounds().empty()) return Error{path + ": the model has nothing to draw"};
     DemoScene demo;

@@ -1,0 +1,254 @@
+#include "interaction/pick_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <btBulletCollisionCommon.h>
+#include <glm/geometric.hpp>
+
+namespace vergence::interaction {
+namespace {
+
+btVector3 bt(const glm::dvec3& v) { return btVector3(static_cast<btScalar>(v.x), static_cast<btScalar>(v.y), static_cast<btScalar>(v.z)); }
+
+btTransform bt(const glm::dmat4& m) {
+    // Bullet's transforms are rigid; a scaled shape's scale goes into its mesh's vertices.
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(bt(glm::dvec3(m[3])));
+    return t;
+}
+
+// One mirrored shape: its vertices in world orientation and scale relative to its origin
+// (Bullet objects carry only a translation here, so any matrix works), its triangles, the
+// BVH over them.
+struct Entry {
+    const runtime::Shape* shape = nullptr;
+    std::shared_ptr<const runtime::Mesh> mesh;
+    glm::dmat4 world{1.0};
+    std::uint64_t mesh_revision = 0, deformed_revision = 0;
+    bool dirty = false;  // vertices changed: refit before the next pick
+    std::vector<btScalar> vertices;
+    std::vector<int> indices;
+    std::unique_ptr<btTriangleIndexVertexArray> array;
+    std::unique_ptr<btBvhTriangleMeshShape> bvh;
+    std::unique_ptr<btCollisionObject> object;
+    bool seen = false;
+};
+
+void fill_vertices(Entry& e) {
+    const glm::dmat4& m = e.world;
+    const glm::dvec3 origin(m[3]);
+    const std::vector<glm::vec3>* deformed = e.shape->deformed();
+    const std::size_t n = deformed ? deformed->size() : e.mesh->vertices.size();
+    e.vertices.resize(n * 3);
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec3 p(deformed ? (*deformed)[i] : e.mesh->vertices[i].position);
+        const glm::dvec3 w = glm::dvec3(m * glm::dvec4(p, 1.0)) - origin;
+        e.vertices[3 * i] = static_cast<btScalar>(w.x);
+        e.vertices[3 * i + 1] = static_cast<btScalar>(w.y);
+        e.vertices[3 * i + 2] = static_cast<btScalar>(w.z);
+    }
+}
+
+void local_box(const Entry& e, btVector3& lo, btVector3& hi) {
+    lo = btVector3(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+    hi = -lo;
+    for (std::size_t i = 0; i + 2 < e.vertices.size(); i += 3) {
+        const btVector3 v(e.vertices[i], e.vertices[i + 1], e.vertices[i + 2]);
+        lo.setMin(v);
+        hi.setMax(v);
+    }
+    const btVector3 pad(1e-4f, 1e-4f, 1e-4f);
+    lo -= pad;
+    hi += pad;
+}
+
+// Collects every hit with its triangle; the caller filters faces and sorts.
+struct AllHits final : btCollisionWorld::RayResultCallback {
+    struct Hit {
+        const btCollisionObject* object;
+        btScalar fraction;
+        int triangle;
+    };
+    std::vector<Hit> hits;
+    btScalar addSingleResult(btCollisionWorld::LocalRayResult& r, bool) override {
+        hits.push_back({r.m_collisionObject, r.m_hitFraction, r.m_localShapeInfo ? r.m_localShapeInfo->m_triangleIndex : -1});
+        return m_closestHitFraction;  // keep going: all hits
+    }
+};
+
+}  // namespace
+
+struct PickWorld::Impl {
+    btDefaultCollisionConfiguration config;
+    btCollisionDispatcher dispatcher{&config};
+    btDbvtBroadphase broadphase;
+    btCollisionWorld world{&dispatcher, &broadphase, &config};
+    std::unordered_map<const runtime::Shape*, std::unique_ptr<Entry>> entries;
+    std::vector<runtime::DrawItem> items;
+    std::uint64_t rebuilds = 0, refits = 0;
+
+    void build(Entry& e) {
+        if (e.object) world.removeCollisionObject(e.object.get());
+        fill_vertices(e);
+        e.indices.assign(e.mesh->indices.begin(), e.mesh->indices.end());
+        e.array = std::make_unique<btTriangleIndexVertexArray>(
+            static_cast<int>(e.indices.size() / 3), e.indices.data(), static_cast<int>(3 * sizeof(int)),
+            static_cast<int>(e.vertices.size() / 3), e.vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
+        e.bvh = std::make_unique<btBvhTriangleMeshShape>(e.array.get(), true);
+        e.object = std::make_unique<btCollisionObject>();
+        e.object->setCollisionShape(e.bvh.get());
+        e.object->setWorldTransform(bt(e.world));
+        e.object->setUserPointer(&e);
+        world.addCollisionObject(e.object.get());
+        e.dirty = false;
+        ++rebuilds;
+    }
+
+    void refit(Entry& e) {
+        fill_vertices(e);
+        btVector3 lo, hi;
+        local_box(e, lo, hi);
+        e.bvh->refitTree(lo, hi);
+        world.updateSingleAabb(e.object.get());
+        e.dirty = false;
+        ++refits;
+    }
+};
+
+PickWorld::PickWorld() : impl_(std::make_unique<Impl>()) {}
+
+PickWorld::~PickWorld() {
+    for (auto& [_, e] : impl_->entries)
+        if (e->object) impl_->world.removeCollisionObject(e->object.get());
+}
+
+void PickWorld::sync(runtime::Scene& scene) {
+    Impl& im = *impl_;
+    scene.collect(im.items);
+    for (auto& [_, e] : im.entries) e->seen = false;
+    for (const runtime::DrawItem& item : im.items) {
+        auto& slot = im.entries[item.shape];
+        const bool fresh = !slot;
+        if (fresh) {
+            slot = std::make_unique<Entry>();
+            slot->shape = item.shape;
+        }
+        Entry& e = *slot;
+        e.seen = true;
+        const auto& mesh = item.shape->mesh();
+        const bool moved = e.world != item.world;
+        const bool new_mesh = e.mesh != mesh || (e.object && e.indices.size() != mesh->indices.size());
+        const bool deformed = e.mesh_revision != mesh->revision || e.deformed_revision != item.shape->deformed_revision();
+        e.world = item.world;
+        e.mesh_revision = mesh->revision;
+        e.deformed_revision = item.shape->deformed_revision();
+        if (fresh || new_mesh) {
+            e.mesh = mesh;
+            im.build(e);
+            continue;
+        }
+        // The mirror's vertices carry the shape's rotation and scale: a move or a deformation
+        // refits the BVH (lazily, when a pick needs it); the triangles stay.
+        if (moved || deformed) e.dirty = true;
+        if (moved) e.object->setWorldTransform(bt(e.world));
+    }
+    // Shapes gone from the scene or switched off leave the mirror.
+    for (auto it = im.entries.begin(); it != im.entries.end();) {
+        if (!it->second->seen) {
+            if (it->second->object) im.world.removeCollisionObject(it->second->object.get());
+            it = im.entries.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
+    Impl& im = *impl_;
+    std::vector<PickHit> hits;
+    const double len = glm::length(ray.direction);
+    if (!(len > 0)) return hits;
+    const glm::dvec3 dir = ray.direction / len;
+    if (o.precision == PickOptions::Precision::bounds) {
+        // Ray against each shape's bounding sphere (Java 3D's PickInfo with bounds).
+        for (const auto& [shape, e] : im.entries) {
+            if (!(shape->layers() & o.layers)) continue;
+            const runtime::BoundingSphere s = runtime::transform_bounds(shape->local_box(), shape->local_sphere(), e->world).sphere;
+            if (s.empty()) continue;
+            const glm::dvec3 oc = ray.origin - s.centre;
+            const double b = glm::dot(oc, dir), c = glm::dot(oc, oc) - s.radius * s.radius, disc = b * b - c;
+            if (disc < 0) continue;
+            double t = -b - std::sqrt(disc);
+            if (t < 0) t = -b + std::sqrt(disc);  // inside the sphere: where it leaves
+            if (t < 0 || t > o.max_distance) continue;
+            PickHit h;
+            h.shape = shape;
+            h.node = shape->name();
+            h.distance = t;
+            h.point = ray.origin + t * dir;
+            h.normal = glm::normalize(h.point - s.centre);
+            hits.push_back(h);
+        }
+    } else {
+        for (auto& [shape, e] : im.entries)
+            if (e->dirty && (shape->layers() & o.layers)) im.refit(*e);
+        AllHits cb;
+        cb.m_flags = 0;  // both sides: faces are filtered below, by material
+        const btVector3 from = bt(ray.origin), to = bt(ray.origin + dir * o.max_distance);
+        im.world.rayTest(from, to, cb);
+        for (const auto& raw : cb.hits) {
+            const Entry& e = *static_cast<const Entry*>(raw.object->getUserPointer());
+            if (!(e.shape->layers() & o.layers) || raw.triangle < 0) continue;
+            const auto i = static_cast<std::size_t>(raw.triangle) * 3;
+            auto vertex = [&](int k) {
+                const auto v = static_cast<std::size_t>(e.indices[i + static_cast<std::size_t>(k)]) * 3;
+                return glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]) + glm::dvec3(e.world[3]);
+            };
+            const glm::dvec3 a = vertex(0), b = vertex(1), c = vertex(2);
+            glm::dvec3 n = glm::cross(b - a, c - a);
+            const double nl = glm::length(n);
+            if (!(nl > 0)) continue;
+            n /= nl;
+            const bool back = glm::dot(n, dir) > 0;
+            if (back && !o.both_sides && !e.shape->material().two_sided) continue;
+            // The exact point on the triangle's plane (Bullet's fraction is single precision).
+            const double t = glm::dot(a - ray.origin, n) / glm::dot(dir, n);
+            PickHit h;
+            h.shape = e.shape;
+            h.node = e.shape->name();
+            h.distance = t;
+            h.point = ray.origin + t * dir;
+            h.normal = n;
+            h.triangle = raw.triangle;
+            h.back_face = back;
+            hits.push_back(h);
+        }
+    }
+    std::sort(hits.begin(), hits.end(), [](const PickHit& x, const PickHit& y) {
+        return x.distance != y.distance ? x.distance < y.distance : x.triangle < y.triangle;
+    });
+    // A ray through an edge or a vertex meets every triangle there: one hit per surface point.
+    std::vector<PickHit> unique;
+    for (const PickHit& h : hits) {
+        const bool same = std::any_of(unique.begin(), unique.end(), [&](const PickHit& u) {
+            return u.shape == h.shape && std::abs(u.distance - h.distance) <= 1e-9 * std::max(1.0, h.distance);
+        });
+        if (!same) unique.push_back(h);
+    }
+    hits = std::move(unique);
+    if (!o.all && hits.size() > 1) hits.resize(1);
+    return hits;
+}
+
+std::size_t PickWorld::objects() const { return impl_->entries.size(); }
+std::uint64_t PickWorld::rebuilds() const { return impl_->rebuilds; }
+std::uint64_t PickWorld::refits() const { return impl_->refits; }
+
+Ray ray_from_pose(const glm::dvec3& position, const glm::dquat& orientation) {
+    return {position, orientation * glm::dvec3(0, 0, -1)};
+}
+
+}  // namespace vergence::interaction
