@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -108,35 +110,37 @@ struct WheelRuntime {
     }
 };
 
-TEST(LaneCan, CangenLoadIsReadCompletelyAndInCandumpOrder) {
-    REQUIRE_LANE();
-    Vcan v("vcan0");
+// Traffic on vcan0 from a generator, read by SocketCanTransport and by candump (the
+// reference; it runs `dump_seconds`, stopped by SIGINT as a user stops it, writing into a
+// file on the guest's tmpfs: a pipe into this process would cost the CPU the generator
+// needs, and TCG makes every frame expensive).
+struct LoadRun {
+    std::vector<CanFrame> got;
+    std::vector<DumpLine> dumped;
+    std::uint64_t drops = 0;
+};
+
+LoadRun run_load(const std::function<void()>& generate, int dump_seconds) {
+    LoadRun run;
     SteadyClock clock;
     SocketCanOptions o;
     o.receive_buffer_bytes = 8 << 20;
     auto t = SocketCanTransport::open("vcan0", clock, o);
-    ASSERT_TRUE(t) << t.error().message;
-    // candump is the reference: it runs 15 s (stopped by SIGINT, as a user stops it), cangen
-    // 11 s inside that window.
-    // (Into a file on the guest's tmpfs: a pipe into this process would cost the CPU that
-    // cangen needs; TCG makes every frame expensive.)
-    test::ProcessResult dump;
+    EXPECT_TRUE(t) << t.error().message;
+    if (!t) return run;
     std::thread candump([&] {
-        dump = test::run_process({"sh", "-c", "timeout -s INT 15 candump -L -r 8388608 vcan0 > /tmp/load.log"});
-        dump.out = [] {
-            std::ifstream in("/tmp/load.log");
-            return std::string(std::istreambuf_iterator<char>(in), {});
-        }();
+        test::run_process({"sh", "-c", "timeout -s INT " + std::to_string(dump_seconds) + " candump -L -r 8388608 vcan0 > /tmp/dump.log"});
+        std::ifstream in("/tmp/dump.log");
+        run.dumped = parse_dump(std::string(std::istreambuf_iterator<char>(in), {}));
     });
-    std::vector<CanFrame> got;
-    got.reserve(400000);
+    run.got.reserve(400000);
     std::thread reader([&] {
         int idle = 0;
-        while (idle < 20 || got.empty()) {
+        while (idle < 20 || run.got.empty()) {
             auto f = (*t)->read(100 * kNanosPerMilli);
             if (!f) return;
             if (*f) {
-                got.push_back(**f);
+                run.got.push_back(**f);
                 idle = 0;
             } else {
                 ++idle;
@@ -144,34 +148,91 @@ TEST(LaneCan, CangenLoadIsReadCompletelyAndInCandumpOrder) {
         }
     });
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // candump bound
-    // Bursts of 32 frames 1 ms apart: each sleep overruns under TCG (to 1.1 to 4 ms, with
-    // candump, this reader and the host busy), so 8,000 to 30,000 frames/s.
-    const auto gen = test::run_process({"timeout", "-s", "INT", "11", "cangen", "vcan0", "-g", "1", "-c", "32", "-I", "i",
-                                        "-L", "8", "-D", "i", "-p", "100"});
-    EXPECT_TRUE(gen.exit_code == 0 || gen.exit_code == 124) << gen.exit_code << " " << gen.err;
+    generate();
     reader.join();
     candump.join();
-    const auto lines = parse_dump(dump.out);
-    ASSERT_EQ(got.size(), lines.size()) << dump.err;
-    ASSERT_GT(got.size(), 1u);
-    for (std::size_t i = 0; i < got.size(); ++i) {
-        ASSERT_EQ(record::format_can_frame(got[i]), lines[i].frame) << "frame " << i;
+    run.drops = (*t)->counters().kernel_drops;
+    return run;
+}
+
+// Every frame candump saw, in its order, with its receive timestamp.
+void expect_same_as_candump(const LoadRun& run) {
+    ASSERT_EQ(run.got.size(), run.dumped.size());
+    ASSERT_GT(run.got.size(), 1u);
+    for (std::size_t i = 0; i < run.got.size(); ++i) {
+        ASSERT_EQ(record::format_can_frame(run.got[i]), run.dumped[i].frame) << "frame " << i;
         // One receive timestamp per frame, whichever socket reads it.
-        ASSERT_EQ(got[i].kernel_ns / 1000, lines[i].usec) << "frame " << i;
+        ASSERT_EQ(run.got[i].kernel_ns / 1000, run.dumped[i].usec) << "frame " << i;
     }
-    // cangen's incrementing data (-D i): the first byte counts up by one each frame, so a
-    // frame lost to both readers would show too.
-    for (std::size_t i = 1; i < got.size(); ++i)
-        ASSERT_EQ(got[i].data[0], static_cast<std::uint8_t>(got[i - 1].data[0] + 1)) << "frame " << i;
-    const double seconds = static_cast<double>(got.back().kernel_ns - got.front().kernel_ns) / 1e9;
-    const double rate = static_cast<double>(got.size() - 1) / seconds;
-    std::printf("cangen load: %zu frames in %.2f s (%.0f frames/s), none lost, each with candump's timestamp\n", got.size(),
+    EXPECT_EQ(run.drops, 0u);
+    // Arrival on the runtime's timeline keeps the kernel's order.
+    for (std::size_t i = 1; i < run.got.size(); ++i) ASSERT_LE(run.got[i - 1].arrival, run.got[i].arrival);
+}
+
+double rate_of(const LoadRun& run, double* seconds) {
+    *seconds = static_cast<double>(run.got.back().kernel_ns - run.got.front().kernel_ns) / 1e9;
+    return static_cast<double>(run.got.size() - 1) / *seconds;
+}
+
+TEST(LaneCan, CangenTrafficIsReadCompletelyInCandumpOrder) {
+    REQUIRE_LANE();
+    Vcan v("vcan0");
+    // Bursts of 32 frames 1 ms apart for 4 s, incrementing ids and data: as fast as cangen
+    // manages under TCG (its sleeps overrun, by how much depends on the host's load).
+    const LoadRun run = run_load(
+        [] {
+            const auto gen = test::run_process({"timeout", "-s", "INT", "4", "cangen", "vcan0", "-g", "1", "-c", "32", "-I", "i",
+                                                "-L", "8", "-D", "i", "-p", "100"});
+            EXPECT_TRUE(gen.exit_code == 0 || gen.exit_code == 124) << gen.exit_code << " " << gen.err;
+        },
+        7);
+    expect_same_as_candump(run);
+    // cangen's incrementing data (-D i): the first byte counts up by one each frame.
+    for (std::size_t i = 1; i < run.got.size(); ++i)
+        ASSERT_EQ(run.got[i].data[0], static_cast<std::uint8_t>(run.got[i - 1].data[0] + 1)) << "frame " << i;
+    double seconds = 0;
+    const double rate = rate_of(run, &seconds);
+    std::printf("cangen: %zu frames in %.2f s (%.0f frames/s), none lost\n", run.got.size(), seconds, rate);
+}
+
+// The load test: 8,500 frames/s for 11 s from canplayer, which keeps to its log's times
+// however its sleeps overrun (it sends every frame that is due, then waits), so the rate
+// does not hang on its sleeps as cangen's does. (Under TCG, canplayer, candump and this
+// reader together top out near 9,200 frames/s on this machine kind: 10,000 ran late.)
+TEST(LaneCan, EightAndAHalfThousandFramesASecondForElevenSecondsLoseNothing) {
+    REQUIRE_LANE();
+    Vcan v("vcan0");
+    constexpr int kRate = 8500, kFrames = kRate * 11;
+    {
+        std::ofstream log("/tmp/pace.log");
+        char line[96];
+        for (int i = 0; i < kFrames; ++i) {
+            const std::uint64_t n = static_cast<std::uint64_t>(i);
+            const long long us = static_cast<long long>(i) * 1000000 / kRate;
+            std::snprintf(line, sizeof line, "(%lld.%06lld) vcan0 123#%016llX\n", 1000 + us / 1000000, us % 1000000,
+                          static_cast<unsigned long long>(__builtin_bswap64(n)));  // the counter little-endian
+            log << line;
+        }
+    }
+    const LoadRun run = run_load(
+        [] {
+            const auto play = test::run_process({"canplayer", "-I", "/tmp/pace.log"});
+            EXPECT_EQ(play.exit_code, 0) << play.err;
+        },
+        16);
+    expect_same_as_candump(run);
+    ASSERT_EQ(run.got.size(), static_cast<std::size_t>(kFrames));
+    for (int i = 0; i < kFrames; ++i) {
+        std::uint64_t n = 0;
+        std::memcpy(&n, run.got[static_cast<std::size_t>(i)].data.data(), 8);
+        ASSERT_EQ(n, static_cast<std::uint64_t>(i)) << "frame " << i;
+    }
+    double seconds = 0;
+    const double rate = rate_of(run, &seconds);
+    std::printf("canplayer load: %d frames in %.2f s (%.0f frames/s), none lost, each with candump's timestamp\n", kFrames,
                 seconds, rate);
     EXPECT_GE(rate, 8000.0);
     EXPECT_GE(seconds, 10.0);
-    EXPECT_EQ((*t)->counters().kernel_drops, 0u);
-    // Arrival on the runtime's timeline keeps the kernel's order.
-    for (std::size_t i = 1; i < got.size(); ++i) ASSERT_LE(got[i - 1].arrival, got[i].arrival);
 }
 
 TEST(LaneCan, ClassicFdRemoteAndErrorFramesWithKernelTimestamps) {
