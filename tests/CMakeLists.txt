@@ -52,7 +52,7 @@ vergence_test(unit_devices
           unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp unit/devices/dbc_test.cpp
           unit/devices/can_device_test.cpp
   LIBS vergence_sims)
-vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp
+vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/interaction/collision_test.cpp
   LIBS vergence_interaction nlohmann_json::nlohmann_json)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp

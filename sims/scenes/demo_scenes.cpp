@@ -5,7 +5,7 @@
 namespace vergence::sims {
 namespace {
 
-constexpr std::array<DemoInfo, 4> kDemos = {{
+constexpr std::array<DemoInfo, 5> kDemos = {{
     {"helicopter",
      "the textbook's scene of elementary objects: a helicopter with spinning rotors "
      "hovering over a helipad among trees",
@@ -14,6 +14,8 @@ constexpr std::array<DemoInfo, 4> kDemos = {{
      &build_landscape},
     {"morph", "a sphere morphing into a cube and back (Morph weights driven by an Alpha)", &build_morph},
     {"skinned", "the textbook's arm: a skeleton of three bones bending a cylinder skin", &build_skinned},
+    {"collision", "a sphere and a box moving toward each other, red while they touch (collision entry and exit)",
+     &build_collision},
 }};
 
 }  // namespace

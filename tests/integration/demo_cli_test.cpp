@@ -138,5 +138,27 @@ TEST(DemoCli, GltfNeedsAReadableModelAndAKnownClip) {
     EXPECT_EQ(r.exit_code, 2);
 }
 
+// The collision demo prints its events: entry and exit alternating, twice in 6 s (the
+// objects meet once per 4 s cycle), each exit some steps after its entry.
+TEST(DemoCli, CollisionDemoPrintsEntryAndExit) {
+    const auto r = run_process({vergence_binary(), "demo", "collision", "--headless", "--frames", "720", "--size", "64x36",
+                                "--no-frames", "--out", scratch_dir("collision_demo")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::vector<std::pair<std::string, long long>> events;
+    for (const std::string& line : lines(r.out)) {
+        char kind[16];
+        long long step = 0;
+        if (std::sscanf(line.c_str(), "collision %15[a-z]: sphere and box at step %lld", kind, &step) == 2) events.push_back({kind, step});
+    }
+    ASSERT_EQ(events.size(), 4u) << r.out;
+    for (std::size_t i = 0; i < events.size(); ++i) {
+        EXPECT_EQ(events[i].first, i % 2 ? "exit" : "entry");
+        if (i) {
+            EXPECT_GT(events[i].second, events[i - 1].second);
+        }
+    }
+    EXPECT_EQ(events[2].second - events[0].second, 480);  // one Alpha cycle, 4 s at 120 Hz
+}
+
 }  // namespace
 }  // namespace vergence::test
