@@ -79,6 +79,25 @@ struct AllHits final : btCollisionWorld::RayResultCallback {
     }
 };
 
+// The closest hit the capsule moves into: contacts it slides along or moves away from (a
+// wall it is touching, beside its path) do not stop it.
+struct IntoSurface final : btCollisionWorld::ConvexResultCallback {
+    btVector3 direction;
+    btVector3 normal{0, 0, 0};
+    explicit IntoSurface(const btVector3& d) : direction(d.normalized()) {}
+    btScalar addSingleResult(btCollisionWorld::LocalConvexResult& r, bool normal_in_world) override {
+        btVector3 n = normal_in_world ? r.m_hitNormalLocal
+                                      : r.m_hitCollisionObject->getWorldTransform().getBasis() * r.m_hitNormalLocal;
+        if (n.dot(direction) > 0) n = -n;  // facing the capsule
+        if (n.dot(direction) > -1e-4) return m_closestHitFraction;  // parallel: not in the way
+        if (r.m_hitFraction < m_closestHitFraction) {
+            m_closestHitFraction = r.m_hitFraction;
+            normal = n;
+        }
+        return m_closestHitFraction;
+    }
+};
+
 }  // namespace
 
 struct PickWorld::Impl {
@@ -98,6 +117,7 @@ struct PickWorld::Impl {
             static_cast<int>(e.indices.size() / 3), e.indices.data(), static_cast<int>(3 * sizeof(int)),
             static_cast<int>(e.vertices.size() / 3), e.vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
         e.bvh = std::make_unique<btBvhTriangleMeshShape>(e.array.get(), true);
+        e.bvh->setMargin(0);  // the triangles themselves (sweeps stop at them, not 4 cm before)
         e.object = std::make_unique<btCollisionObject>();
         e.object->setCollisionShape(e.bvh.get());
         e.object->setWorldTransform(bt(e.world));
@@ -241,6 +261,37 @@ std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
     hits = std::move(unique);
     if (!o.all && hits.size() > 1) hits.resize(1);
     return hits;
+}
+
+glm::dvec3 PickWorld::slide(const glm::dvec3& start, const glm::dvec3& motion, double radius, double height) {
+    Impl& im = *impl_;
+    for (auto& [_, e] : im.entries)
+        if (e->dirty) im.refit(*e);
+    btCapsuleShape capsule(static_cast<btScalar>(radius), static_cast<btScalar>(height));
+    const double skin = 1e-4 * std::max(1.0, radius);  // stay this far from what is met
+    glm::dvec3 pos = start, remaining = motion;
+    for (int bounce = 0; bounce < 3; ++bounce) {
+        const double len = glm::length(remaining);
+        if (len < 1e-12) break;
+        btTransform from, to;
+        from.setIdentity();
+        to.setIdentity();
+        from.setOrigin(bt(pos));
+        to.setOrigin(bt(pos + remaining));
+        IntoSurface cb(bt(remaining));
+        im.world.convexSweepTest(&capsule, from, to, cb);
+        if (!cb.hasHit()) {
+            pos += remaining;
+            break;
+        }
+        const glm::dvec3 dir = remaining / len;
+        const double travel = std::max(0.0, static_cast<double>(cb.m_closestHitFraction) * len - skin);
+        pos += dir * travel;
+        const glm::dvec3 n(cb.normal.x(), cb.normal.y(), cb.normal.z());
+        const glm::dvec3 left = remaining - dir * travel;
+        remaining = left - glm::dot(left, n) * n;  // what is left, along the surface
+    }
+    return pos;
 }
 
 std::size_t PickWorld::objects() const { return impl_->entries.size(); }

@@ -52,6 +52,10 @@ public:
     // Brings the mirror up to date with the scene's visible shapes and their transforms.
     void sync(runtime::Scene& scene);
     std::vector<PickHit> pick(const Ray& ray, const PickOptions& options = {});
+    // Navigation: a capsule (radius, and the height of its cylinder part, along y) moved
+    // from `start` by `motion` through the mirrored shapes, stopping short of what it meets
+    // and sliding along it (collide and slide, up to three bounces). Returns where it ends.
+    glm::dvec3 slide(const glm::dvec3& start, const glm::dvec3& motion, double radius, double height);
     std::size_t objects() const;
     std::uint64_t rebuilds() const;  // meshes (re)built from scratch, for tests
     std::uint64_t refits() const;    // BVH refits of deformed meshes

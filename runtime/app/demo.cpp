@@ -13,6 +13,7 @@
 
 #include "base/clock.h"
 #include "devices/pose.h"
+#include "interaction/pick_world.h"
 #include "runtime/app/demo_devices.h"
 #include "runtime/app/expected.h"
 #include "runtime/app/options.h"
@@ -308,7 +309,15 @@ private:
         }
         runtime::ViewPlatform& p = demo_.platform;
         const double speed = 0.5 * p.world_units_per_metre * dt;
-        p.origin += p.orientation * (move * speed);
+        const glm::dvec3 delta = p.orientation * (move * speed);
+        if (o_.collide && glm::length(delta) > 0) {
+            // The viewer is a capsule 0.25 m in radius and 1 m tall (in tracking metres)
+            // around the tracking origin, sliding along what it meets.
+            pick_world_.sync(*demo_.scene);
+            p.origin = pick_world_.slide(p.origin, delta, 0.25 * p.world_units_per_metre, 0.5 * p.world_units_per_metre);
+        } else {
+            p.origin += delta;
+        }
         const double turn = yaw_rate * glm::radians(45.0) * dt;
         if (turn != 0) p.orientation = glm::normalize(glm::angleAxis(turn, glm::dvec3(0, 1, 0)) * p.orientation);
     }
@@ -376,6 +385,7 @@ private:
     double rest_distance_m_;
     std::array<bool, 3> buttons_{};
     bool output_warned_ = false;
+    interaction::PickWorld pick_world_;  // --collide: the viewer slides along the scene
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;

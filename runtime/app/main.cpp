@@ -61,6 +61,7 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
     hl->excludes(wn);
     last(d.add_option("--out", demo.out_dir, "Output folder (default vergence-out/<scene>)"));
+    d.add_flag("--collide", demo.collide, "The viewer (a capsule) stops at what it flies into and slides along it");
     d.add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
     d.add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
     d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");

@@ -39,6 +39,7 @@ struct DemoOptions {
     std::string can_log;          // play this candump log on the CAN device's interface instead of the bus
     std::string model, clip;      // demo gltf: the glTF file and its animation
     std::string skinning = "lbs"; // demo gltf: lbs (on the GPU) or dqs (on the CPU)
+    bool collide = false;         // the viewer collides with the scene and slides along it
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json

@@ -160,5 +160,23 @@ TEST(DemoCli, CollisionDemoPrintsEntryAndExit) {
     EXPECT_EQ(events[2].second - events[0].second, 480);  // one Alpha cycle, 4 s at 120 Hz
 }
 
+// Navigation: flying straight ahead for 10 s, the viewer passes through the helicopter and
+// out of the scene (nothing left in front: no crossed parallax); with --collide it is
+// stopped by what it meets and the scene stays in front of it.
+TEST(DemoCli, CollideStopsTheViewer) {
+    const std::string dir = scratch_dir("collide");
+    {
+        std::ofstream(dir + "/ahead.txt") << "0 axis y -1\n";
+    }
+    const std::vector<std::string> common{"helicopter", "--controller", "sim:" + dir + "/ahead.txt", "--frames", "900",
+                                          "--size", "64x36", "--no-frames"};
+    auto free_args = common;
+    auto collide_args = common;
+    collide_args.push_back("--collide");
+    const json free = run_demo(dir + "/free", free_args), stopped = run_demo(dir + "/stopped", collide_args);
+    EXPECT_EQ(free["per_frame"][899]["parallax_near_mm"].get<double>(), 0.0);
+    EXPECT_LT(stopped["per_frame"][899]["parallax_near_mm"].get<double>(), -1.0);
+}
+
 }  // namespace
 }  // namespace vergence::test

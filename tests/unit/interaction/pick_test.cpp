@@ -219,3 +219,21 @@ TEST(Pick, ASkinnedModelIsPickedAtItsPose) {
     (void)world.pick({{0.1, 1.2, 3}, {0, 0, -1}});
     EXPECT_EQ(world.refits(), refits + 1);
 }
+
+// Navigation: a capsule of radius 0.3 walking into a wall (x from 0 to 1) stops 0.3 short
+// of it; walking at 45 degrees it slides along the wall the whole of its z motion.
+TEST(Navigation, AWalkIntoAWallStopsThereAndSlidesAlongIt) {
+    BoxScene s;
+    s.add("wall", {0.5, 3, 10}, placed({0.5, 0, 0}, 0));
+    PickWorld world;
+    world.sync(s.scene);
+    const glm::dvec3 straight = world.slide({-2, 0, 0}, {5, 0, 0}, 0.3, 1.0);
+    EXPECT_NEAR(straight.x, -0.3, 1e-3);
+    EXPECT_NEAR(straight.z, 0.0, 1e-9);
+    const glm::dvec3 slid = world.slide({-2, 0, 0}, {3, 0, 3}, 0.3, 1.0);
+    EXPECT_NEAR(slid.x, -0.3, 1e-3);
+    EXPECT_NEAR(slid.z, 3.0, 1e-3);  // the motion along the wall is kept
+    // Nothing in the way: the whole motion.
+    const glm::dvec3 free = world.slide({-2, 0, 0}, {-1, 0, 2}, 0.3, 1.0);
+    EXPECT_NEAR(glm::distance(free, glm::dvec3(-3, 0, 2)), 0, 1e-9);
+}
