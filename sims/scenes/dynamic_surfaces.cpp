@@ -167,13 +167,12 @@ DemoScene build_skinned() {
     light(*scene, {0.15f, 0.17f, 0.20f});
     runtime::GltfSceneOptions o;
     o.clip = 0;
-    auto* arm = runtime::GltfAnimator::add(*scene, scene->root(), arm_model(), o);
+    runtime::GltfAnimator::add(*scene, scene->root(), arm_model(), o);
     DemoScene demo;
     demo.scene = std::move(scene);
     runtime::Aabb box;
     box.add({-1.6, -0.2, -0.5});
     box.add({1.6, 2.6, 0.5});
-    (void)arm;
     frame_model(demo, box);
     return demo;
 }
