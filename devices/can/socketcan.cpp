@@ -114,7 +114,78 @@ Result<std::unique_ptr<SocketCanTransport>> SocketCanTransport::open(const std::
 
 SocketCanTransport::~SocketCanTransport() { ::close(sock_); }
 
+// Up to kBatch frames per system call (recvmmsg): at thousands of frames a second the
+// calls, not the frames, are the cost (under emulation most of all).
+Status SocketCanTransport::receive_batch(bool* got_any) {
+    constexpr int kBatch = 32;
+    struct Slot {
+        canfd_frame frame;
+        iovec iov;
+        alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
+    };
+    static thread_local Slot slots[kBatch];
+    mmsghdr msgs[kBatch] = {};
+    for (int i = 0; i < kBatch; ++i) {
+        slots[i].iov = {&slots[i].frame, sizeof(canfd_frame)};
+        msgs[i].msg_hdr.msg_iov = &slots[i].iov;
+        msgs[i].msg_hdr.msg_iovlen = 1;
+        msgs[i].msg_hdr.msg_control = slots[i].control;
+        msgs[i].msg_hdr.msg_controllen = sizeof slots[i].control;
+    }
+    *got_any = false;
+    const int n = recvmmsg(sock_, msgs, kBatch, MSG_DONTWAIT, nullptr);
+    if (n < 0) {
+        const int e = errno;
+        if (e == EAGAIN || e == EINTR) return {};
+        // The kernel reports a bound interface that goes down (ENETDOWN) once, and keeps the
+        // socket bound: traffic resumes when it comes back up. ENODEV: it is gone.
+        if (e == ENETDOWN) return {};
+        if (e == ENODEV) return Error{"CAN interface " + interface_ + " went away"};
+        return Error{interface_ + ": read failed: " + errno_text(e)};
+    }
+    const Time now = clock_.now();
+    for (int i = 0; i < n; ++i) {
+        const unsigned got = msgs[i].msg_len;
+        if (got != CAN_MTU && got != CANFD_MTU)
+            return Error{interface_ + ": a read of " + std::to_string(got) + " bytes is neither a CAN (16) nor a CAN FD (72) frame"};
+        CanFrame f = from_kernel(slots[i].frame, got == CANFD_MTU);
+        f.arrival = now;
+        msghdr& msg = msgs[i].msg_hdr;
+        for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+            if (c->cmsg_level != SOL_SOCKET) continue;
+            if (c->cmsg_type == SO_TIMESTAMP) {
+                timeval tv{};
+                std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
+                f.kernel_ns = static_cast<std::int64_t>(tv.tv_sec) * kNanosPerSecond + tv.tv_usec * 1000;
+                // On the timeline: as long before now as the kernel stamp is before the wall
+                // clock. The two clock reads are not one instant: keep arrivals in order.
+                f.arrival = std::min(now, now - std::max<Duration>(0, realtime_age(f.kernel_ns)));
+            } else if (c->cmsg_type == SO_RXQ_OVFL) {
+                std::uint32_t dropped = 0;
+                std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
+                drops_.store(dropped, std::memory_order_relaxed);
+            }
+        }
+        f.arrival = std::max(last_arrival_, f.arrival);
+        last_arrival_ = f.arrival;
+        pending_.push_back(f);
+        received_.fetch_add(1, std::memory_order_relaxed);
+    }
+    *got_any = n > 0;
+    return {};
+}
+
 Result<std::optional<CanFrame>> SocketCanTransport::read(Duration timeout) {
+    auto pop = [&] {
+        CanFrame f = pending_.front();
+        pending_.pop_front();
+        return std::optional<CanFrame>(f);
+    };
+    if (!pending_.empty()) return pop();
+    // What is queued already, without waiting; poll only when there is nothing.
+    bool got = false;
+    if (Status s = receive_batch(&got); !s) return s.error();
+    if (got) return pop();
     pollfd p{sock_, POLLIN, 0};
     const int ms = timeout <= 0 ? 0 : static_cast<int>((timeout + kNanosPerMilli - 1) / kNanosPerMilli);
     const int n = ::poll(&p, 1, ms);
@@ -123,47 +194,9 @@ Result<std::optional<CanFrame>> SocketCanTransport::read(Duration timeout) {
         return Error{interface_ + ": poll failed: " + errno_text(errno)};
     }
     if (n == 0) return std::optional<CanFrame>();
-    canfd_frame k{};
-    iovec iov{&k, sizeof k};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    const ssize_t got = recvmsg(sock_, &msg, MSG_DONTWAIT);
-    if (got < 0) {
-        const int e = errno;
-        if (e == EAGAIN || e == EINTR) return std::optional<CanFrame>();
-        // The kernel reports a bound interface that goes down (ENETDOWN) once, and keeps the
-        // socket bound: traffic resumes when it comes back up. ENODEV: it is gone.
-        if (e == ENETDOWN) return std::optional<CanFrame>();
-        if (e == ENODEV) return Error{"CAN interface " + interface_ + " went away"};
-        return Error{interface_ + ": read failed: " + errno_text(e)};
-    }
-    if (got != CAN_MTU && got != CANFD_MTU)
-        return Error{interface_ + ": a read of " + std::to_string(got) + " bytes is neither a CAN (16) nor a CAN FD (72) frame"};
-    CanFrame f = from_kernel(k, got == CANFD_MTU);
-    const Time now = clock_.now();
-    f.arrival = now;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
-        if (c->cmsg_level != SOL_SOCKET) continue;
-        if (c->cmsg_type == SO_TIMESTAMP) {
-            timeval tv{};
-            std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
-            f.kernel_ns = static_cast<std::int64_t>(tv.tv_sec) * kNanosPerSecond + tv.tv_usec * 1000;
-            // On the timeline: as long before now as the kernel stamp is before the wall clock.
-            // The two clock reads are not one instant: keep arrivals in the kernel's order.
-            f.arrival = std::max(last_arrival_, now - std::max<Duration>(0, realtime_age(f.kernel_ns)));
-        } else if (c->cmsg_type == SO_RXQ_OVFL) {
-            std::uint32_t dropped = 0;
-            std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
-            drops_.store(dropped, std::memory_order_relaxed);
-        }
-    }
-    last_arrival_ = f.arrival;
-    received_.fetch_add(1, std::memory_order_relaxed);
-    return std::optional<CanFrame>(f);
+    if (Status s = receive_batch(&got); !s) return s.error();
+    if (got) return pop();
+    return std::optional<CanFrame>();
 }
 
 Status SocketCanTransport::write(const CanFrame& f) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,12 +54,14 @@ public:
 private:
     SocketCanTransport(int fd, std::string interface, int ifindex, bool fd_frames, Clock& clock)
         : sock_(fd), interface_(std::move(interface)), ifindex_(ifindex), fd_(fd_frames), clock_(clock) {}
+    Status receive_batch(bool* got_any);
     int sock_;
     std::string interface_;
     int ifindex_;
     bool fd_;
     Clock& clock_;
     Time last_arrival_ = 0;
+    std::deque<CanFrame> pending_;  // received in a batch, not yet handed out
     std::atomic<std::uint64_t> received_{0}, sent_{0}, retries_{0}, failures_{0}, drops_{0};
 };
 
