@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
+#include "interaction/pick_rays.h"
 #include "interaction/pick_world.h"
 #include "runtime/gltf/gltf_scene.h"
 #include "runtime/scene/shapes.h"
@@ -236,4 +237,47 @@ TEST(Navigation, AWalkIntoAWallStopsThereAndSlidesAlongIt) {
     // Nothing in the way: the whole motion.
     const glm::dvec3 free = world.slide({-2, 0, 0}, {-1, 0, 2}, 0.3, 1.0);
     EXPECT_NEAR(glm::distance(free, glm::dvec3(-3, 0, 2)), 0, 1e-9);
+}
+
+// Mouse rays from the centre eye through the cursor's point on the physical screen: the
+// same screen point in every output mode (the pixel that shows it differs) picks the same
+// hit; a box straight behind the screen's centre is hit at the distance the rig gives.
+TEST(PickRays, TheSameScreenPointPicksTheSameHitInEveryMode) {
+    BoxScene s;
+    s.add("box", {0.05, 0.05, 0.05}, placed({0.06, -0.03, -0.5}, 20));
+    PickWorld world;
+    world.sync(s.scene);
+    const stereo::Screen screen = stereo::centred_screen(0.6, 0.3375);
+    const glm::dvec3 eye(0.0, 0.0, 0.65);
+    runtime::ViewPlatform platform;  // world = tracking
+    // The screen point on the line from the eye to the box's centre: the screen (z = 0) is
+    // crossed at 0.65 / 1.15 of the way from the eye to (0.06, -0.03, -0.5).
+    const double f = 0.65 / 1.15;
+    const glm::dvec2 uv(0.5 + 0.06 * f / 0.6, 0.5 - 0.03 * f / 0.3375);
+    const auto want = world.pick(mouse_ray(screen, eye, uv, platform));
+    ASSERT_EQ(want.size(), 1u);
+    EXPECT_EQ(want[0].node, "box");
+    const stereo::Extent eye_size{960, 540};
+    for (stereo::OutputMode m : {stereo::OutputMode::mono, stereo::OutputMode::anaglyph, stereo::OutputMode::side_by_side,
+                                 stereo::OutputMode::side_by_side_half, stereo::OutputMode::top_bottom,
+                                 stereo::OutputMode::row_interlaced, stereo::OutputMode::checkerboard}) {
+        const stereo::Extent window = stereo::composed_extent(m, eye_size);
+        // The pixel that shows uv in this mode (the right eye's half for the split modes).
+        glm::dvec2 px(uv.x * window.width - 0.5, (1 - uv.y) * window.height - 0.5);
+        if (m == stereo::OutputMode::side_by_side || m == stereo::OutputMode::side_by_side_half)
+            px.x = (0.5 + uv.x / 2) * window.width - 0.5;
+        if (m == stereo::OutputMode::top_bottom) px.y = (1 - uv.y) / 2 * window.height - 0.5;
+        const glm::dvec2 back = screen_point(m, window, px);
+        EXPECT_NEAR(back.x, uv.x, 1e-9) << stereo::mode_name(m);
+        EXPECT_NEAR(back.y, uv.y, 1e-9) << stereo::mode_name(m);
+        const auto hits = world.pick(mouse_ray(screen, eye, back, platform));
+        ASSERT_EQ(hits.size(), 1u);
+        EXPECT_NEAR(hits[0].distance, want[0].distance, 1e-9);
+    }
+    // A cursor beside the box (72 mm to its right on the screen): missed by the ray, caught
+    // by a cone of 0.12 rad.
+    const glm::dvec2 off(uv.x + 0.12, uv.y);
+    const Ray miss = mouse_ray(screen, eye, off, platform);
+    EXPECT_TRUE(world.pick(miss).empty());
+    EXPECT_FALSE(pick_cone(world, miss, 0.12).empty());
 }
