@@ -189,23 +189,47 @@ std::vector<CollisionEvent> CollisionWorld::step(runtime::Scene& scene, std::int
         if (!was) im.world.addCollisionObject(b->object.get());
         else im.world.updateSingleAabb(b->object.get());
     }
-    std::vector<CollisionEvent> events;
-    for (std::size_t i = 0; i < im.bodies.size(); ++i)
-        for (std::size_t j = i + 1; j < im.bodies.size(); ++j) {
+    // Candidate pairs from the bodies' boxes as they are now (sort and sweep along x): only
+    // pairs whose boxes overlap can touch, and only those get the narrow-phase test. The
+    // boxes come from the current transforms, not from the broad phase's cached pairs.
+    struct Span {
+        std::size_t body;
+        btVector3 lo, hi;
+    };
+    std::vector<Span> spans;
+    for (std::size_t i = 0; i < im.bodies.size(); ++i) {
+        const Impl::Body& b = *im.bodies[i];
+        if (!b.present) continue;
+        Span sp{i, {}, {}};
+        b.collision_shape->getAabb(b.object->getWorldTransform(), sp.lo, sp.hi);
+        spans.push_back(sp);
+    }
+    std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.lo.x() < y.lo.x(); });
+    std::map<std::pair<std::size_t, std::size_t>, bool> now_contact;
+    for (std::size_t p = 0; p < spans.size(); ++p)
+        for (std::size_t q = p + 1; q < spans.size() && spans[q].lo.x() <= spans[p].hi.x(); ++q) {
+            const Span &x = spans[p], &y = spans[q];
+            if (x.lo.y() > y.hi.y() || y.lo.y() > x.hi.y() || x.lo.z() > y.hi.z() || y.lo.z() > x.hi.z()) continue;
+            const std::size_t i = std::min(x.body, y.body), j = std::max(x.body, y.body);
             Impl::Body &a = *im.bodies[i], &b = *im.bodies[j];
             if (!a.shape && !b.shape) continue;  // two volumes
-            bool now = false;
-            if (a.present && b.present) {
-                ContactSeen cb;
-                im.world.contactPairTest(a.object.get(), b.object.get(), cb);  // a fresh narrow-phase test
-                now = cb.contact;
-            }
-            bool& before = im.contact[{i, j}];
-            if (now && !before) events.push_back({CollisionEvent::Kind::entry, a.name, b.name, step_index});
-            else if (!now && before) events.push_back({CollisionEvent::Kind::exit, a.name, b.name, step_index});
-            else if (now && (a.moved || b.moved)) events.push_back({CollisionEvent::Kind::movement, a.name, b.name, step_index});
-            before = now;
+            ContactSeen cb;
+            im.world.contactPairTest(a.object.get(), b.object.get(), cb);  // a fresh narrow-phase test
+            if (cb.contact) now_contact[{i, j}] = true;
         }
+    // Events in pair order: entries and movement for the pairs touching now, exits for the
+    // pairs that touched before and do not now.
+    std::vector<CollisionEvent> events;
+    std::map<std::pair<std::size_t, std::size_t>, bool> all = im.contact;
+    for (const auto& [pair, c] : now_contact) all.emplace(pair, false);  // new pairs: not touching before
+    for (const auto& [pair, before] : all) {
+        const bool now = now_contact.count(pair) != 0;
+        const Impl::Body &a = *im.bodies[pair.first], &b = *im.bodies[pair.second];
+        if (now && !before) events.push_back({CollisionEvent::Kind::entry, a.name, b.name, step_index});
+        else if (!now && before) events.push_back({CollisionEvent::Kind::exit, a.name, b.name, step_index});
+        else if (now && (a.moved || b.moved)) events.push_back({CollisionEvent::Kind::movement, a.name, b.name, step_index});
+    }
+    im.contact = std::move(now_contact);
     return events;
 }
 

@@ -65,17 +65,39 @@ void local_box(const Entry& e, btVector3& lo, btVector3& hi) {
     hi += pad;
 }
 
-// Collects every hit with its triangle; the caller filters faces and sorts.
-struct AllHits final : btCollisionWorld::RayResultCallback {
+// Collects the hits that count (on a pickable layer; single-sided faces only from the
+// front), with their triangles. For the nearest only, it returns each accepted hit's
+// fraction, so Bullet stops looking beyond it.
+struct Hits final : btCollisionWorld::RayResultCallback {
     struct Hit {
-        const btCollisionObject* object;
-        btScalar fraction;
+        const Entry* entry;
         int triangle;
+        glm::dvec3 normal;  // the face's geometric normal, unit
+        bool back;
     };
+    glm::dvec3 dir;
+    const PickOptions& o;
     std::vector<Hit> hits;
+    Hits(const glm::dvec3& d, const PickOptions& opts) : dir(d), o(opts) {}
     btScalar addSingleResult(btCollisionWorld::LocalRayResult& r, bool) override {
-        hits.push_back({r.m_collisionObject, r.m_hitFraction, r.m_localShapeInfo ? r.m_localShapeInfo->m_triangleIndex : -1});
-        return m_closestHitFraction;  // keep going: all hits
+        const Entry& e = *static_cast<const Entry*>(r.m_collisionObject->getUserPointer());
+        const int tri = r.m_localShapeInfo ? r.m_localShapeInfo->m_triangleIndex : -1;
+        if (!(e.shape->layers() & o.layers) || tri < 0) return m_closestHitFraction;
+        const auto i = static_cast<std::size_t>(tri) * 3;
+        auto vertex = [&](int k) {
+            const auto v = static_cast<std::size_t>(e.indices[i + static_cast<std::size_t>(k)]) * 3;
+            return glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]);
+        };
+        const glm::dvec3 a = vertex(0), b = vertex(1), c = vertex(2);
+        glm::dvec3 n = glm::cross(b - a, c - a);
+        const double nl = glm::length(n);
+        if (!(nl > 0)) return m_closestHitFraction;
+        n /= nl;
+        const bool back = glm::dot(n, dir) > 0;
+        if (back && !o.both_sides && !e.shape->material().two_sided) return m_closestHitFraction;
+        hits.push_back({&e, tri, n, back});
+        if (!o.all) m_closestHitFraction = std::min(m_closestHitFraction, r.m_hitFraction);
+        return m_closestHitFraction;
     }
 };
 
@@ -107,7 +129,18 @@ struct PickWorld::Impl {
     btCollisionWorld world{&dispatcher, &broadphase, &config};
     std::unordered_map<const runtime::Shape*, std::unique_ptr<Entry>> entries;
     std::vector<runtime::DrawItem> items;
+    std::vector<Entry*> dirty;  // moved or deformed since their last refit
     std::uint64_t rebuilds = 0, refits = 0;
+
+    void refit_dirty(std::uint32_t layers) {
+        std::vector<Entry*> keep;
+        for (Entry* e : dirty) {
+            if (!e->dirty) continue;
+            if (e->shape->layers() & layers) refit(*e);
+            else keep.push_back(e);
+        }
+        dirty = std::move(keep);
+    }
 
     void build(Entry& e) {
         if (e.object) world.removeCollisionObject(e.object.get());
@@ -172,12 +205,16 @@ void PickWorld::sync(runtime::Scene& scene) {
         }
         // The mirror's vertices carry the shape's rotation and scale: a move or a deformation
         // refits the BVH (lazily, when a pick needs it); the triangles stay.
-        if (moved || deformed) e.dirty = true;
+        if ((moved || deformed) && !e.dirty) {
+            e.dirty = true;
+            im.dirty.push_back(&e);
+        }
         if (moved) e.object->setWorldTransform(bt(e.world));
     }
     // Shapes gone from the scene or switched off leave the mirror.
     for (auto it = im.entries.begin(); it != im.entries.end();) {
         if (!it->second->seen) {
+            std::erase(im.dirty, it->second.get());
             if (it->second->object) im.world.removeCollisionObject(it->second->object.get());
             it = im.entries.erase(it);
         } else {
@@ -213,38 +250,25 @@ std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
             hits.push_back(h);
         }
     } else {
-        for (auto& [shape, e] : im.entries)
-            if (e->dirty && (shape->layers() & o.layers)) im.refit(*e);
-        AllHits cb;
-        cb.m_flags = 0;  // both sides: faces are filtered below, by material
+        im.refit_dirty(o.layers);
+        Hits cb(dir, o);
         const btVector3 from = bt(ray.origin), to = bt(ray.origin + dir * o.max_distance);
         im.world.rayTest(from, to, cb);
-        for (const auto& raw : cb.hits) {
-            const Entry& e = *static_cast<const Entry*>(raw.object->getUserPointer());
-            if (!(e.shape->layers() & o.layers) || raw.triangle < 0) continue;
-            const auto i = static_cast<std::size_t>(raw.triangle) * 3;
-            auto vertex = [&](int k) {
-                const auto v = static_cast<std::size_t>(e.indices[i + static_cast<std::size_t>(k)]) * 3;
-                return glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]) + glm::dvec3(e.world[3]);
-            };
-            const glm::dvec3 a = vertex(0), b = vertex(1), c = vertex(2);
-            glm::dvec3 n = glm::cross(b - a, c - a);
-            const double nl = glm::length(n);
-            if (!(nl > 0)) continue;
-            n /= nl;
-            const bool back = glm::dot(n, dir) > 0;
-            if (back && !o.both_sides && !e.shape->material().two_sided) continue;
+        for (const auto& h : cb.hits) {
+            const Entry& e = *h.entry;
+            const auto v = static_cast<std::size_t>(e.indices[static_cast<std::size_t>(h.triangle) * 3]) * 3;
+            const glm::dvec3 a = glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]) + glm::dvec3(e.world[3]);
             // The exact point on the triangle's plane (Bullet's fraction is single precision).
-            const double t = glm::dot(a - ray.origin, n) / glm::dot(dir, n);
-            PickHit h;
-            h.shape = e.shape;
-            h.node = e.shape->name();
-            h.distance = t;
-            h.point = ray.origin + t * dir;
-            h.normal = n;
-            h.triangle = raw.triangle;
-            h.back_face = back;
-            hits.push_back(h);
+            const double t = glm::dot(a - ray.origin, h.normal) / glm::dot(dir, h.normal);
+            PickHit p;
+            p.shape = e.shape;
+            p.node = e.shape->name();
+            p.distance = t;
+            p.point = ray.origin + t * dir;
+            p.normal = h.normal;
+            p.triangle = h.triangle;
+            p.back_face = h.back;
+            hits.push_back(p);
         }
     }
     std::sort(hits.begin(), hits.end(), [](const PickHit& x, const PickHit& y) {
@@ -265,8 +289,7 @@ std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
 
 glm::dvec3 PickWorld::slide(const glm::dvec3& start, const glm::dvec3& motion, double radius, double height) {
     Impl& im = *impl_;
-    for (auto& [_, e] : im.entries)
-        if (e->dirty) im.refit(*e);
+    im.refit_dirty(~0u);
     btCapsuleShape capsule(static_cast<btScalar>(radius), static_cast<btScalar>(height));
     const double skin = 1e-4 * std::max(1.0, radius);  // stay this far from what is met
     glm::dvec3 pos = start, remaining = motion;
