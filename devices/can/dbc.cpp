@@ -458,49 +458,47 @@ private:
             if (s.name == name) return &s;
         return nullptr;
     }
-    // "BO_ <id>" or "SG_ <id> <name>": the message and signal referred to, with a warning (not
-    // an error) when they do not exist, as other tools do.
+    // What a CM_ or BA_ is about: "BO_ <id>" (a message), "SG_ <id> <name>" (a signal),
+    // "BU_ <name>" or "EV_ <name>" (a node or environment variable, not kept), or nothing
+    // (the database). A message or signal the file does not define is a warning, not an
+    // error, as other tools do; the target is then empty.
     struct Target {
-        Message* message = nullptr;
-        Signal* signal = nullptr;
-        bool found = true;
+        Message* message = nullptr;  // set for BO_ only
+        Signal* signal = nullptr;    // set for SG_ only
     };
-    Result<Target> message_or_signal_target(const std::string& kind, const Token& at) {
+    Result<Target> object_reference(const Token& at) {
         Target t;
+        if (is_ident("BU_") || is_ident("EV_")) {
+            next();
+            auto n = identifier("a name");
+            if (!n) return n.error();
+            return t;
+        }
+        if (!is_ident("BO_") && !is_ident("SG_")) return t;
+        const bool signal = next().text == "SG_";
         auto id = unsigned_integer("the message id", 0xFFFFFFFFu);
         if (!id) return id.error();
-        t.message = find_message(*id);
+        Message* m = find_message(*id);
         std::string what = "message " + std::to_string(*id);
-        if (kind == "SG_") {
+        bool found = m != nullptr;
+        if (signal) {
             auto name = identifier("the signal name");
             if (!name) return name.error();
-            t.signal = find_signal(t.message, *name);
+            t.signal = find_signal(m, *name);
             what = "signal " + *name + " of " + what;
-            t.found = t.signal != nullptr;
+            found = t.signal != nullptr;
         } else {
-            t.found = t.message != nullptr;
+            t.message = m;
         }
-        if (!t.found) warnings_.push_back(lexer_.where(at.line, at.column) + ": " + what + " is not defined; ignored");
+        if (!found) warnings_.push_back(lexer_.where(at.line, at.column) + ": " + what + " is not defined; ignored");
         return t;
     }
 
     Status comment() {
-        const Token at = peek();
-        std::string* into = nullptr;
-        std::string sink;
-        if (is_ident("BO_") || is_ident("SG_")) {
-            const std::string kind = next().text;
-            auto t = message_or_signal_target(kind, at);
-            if (!t) return t.error();
-            into = t->signal ? &t->signal->comment : t->message && kind == "BO_" ? &t->message->comment : &sink;
-        } else if (is_ident("BU_") || is_ident("EV_")) {
-            next();
-            auto n = identifier("a name");
-            if (!n) return n.error();
-            into = &sink;
-        } else {
-            into = &sink;  // the database's own comment
-        }
+        auto t = object_reference(peek());
+        if (!t) return t.error();
+        std::string sink;  // comments on nodes, environment variables and the database
+        std::string* into = t->signal ? &t->signal->comment : t->message ? &t->message->comment : &sink;
         auto text = string("the comment");
         if (!text) return text.error();
         *into = *text;
@@ -567,21 +565,12 @@ private:
         const Token at = peek();
         auto name = string("the attribute name");
         if (!name) return name.error();
-        std::map<std::string, AttributeValue>* into = nullptr;
-        std::map<std::string, AttributeValue> sink;
-        if (is_ident("BO_") || is_ident("SG_")) {
-            const std::string kind = next().text;
-            auto t = message_or_signal_target(kind, at);
-            if (!t) return t.error();
-            into = t->signal ? &t->signal->attributes : t->message && kind == "BO_" ? &t->message->attributes : &sink;
-        } else if (is_ident("BU_") || is_ident("EV_")) {
-            next();
-            auto n = identifier("a name");
-            if (!n) return n.error();
-            into = &sink;
-        } else {
-            into = &sink;
-        }
+        auto t = object_reference(at);
+        if (!t) return t.error();
+        std::map<std::string, AttributeValue> sink;  // attributes of nodes, environment variables, the database
+        std::map<std::string, AttributeValue>* into = t->signal ? &t->signal->attributes
+                                                      : t->message ? &t->message->attributes
+                                                                   : &sink;
         auto v = attribute_literal(definition(*name));
         if (!v) return v.error();
         (*into)[*name] = *v;
