@@ -113,8 +113,8 @@ GltfAnimator* GltfAnimator::add(Scene& scene, Group& parent, std::shared_ptr<con
                     }
                     a->skinned_.push_back(std::move(part));
                 } else {
-                    Shape* s = t->add(std::make_unique<Shape>(name, data, mat));
-                    a->rigid_.push_back({s, data->bounds()});
+                    t->add(std::make_unique<Shape>(name, data, mat));
+                    a->rigid_.push_back({i, data->bounds()});
                 }
             }
         }
@@ -146,11 +146,7 @@ void GltfAnimator::pose(double seconds) {
         const int p = m.nodes[i].parent;
         node_transforms_[i]->set_matrix(p < 0 ? globals[i] : glm::inverse(globals[static_cast<std::size_t>(p)]) * globals[i]);
     }
-    for (std::size_t i = 0; i < m.nodes.size(); ++i) {
-        if (!node_transforms_[i] || m.nodes[i].mesh < 0) continue;
-        for (const auto& [shape, box] : rigid_)
-            if (shape->parent() == node_transforms_[i]) bounds_.add(box.transformed(globals[i]));
-    }
+    for (const auto& [node, box] : rigid_) bounds_.add(box.transformed(globals[static_cast<std::size_t>(node)]));
     for (SkinnedPart& part : skinned_) {
         const GltfNode& n = m.nodes[static_cast<std::size_t>(part.node)];
         const auto joints = m.joint_matrices(n.skin, globals);

@@ -56,7 +56,7 @@ private:
     GltfSceneOptions o_;
     std::vector<Transform*> node_transforms_;
     std::vector<SkinnedPart> skinned_;
-    std::vector<std::pair<Shape*, Aabb>> rigid_;  // shapes under node transforms, with their mesh boxes
+    std::vector<std::pair<int, Aabb>> rigid_;  // the node and mesh box of each shape under a node transform
     Aabb bounds_;
     double seconds_ = 0;
 };
