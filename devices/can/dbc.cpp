@@ -538,10 +538,10 @@ private:
         }
         auto v = number("the attribute value");
         if (!v) return v.error();
-        if (def && def->type == "ENUM") {
-            const auto i = static_cast<std::size_t>(*v);
-            if (*v >= 0 && i < def->enum_values.size()) return AttributeValue(def->enum_values[i]);
-        }
+        // An ENUM value is an index into the definition's labels; one outside them stays a
+        // number (checked before the conversion: a negative or huge double has no size_t).
+        if (def && def->type == "ENUM" && *v >= 0 && *v < static_cast<double>(def->enum_values.size()))
+            return AttributeValue(def->enum_values[static_cast<std::size_t>(*v)]);
         return AttributeValue(*v);
     }
 

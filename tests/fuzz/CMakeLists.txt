@@ -67,7 +67,7 @@ vergence_fuzz(fuzz_dbc
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dbc.cpp ${PROJECT_SOURCE_DIR}/devices/can/dbc.cpp
           ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp
           ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
-  CORPUS ${PROJECT_SOURCE_DIR}/tests/data/can
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/data/can ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_dbc
   MAX_LEN 16384)
 vergence_fuzz(fuzz_candump
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_candump.cpp ${PROJECT_SOURCE_DIR}/devices/record/candump.cpp

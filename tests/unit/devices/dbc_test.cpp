@@ -320,3 +320,15 @@ TEST(Dbc, UnknownSectionsAreSkippedNotFatal) {
     ASSERT_EQ(db->warnings.size(), 1u);
     EXPECT_EQ(db->warnings[0], "u.dbc:5:1: SOMETHING_NEW_ skipped");
 }
+
+// An ENUM attribute's value outside its labels (negative, too large) stays a number.
+TEST(Dbc, EnumAttributeValuesOutsideTheLabelsStayNumbers) {
+    auto db = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
+                        "BA_DEF_ BO_ \"Kind\" ENUM \"a\",\"b\";\nBA_ \"Kind\" BO_ 5 -4;\n",
+                        "e.dbc");
+    ASSERT_TRUE(db) << db.error().message;
+    EXPECT_EQ(std::get<double>(db->messages[0].attributes.at("Kind")), -4.0);
+    auto ok = parse_dbc("BO_ 5 Foo: 8 X\nBA_DEF_ BO_ \"Kind\" ENUM \"a\",\"b\";\nBA_ \"Kind\" BO_ 5 1;\n", "e.dbc");
+    ASSERT_TRUE(ok);
+    EXPECT_EQ(std::get<std::string>(ok->messages[0].attributes.at("Kind")), "b");
+}
