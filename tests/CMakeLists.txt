@@ -53,6 +53,7 @@ vergence_test(unit_devices
           unit/devices/can_device_test.cpp
   LIBS vergence_sims)
 vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/interaction/collision_test.cpp
+  unit/interaction/pick_behaviors_test.cpp
   LIBS vergence_interaction nlohmann_json::nlohmann_json)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp

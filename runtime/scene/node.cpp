@@ -18,4 +18,11 @@ Shape::Shape(std::string name, std::shared_ptr<const Mesh> mesh, const Material&
     local_sphere_ = mesh_->bounding_sphere();
 }
 
+glm::dmat4 world_matrix(const Node& node) {
+    glm::dmat4 m(1.0);
+    for (const Node* n = &node; n; n = n->parent())
+        if (n->kind() == Node::Kind::transform) m = static_cast<const Transform*>(n)->matrix() * m;
+    return m;
+}
+
 }  // namespace vergence::runtime

@@ -90,10 +90,18 @@ public:
         : Group(Kind::transform, std::move(name)), matrix_(m) {}
     const glm::dmat4& matrix() const { return matrix_; }
     void set_matrix(const glm::dmat4& m) { matrix_ = m; }
+    // Whether pick behaviours (rotate, translate, zoom, grab) may move it: Java 3D's
+    // ALLOW_TRANSFORM_WRITE capability. Off by default, so animated transforms stay theirs.
+    void set_writable(bool w) { writable_ = w; }
+    bool writable() const { return writable_; }
 
 private:
     glm::dmat4 matrix_;
+    bool writable_ = false;
 };
+
+// The node's local-to-world matrix now: its own transform (if it is one) and its ancestors'.
+glm::dmat4 world_matrix(const Node& node);
 
 // A group that shows none, all, or one of its children (Java 3D's Switch).
 class Switch : public Group {
