@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <optional>
 
@@ -13,6 +14,8 @@
 
 #include "base/clock.h"
 #include "devices/pose.h"
+#include "interaction/pick_behaviors.h"
+#include "interaction/pick_rays.h"
 #include "interaction/pick_world.h"
 #include "runtime/app/demo_devices.h"
 #include "runtime/app/expected.h"
@@ -79,11 +82,31 @@ public:
         if (b2 && !buttons_[1]) rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001));
         if (b3 && !buttons_[2]) rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001));
         buttons_ = {b1, b2, b3};
+        // A tracked hand's buttons (on the controller), held: the first of grab, translate,
+        // rotate, zoom. The change takes effect from the fixed step at the time it arrived
+        // (the frame's steps may lie before it).
+        using interaction::Manipulation;
+        static constexpr std::array<std::pair<const char*, Manipulation>, 10> kHandButtons{{
+            {"button 5", Manipulation::grab},      {"l1", Manipulation::grab},      {"lb", Manipulation::grab},
+            {"button 6", Manipulation::translate}, {"r1", Manipulation::translate}, {"rb", Manipulation::translate},
+            {"button 7", Manipulation::rotate},    {"l2 button", Manipulation::rotate},
+            {"button 8", Manipulation::zoom},      {"r2 button", Manipulation::zoom}}};
+        Manipulation held = Manipulation::none;
+        Time latest = 0;
+        for (const auto& [name, m] : kHandButtons) {
+            const auto s = c.last(name);
+            if (!s || s->kind != devices::ChannelKind::button) continue;
+            latest = std::max(latest, s->arrival);
+            if (s->value != 0 && held == Manipulation::none) held = m;
+        }
+        const Manipulation queued = held_changes_.empty() ? hand_held_ : held_changes_.back().second;
+        if (held != queued) held_changes_.emplace_back(latest, held);
     }
 
-    void fixed_update(std::int64_t, Time t, double dt) override {
+    void fixed_update(std::int64_t step, Time t, double dt) override {
         const Duration t0 = thread_cpu_time();
-        demo_.scene->update(t - epoch_);  // scene animation time counts from the run's start
+        interact(step, t);                 // pick behaviours move objects first,
+        demo_.scene->update(t - epoch_);  // then the scene animates (and tests collisions); its time counts from the run's start
         fly(dt);
         update_ns_ += thread_cpu_time() - t0;
     }
@@ -114,6 +137,7 @@ public:
             head.pose.orientation = glm::dquat(1, 0, 0, 0);
         feed_outputs(head.pose);
         stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
+        centre_eye_ = eyes.centre.position;
         demo_.scene->collect(items_);
 
         // Parallax of what the centre eye sees; in automatic mode the eye separation shrinks
@@ -258,6 +282,13 @@ public:
     }
 
     const std::vector<runtime::FrameRecord>& records() const { return records_; }
+    const std::vector<PickEventRecord>& pick_events() const { return pick_events_; }
+    // Where the pick behaviours left what they moved (world matrices), in order of first move.
+    std::vector<MovedNode> moved() const {
+        std::vector<MovedNode> out;
+        for (const runtime::Transform* t : moved_) out.push_back({t->name(), runtime::world_matrix(*t)});
+        return out;
+    }
     const std::vector<FrameOutput>& outputs() const { return outputs_; }
     std::int64_t frames_written() const { return frames_written_; }
     const std::optional<Error>& error() const { return error_; }
@@ -320,6 +351,56 @@ private:
         }
         const double turn = yaw_rate * glm::radians(45.0) * dt;
         if (turn != 0) p.orientation = glm::normalize(glm::angleAxis(turn, glm::dvec3(0, 1, 0)) * p.orientation);
+    }
+
+    // The pointers this step: a tracked hand (with the controller's buttons 5-8) and, in a
+    // window, the mouse (left rotates, right translates, middle zooms, as in Java 3D).
+    void interact(std::int64_t step, Time t) {
+        while (!held_changes_.empty() && held_changes_.front().first <= t) {
+            hand_held_ = held_changes_.front().second;
+            held_changes_.pop_front();
+        }
+        const runtime::ViewPlatform& p = demo_.platform;
+        const glm::dmat4 w = p.world_from_tracking();
+        const devices::PoseHistory* h = devices_.hand->connected() ? devices_.hand->poses() : nullptr;
+        if (h) {
+            const devices::PoseSample s = h->at(t);
+            if (s.origin != devices::PoseOrigin::invalid && (s.pose.validity & devices::kPositionValid)) {
+                interaction::Pointer ptr;
+                ptr.position = glm::dvec3(w * glm::dvec4(s.pose.position, 1.0));
+                ptr.orientation = p.orientation * s.pose.orientation;
+                ptr.ray = interaction::ray_from_pose(ptr.position, ptr.orientation);
+                ptr.held = hand_held_;
+                report("hand", hand_behaviors_.update(*demo_.scene, ptr, step), hand_behaviors_.target());
+            }
+        }
+        if (window()) {
+            const runtime::MouseState m = gl_->mouse();
+            if (m.window.width <= 0 || m.window.height <= 0) return;
+            const stereo::Screen& sc = rig_.screen();
+            interaction::Pointer ptr;
+            ptr.cursor = glm::dvec2(m.x, m.y);
+            ptr.ray = interaction::mouse_ray(sc, centre_eye_, interaction::screen_point(mode_, m.window, *ptr.cursor), p);
+            ptr.position = ptr.ray.origin;
+            ptr.orientation = p.orientation;
+            ptr.screen_right = p.orientation * glm::normalize(sc.lower_right - sc.lower_left);
+            ptr.screen_up = p.orientation * glm::normalize(sc.upper_left - sc.lower_left);
+            using interaction::Manipulation;
+            ptr.held = m.left ? Manipulation::rotate : m.right ? Manipulation::translate : m.middle ? Manipulation::zoom
+                                                                                                  : Manipulation::none;
+            report("mouse", mouse_behaviors_.update(*demo_.scene, ptr, step), mouse_behaviors_.target());
+        }
+    }
+
+    void report(const char* pointer, const std::vector<interaction::ManipulationEvent>& events, const runtime::Transform* target) {
+        for (const auto& e : events) {
+            const char* kind = e.kind == interaction::ManipulationEvent::Kind::pick ? "pick" : "drop";
+            std::printf("%s %s: %s (%s) by the %s at step %lld, [%.4f, %.4f, %.4f]\n", kind,
+                        std::string(interaction::manipulation_name(e.manipulation)).c_str(), e.node.c_str(), e.shape.c_str(),
+                        pointer, static_cast<long long>(e.step), e.point.x, e.point.y, e.point.z);
+            pick_events_.push_back({pointer, e});
+        }
+        if (target && std::find(moved_.begin(), moved_.end(), target) == moved_.end()) moved_.push_back(target);
     }
 
     FrameOutput frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head, std::uint64_t hash) {
@@ -385,7 +466,13 @@ private:
     double rest_distance_m_;
     std::array<bool, 3> buttons_{};
     bool output_warned_ = false;
-    interaction::PickWorld pick_world_;  // --collide: the viewer slides along the scene
+    interaction::PickWorld pick_world_;  // --collide: the viewer slides along the scene; picking
+    interaction::PickBehaviors hand_behaviors_{pick_world_}, mouse_behaviors_{pick_world_};
+    interaction::Manipulation hand_held_ = interaction::Manipulation::none;
+    std::deque<std::pair<Time, interaction::Manipulation>> held_changes_;  // from when
+    glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
+    std::vector<PickEventRecord> pick_events_;
+    std::vector<const runtime::Transform*> moved_;
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;
@@ -556,6 +643,8 @@ int run_demo(const DemoOptions& o) {
     ri.late_frames = loop.late_frames();
     ri.dropped_slots = loop.dropped_slots();
     ri.frames_written = client.frames_written();
+    ri.pick_events = client.pick_events();
+    ri.moved = client.moved();
     if (out) {
         if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s)
             return fail(s.error().message);

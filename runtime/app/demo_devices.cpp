@@ -8,6 +8,7 @@
 #include "devices/usb/libusb_source.h"
 #include "devices/usb/xbox360_driver.h"
 #include "devices/record/candump.h"
+#include "devices/record/tum.h"
 #include "sims/simulated_controller.h"
 #include "sims/tracker_stream.h"
 
@@ -110,6 +111,29 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             return tr;
         });
     }
+    if (!o.hand.empty() && o.replay_dir.empty()) {
+        // A tracked hand controller (its pose from the tracking system, its buttons on the
+        // controller): a TUM trajectory in tracking metres, times from the run's start,
+        // played as keyframes.
+        if (o.hand.rfind("sim:", 0) != 0)
+            return Error{"--hand " + o.hand + ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line)"};
+        auto tum = devices::record::read_tum(o.hand.substr(4), std::nullopt);
+        if (!tum) return tum.error();
+        std::vector<sims::Keyframe> keys;
+        for (const auto& p : tum->poses) keys.push_back({epoch + p.time, p.pose.position, p.pose.orientation});
+        auto path = sims::SimulatedTracker::path(std::move(keys));
+        if (!path) return Error{"--hand " + o.hand + ": " + path.error().message};
+        devices::DeviceDescriptor d;
+        d.path = o.hand;
+        d.name = "Vergence simulated hand controller (" + o.hand + ")";
+        d.role = "hand";
+        d.transport = devices::TransportKind::pose;
+        sim->add(d, [t = *path, &clock, epoch]() -> Result<devices::Transport> {
+            devices::Transport tr;
+            tr.pose = std::make_unique<sims::TrackerStream>("hand", t, kTrackerRateHz, clock, epoch);
+            return tr;
+        });
+    }
     if (o.controller == "usb" && o.replay_dir.empty()) {
         // Any USB controller a driver claims (the wired Xbox 360 protocol), through libusb.
         devices::usb::LibusbSourceOptions uo;
@@ -187,6 +211,7 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
     }
     dd.head = &dd.hub->proxy({"", "", "head"});
     dd.controller = &dd.hub->proxy({"", "", "controller"});
+    dd.hand = &dd.hub->proxy({"", "", "hand"});
     return dd;
 }
 

@@ -1,5 +1,5 @@
 // The devices a demo run uses, behind one DeviceHub: the head tracker (simulated, or a
-// recorded session's head stream), an optional simulated controller, or every device of a
+// recorded session's head stream), an optional simulated controller and hand, or every device of a
 // recorded session when replaying; and, when recording, the recorder that taps them all.
 #pragma once
 
@@ -24,6 +24,7 @@ struct DemoDevices {
     std::unique_ptr<devices::record::SessionRecorder> recorder;
     devices::DeviceProxy* head = nullptr;             // role "head"
     devices::DeviceProxy* controller = nullptr;       // role "controller"
+    devices::DeviceProxy* hand = nullptr;             // role "hand": a tracked controller's pose
     // --can: what the description says the runtime feeds its outputs with ("from").
     std::vector<devices::can::OutputMapping> can_outputs;
     std::string can_role;

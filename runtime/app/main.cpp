@@ -47,6 +47,7 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
              ->capture_default_str());
     last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
+    last(d.add_option("--hand", demo.hand, "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, seconds from the start); it points, and the controller's buttons 5-8 grab, translate, rotate and zoom what it points at"));
     last(d.add_option("--can", demo.can_device, "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
     last(d.add_option("--can-log", demo.can_log, "With --can: play this candump log on the device's interface instead of the live bus"));
     last(d.add_option("--model", demo.model, "demo gltf: a glTF 2.0 model (.gltf or .glb)"));

@@ -35,6 +35,7 @@ struct DemoOptions {
     bool write_frames = true;
     bool render = true;           // false: no OpenGL; the loop, devices and rig still run
     std::string controller;       // sim:SCRIPT, hid, hid:/dev/hidrawN
+    std::string hand;             // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
     std::string can_device;       // a CAN device description (JSON, docs/DEVICES.md)
     std::string can_log;          // play this candump log on the CAN device's interface instead of the bus
     std::string model, clip;      // demo gltf: the glTF file and its animation

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 
+#include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/version.h"
@@ -101,6 +102,28 @@ Status write_stats_json(const std::string& path, const RunInfo& info,
     j["over_budget_frames"] = over_budget;
     j["frame_hashes"] = hashes;
     j["per_frame"] = per_frame;
+    if (!info.pick_events.empty()) {
+        json events = json::array(), moved = json::object();
+        for (const auto& r : info.pick_events) {
+            const auto& e = r.event;
+            events.push_back({{"pointer", r.pointer},
+                              {"kind", e.kind == interaction::ManipulationEvent::Kind::pick ? "pick" : "drop"},
+                              {"manipulation", std::string(interaction::manipulation_name(e.manipulation))},
+                              {"node", e.node},
+                              {"shape", e.shape},
+                              {"step", e.step},
+                              {"point", {e.point.x, e.point.y, e.point.z}}});
+        }
+        for (const auto& m : info.moved) {
+            // Position and rotation of the world matrix (its scale divided out of the columns).
+            glm::dmat3 r(m.world);
+            for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
+            const glm::dquat q = glm::quat_cast(r);
+            moved[m.name] = {{"position", {m.world[3].x, m.world[3].y, m.world[3].z}},
+                             {"orientation", {q.w, q.x, q.y, q.z}}};
+        }
+        j["interaction"] = {{"events", events}, {"moved", moved}};
+    }
 
     const std::string tmp = path + ".part";
     {

@@ -4,10 +4,22 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
+
 #include "base/result.h"
+#include "interaction/pick_behaviors.h"
 #include "runtime/frame_stats.h"
 
 namespace vergence::app {
+
+struct PickEventRecord {
+    std::string pointer;  // "hand" or "mouse"
+    interaction::ManipulationEvent event;
+};
+struct MovedNode {
+    std::string name;
+    glm::dmat4 world{1.0};
+};
 
 struct RunInfo {
     std::string scene, mode, tracker, clock, context, output_dir;
@@ -17,6 +29,8 @@ struct RunInfo {
     bool auto_parallax = false;
     std::int64_t fixed_steps = 0, dropped_steps = 0, late_frames = 0, dropped_slots = 0;
     std::int64_t frames_written = 0;
+    std::vector<PickEventRecord> pick_events;  // what the pick behaviours did
+    std::vector<MovedNode> moved;              // and where they left what they moved
 };
 
 Status write_stats_json(const std::string& path, const RunInfo& info,

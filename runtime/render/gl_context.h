@@ -11,6 +11,14 @@
 
 namespace vergence::runtime {
 
+// The mouse over a window as of the last poll_events: the cursor in window pixels (x right,
+// y down, from the top-left corner), the window's size in the same pixels, the buttons.
+struct MouseState {
+    double x = 0, y = 0;
+    stereo::Extent window{};
+    bool left = false, right = false, middle = false;
+};
+
 class GlContext {
 public:
     virtual ~GlContext() = default;
@@ -19,6 +27,7 @@ public:
     virtual stereo::Extent framebuffer_extent() const { return {}; }
     virtual bool has_stereo_buffers() const { return false; }
     virtual void poll_events() {}
+    virtual MouseState mouse() const { return {}; }
     virtual bool close_requested() const { return false; }
     virtual void swap_buffers() {}
     // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6"

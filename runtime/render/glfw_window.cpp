@@ -22,6 +22,8 @@ public:
         : window_(w), on_key_(std::move(on_key)), stereo_(stereo) {
         glfwSetWindowUserPointer(window_, this);
         glfwSetKeyCallback(window_, &GlfwContext::key_callback);
+        // A click shorter than a frame still counts as pressed at the next poll.
+        glfwSetInputMode(window_, GLFW_STICKY_MOUSE_BUTTONS, GLFW_TRUE);
     }
     // GLFW stays initialized for the process, as the EGL display does: glfwTerminate would
     // unload Mesa's driver, which then leaves two of its allocations behind unreachable.
@@ -34,6 +36,15 @@ public:
         return {w, h};
     }
     void poll_events() override { glfwPollEvents(); }
+    MouseState mouse() const override {
+        MouseState m;
+        glfwGetCursorPos(window_, &m.x, &m.y);
+        glfwGetWindowSize(window_, &m.window.width, &m.window.height);
+        m.left = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+        m.right = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+        m.middle = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+        return m;
+    }
     bool close_requested() const override { return glfwWindowShouldClose(window_); }
     void swap_buffers() override { glfwSwapBuffers(window_); }
     std::string description() const override { return "GLFW window: " + current_gl_description(); }

@@ -5,7 +5,7 @@
 namespace vergence::sims {
 namespace {
 
-constexpr std::array<DemoInfo, 5> kDemos = {{
+constexpr std::array<DemoInfo, 6> kDemos = {{
     {"helicopter",
      "the textbook's scene of elementary objects: a helicopter with spinning rotors "
      "hovering over a helipad among trees",
@@ -16,6 +16,8 @@ constexpr std::array<DemoInfo, 5> kDemos = {{
     {"skinned", "the textbook's arm: a skeleton of three bones bending a cylinder skin", &build_skinned},
     {"collision", "a sphere and a box moving toward each other, red while they touch (collision entry and exit)",
      &build_collision},
+    {"pick", "objects on a table to pick, rotate, translate, zoom and grab (--hand, or the mouse in a window)",
+     &build_pick},
 }};
 
 }  // namespace

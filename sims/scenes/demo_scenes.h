@@ -34,6 +34,7 @@ DemoScene build_landscape();
 DemoScene build_morph();
 DemoScene build_skinned();
 DemoScene build_collision();
+DemoScene build_pick();
 // `vergence demo gltf --model FILE [--clip NAME]`: any glTF 2.0 model, its clip looping.
 Result<DemoScene> build_gltf(const std::string& path, const std::string& clip, bool dqs = false);
 

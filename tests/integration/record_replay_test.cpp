@@ -1,7 +1,8 @@
 // Recording and replaying through the CLI: a session recorded from the demo replays bit for
 // bit (frame hashes, head poses, channel values), the check catches a difference, pacing does
 // not change the result, a recording killed with SIGKILL still loads, and the committed
-// sessions in tests/replay pass their checks.
+// sessions in tests/replay pass their checks; a hand controller's picks and drags replay
+// to the same events and transforms.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <thread>
 
+#include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
 #include "base/clock.h"
@@ -222,6 +224,61 @@ TEST(CanSession, AMissingInterfaceIsSaidAndTheDemoRunsOn) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("vergence: warning: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("the demo runs and waits for it"), std::string::npos) << r.err;
+}
+
+// The example hand controller (examples/interaction) picks, carries and drops in the pick
+// scene; recorded, the session replays to the same events and the same final transforms,
+// both worked out here from the example's keyframes and button times. The scene has 10
+// world units per metre of tracking space; fixed steps are at 120 Hz, step k at k / 120 s.
+TEST(PickSession, TheExampleHandGrabsDragsAndDropsTheSameOnReplay) {
+    const std::string dir = scratch_dir("pick_session"), ex = source_dir() + "/examples/interaction/";
+    const auto rec = vergence({"record", "--out", dir + "/session", "--duration", "6", "--", "demo", "pick", "--hand",
+                               "sim:" + ex + "hand.tum", "--controller", "sim:" + ex + "buttons.txt", "--tracker",
+                               "sim:still", "--size", "96x54", "--no-frames", "--headless", "--out", dir + "/live"});
+    ASSERT_EQ(rec.exit_code, 0) << rec.err;
+    EXPECT_TRUE(std::ifstream(dir + "/session/hand.tum").good());
+    const auto rp = vergence({"replay", dir + "/session", "--max-speed", "--out", dir + "/replay"});
+    ASSERT_EQ(rp.exit_code, 0) << rp.err;
+
+    // Grab (button 5) from 1.0 s to 3.25 s, drag (button 6) from 4.5 s to 5.75 s.
+    // The hand carries the cube right at 0.23 m/s from 1 s: its right face (x = -1.1) meets
+    // the sphere (x from 1.0) after 2.1 world units, 0.21 m, at 1 + 0.21 / 0.23 = 1.9130 s,
+    // step ceil(229.57) = 230; going back at 0.46 m/s from 2 s (hand x from 0.08), they part
+    // when the hand is back at x = 0.06, at 2 + 0.02 / 0.46 = 2.0435 s, step ceil(245.2) = 246.
+    const std::vector<std::string> expected_lines = {
+        "pick grab: cube place (cube) by the hand at step 120",
+        "collision entry: cube and sphere at step 230",
+        "collision exit: cube and sphere at step 246",
+        "drop grab: cube place (cube) by the hand at step 390",
+        "pick translate: sphere place (sphere) by the hand at step 540",
+        "drop translate: sphere place (sphere) by the hand at step 690",
+    };
+    // The cube's world matrix: hand at release (-0.5, 0, 2.5) turned 30 degrees about y,
+    // times the hand at the press (-1.5, -0.75, 3) inverted, times the cube's (-1.5, -0.75, 0):
+    // origin (-0.5, 0, 2.5) + Ry(30)(0, 0, -3) = (-0.5 - 3 sin 30, 0, 2.5 - 3 cos 30).
+    const glm::dvec3 cube(-0.5 - 3 * std::sin(M_PI / 6), 0, 2.5 - 3 * std::cos(M_PI / 6));
+    // The sphere follows the laser pointer: the hand rises 0.1 m, the ray 1 world unit.
+    const glm::dvec3 sphere(1.5, -0.65 + 1.0, 0);
+    for (const auto* run : {&rec, &rp}) {
+        std::vector<std::string> got;
+        for (const std::string& l : lines(run->out))
+            if (l.rfind("pick ", 0) == 0 || l.rfind("drop ", 0) == 0 || l.rfind("collision ", 0) == 0)
+                got.push_back(l.substr(0, l.find(l[0] == 'c' ? " (t =" : ", [")));
+        EXPECT_EQ(got, expected_lines) << run->out;
+    }
+    for (const char* which : {"/live", "/replay"}) {
+        const json s = load(dir + which + "/stats.json");
+        const json& moved = s["interaction"]["moved"];
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_NEAR(moved["cube place"]["position"][i].get<double>(), cube[i], 1e-6) << which;
+            EXPECT_NEAR(moved["sphere place"]["position"][i].get<double>(), sphere[i], 1e-6) << which;
+        }
+        // A 30 degree turn about y: (cos 15, 0, sin 15, 0) as w, x, y, z.
+        EXPECT_NEAR(moved["cube place"]["orientation"][0].get<double>(), std::cos(M_PI / 12), 1e-9);
+        EXPECT_NEAR(moved["cube place"]["orientation"][2].get<double>(), std::sin(M_PI / 12), 1e-9);
+        EXPECT_EQ(s["interaction"]["events"].size(), 4u);
+    }
+    EXPECT_EQ(load(dir + "/live/stats.json")["frame_hashes"], load(dir + "/replay/stats.json")["frame_hashes"]);
 }
 
 }  // namespace

@@ -1,12 +1,15 @@
 // The window path for real, under Xvfb: a GLFW window renders the demo, its contents (read
 // back from its default framebuffer) equal the headless frames of the same virtual time, and
-// keys typed into it (X events from xdotool) change the IPD, the convergence and the mode.
+// keys typed into it (X events from xdotool) change the IPD, the convergence and the mode,
+// and mouse drags pick and move objects.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
 #include "runtime/render/image.h"
@@ -97,6 +100,64 @@ TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
     // From the screen (0.65 m away) 10 % nearer: 0.65 / 1.1.
     EXPECT_NEAR(first["convergence_m"].get<double>(), 0.65, 1e-9);
     EXPECT_NEAR(last["convergence_m"].get<double>(), 0.65 / 1.1, 1e-6);
+}
+
+// The mouse in a side-by-side window (640x180: each half shows the whole 0.6 x 0.3375 m
+// screen), on the right half: a right drag translates the pick scene's cube, a left drag
+// rotates it, a middle drag zooms it, each by what Java 3D's mapping and the geometry say.
+// The head rests at (0, 0, 0.65) m; the scene has 10 world units per metre.
+TEST_F(Window, MouseDragsTranslateRotateAndZoomInEveryHalf) {
+    const std::string dir = scratch_dir("window_mouse");
+    // The cube's front face centre, world (-1.5, -0.75, 0.4), is tracking (-0.15, -0.075,
+    // 0.04): seen from the eye through the screen at pixel (74, 132) of an eye image, so
+    // (394, 132) in the right half.
+    const std::string script =
+        "\"$VERGENCE\" demo pick --window --stereo side-by-side --tracker sim:still --size 320x180 --frames 5000 --out " + dir +
+        " & pid=$!\n"
+        "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: pick' | head -n 1)\n"
+        "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
+        "sleep 0.5\n"
+        "m() { xdotool mousemove --window \"$wid\" $1 $2; sleep 0.2; }\n"
+        "m 394 132; xdotool mousedown 3; sleep 0.2; m 414 132; m 434 132; xdotool mouseup 3; sleep 0.2\n"
+        "xdotool mousedown 1; sleep 0.2; m 444 132; xdotool mouseup 1; sleep 0.2\n"
+        "xdotool mousedown 2; sleep 0.2; m 444 157; xdotool mouseup 2; sleep 0.3\n"
+        "xdotool key --window \"$wid\" Escape\n"
+        "wait $pid\n";
+    const auto r = under_xvfb(script);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    std::ifstream in(dir + "/stats.json");
+    const json s = json::parse(in);
+    ASSERT_TRUE(s.contains("interaction")) << r.out;
+    const json& ev = s["interaction"]["events"];
+    ASSERT_EQ(ev.size(), 6u) << ev.dump();
+    const char* order[] = {"translate", "rotate", "zoom"};
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(ev[2 * i]["kind"], "pick");
+        EXPECT_EQ(ev[2 * i]["manipulation"], order[i]);
+        EXPECT_EQ(ev[2 * i]["node"], "cube place");
+        EXPECT_EQ(ev[2 * i]["pointer"], "mouse");
+        EXPECT_EQ(ev[2 * i + 1]["kind"], "drop");
+    }
+    // The mouse ray from the eye E = (0, 0, 6.5) (world) through pixel (x, y) of an eye
+    // image: the screen point ((x + 0.5) / 320 * 6 - 3, 1.6875 - (y + 0.5) / 180 * 3.375, 0).
+    auto dir_of = [](double x, double y) {
+        const glm::dvec3 p((x + 0.5) / 320 * 6 - 3, 1.6875 - (y + 0.5) / 180 * 3.375, 0);
+        return glm::normalize(p - glm::dvec3(0, 0, 6.5));
+    };
+    const glm::dvec3 eye(0, 0, 6.5);
+    // Translate: the picked point P (on the face z = 0.4, under pixel 74) moves on the plane
+    // through it facing the press ray, to where the ray through pixel 114 meets that plane.
+    const glm::dvec3 d0 = dir_of(74, 132), d1 = dir_of(114, 132);
+    const glm::dvec3 p0 = eye + d0 * ((0.4 - 6.5) / d0.z);
+    const glm::dvec3 p1 = eye + d1 * (glm::dot(p0 - eye, d0) / glm::dot(d1, d0));
+    glm::dvec3 cube = glm::dvec3(-1.5, -0.75, 0) + (p1 - p0);
+    // Zoom: 25 pixels down, 25 * 0.04 = 1 world unit toward the eye along the press ray.
+    cube -= dir_of(124, 132) * 1.0;
+    const json& moved = s["interaction"]["moved"]["cube place"];
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(moved["position"][i].get<double>(), cube[i], 1e-6) << i;
+    // Rotate: 10 pixels right, 0.3 rad about the screen's up axis (world y): w = cos 0.15.
+    EXPECT_NEAR(moved["orientation"][0].get<double>(), std::cos(0.15), 1e-9);
+    EXPECT_NEAR(moved["orientation"][2].get<double>(), std::sin(0.15), 1e-9);
 }
 
 TEST_F(Window, QuadBufferNeedsAStereoVisual) {
