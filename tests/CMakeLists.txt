@@ -40,7 +40,7 @@ vergence_test(unit_stereo
 vergence_test(unit_runtime
   SOURCES unit/runtime/frame_loop_test.cpp unit/runtime/alpha_test.cpp
           unit/runtime/scene_test.cpp unit/runtime/shapes_test.cpp unit/runtime/stats_test.cpp
-          unit/runtime/skinning_test.cpp unit/runtime/morph_test.cpp
+          unit/runtime/skinning_test.cpp unit/runtime/morph_test.cpp unit/runtime/effects_test.cpp
   LIBS vergence_runtime)
 vergence_test(unit_sims
   SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp unit/sims/simulated_devices_test.cpp

@@ -72,6 +72,7 @@ uniform vec3 u_diffuse;
 uniform vec3 u_specular;
 uniform vec3 u_emissive;
 uniform float u_shininess;
+uniform float u_opacity;
 uniform vec3 u_fog_color;
 uniform vec3 u_fog_params;  // start, end, density
 out vec4 frag_color;
@@ -99,11 +100,19 @@ void main() {
     vec3 kd = u_diffuse;
     vec3 ka = u_ambient;
 #endif
-#if TEXTURED
-    vec3 tex = texture(u_base_color, v_uv).rgb;  // an sRGB texture: sampled as linear
-    kd *= tex;
-    ka *= tex;
+    float alpha = u_opacity;
+#if VERTEX_COLOR
+    alpha *= v_color.a;
 #endif
+#if TEXTURED
+    vec4 texel = texture(u_base_color, v_uv);  // an sRGB texture: sampled as linear
+    kd *= texel.rgb;
+    ka *= texel.rgb;
+    alpha *= texel.a;
+#endif
+#if UNLIT
+    vec3 c = u_emissive + kd;
+#else
     vec3 c = u_emissive + ka * u_ambient_light;
 #if N_DIR > 0
     for (int i = 0; i < N_DIR; ++i)
@@ -118,6 +127,7 @@ void main() {
         c += att * blinn_phong(n, d / max(r, 1e-9), v, kd, u_point_color[i]);
     }
 #endif
+#endif
 #if FOG == 1
     c = mix(u_fog_color, c, clamp((u_fog_params.y - dist) / (u_fog_params.y - u_fog_params.x), 0.0, 1.0));
 #elif FOG == 2
@@ -125,13 +135,13 @@ void main() {
 #elif FOG == 3
     c = mix(u_fog_color, c, clamp(exp(-(u_fog_params.z * dist) * (u_fog_params.z * dist)), 0.0, 1.0));
 #endif
-    frag_color = vec4(c, 1.0);
+    frag_color = vec4(c, alpha);
 }
 )";
 
 // A variant key: 3 bits each for the light counts, 2 for the fog mode, 1 each for specular,
-// vertex colour, skinning and a texture.
-constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11;
+// vertex colour, skinning, a texture and unlit.
+constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11, kUnlitBit = 1u << 12;
 constexpr std::size_t kMaxGpuJoints = 64;
 
 bool gpu_skinned(const Shape& shape) {
@@ -145,7 +155,8 @@ std::uint32_t variant_key(const Scene& scene, const Shape& shape) {
     const auto np = static_cast<std::uint32_t>(std::min<std::size_t>(scene.point_lights.size(), kMaxPointLights));
     const bool specular = m.specular != glm::vec3(0.0f);
     return nd | np << 3 | static_cast<std::uint32_t>(scene.fog.mode) << 6 | (specular ? 1u : 0u) << 8 |
-           (m.vertex_color ? 1u : 0u) << 9 | (gpu_skinned(shape) ? kSkinnedBit : 0u) | (m.texture ? kTexturedBit : 0u);
+           (m.vertex_color ? 1u : 0u) << 9 | (gpu_skinned(shape) ? kSkinnedBit : 0u) | (m.texture ? kTexturedBit : 0u) |
+           (m.unlit ? kUnlitBit : 0u);
 }
 
 std::string vertex_source(std::uint32_t key) {
@@ -157,7 +168,8 @@ std::string variant_source(std::uint32_t key) {
     return "#version 330 core\n#define N_DIR " + std::to_string(key & 7) + "\n#define N_POINT " +
            std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) +
            "\n#define SPECULAR " + std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " +
-           std::to_string(key >> 9 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n" + kFragmentShader;
+           std::to_string(key >> 9 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n#define UNLIT " +
+           std::to_string(key >> 12 & 1) + "\n" + kFragmentShader;
 }
 
 using Plane = glm::dvec4;
@@ -209,7 +221,7 @@ Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
             u("u_point_attenuation"), u("u_ambient"),         u("u_diffuse"),
             u("u_specular"),        u("u_emissive"),          u("u_shininess"),
             u("u_fog_color"),       u("u_fog_params"),        u("u_joints"),
-            u("u_base_color")};
+            u("u_base_color"),      u("u_opacity")};
     return programs_.emplace(key, std::move(p)).first->second.get();
 }
 
@@ -247,10 +259,18 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
     if (it != meshes_.end()) {
         GpuMesh& g = it->second;
         if (g.revision != mesh->revision) {
-            // A deforming mesh: same topology, new vertices.
+            // A deforming mesh: new vertices; a particle mesh: new triangles too.
             glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
             glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->vertices.size() * sizeof(Vertex)),
                          mesh->vertices.data(), GL_DYNAMIC_DRAW);
+            if (static_cast<std::size_t>(g.index_count) != mesh->indices.size()) {
+                glBindVertexArray(g.vao);
+                glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+                glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
+                             mesh->indices.data(), GL_DYNAMIC_DRAW);
+                glBindVertexArray(0);
+                g.index_count = static_cast<GLsizei>(mesh->indices.size());
+            }
             g.revision = mesh->revision;
         }
         return g;
@@ -350,8 +370,9 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
 
     const auto planes = frustum_planes(eye.projection * eye.view_from_world);
     DrawCounts counts;
-    // Visible shapes front to back, so that llvmpipe's early depth test skips the shading of
-    // hidden fragments (the scene is opaque).
+    // Opaque shapes front to back, so that llvmpipe's early depth test skips the shading of
+    // hidden fragments; then blended shapes back to front (by their bounding spheres'
+    // centres), depth-tested against the opaque ones but not writing depth.
     visible_.clear();
     for (const DrawItem& item : items) {
         if (outside(planes, item.bounds.sphere)) {
@@ -361,14 +382,26 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
         const glm::dvec3 d = item.bounds.sphere.centre - eye.eye_world;
         visible_.push_back({glm::dot(d, d), &item});
     }
-    std::sort(visible_.begin(), visible_.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(visible_.begin(), visible_.end(), [](const auto& a, const auto& b) {
+        const bool ba = a.second->shape->material().blend != Material::Blend::opaque,
+                   bb = b.second->shape->material().blend != Material::Blend::opaque;
+        if (ba != bb) return bb;
+        return ba ? a.first > b.first : a.first < b.first;
+    });
 
     bool culling_faces = false;
+    Material::Blend blending = Material::Blend::opaque;
     glDisable(GL_CULL_FACE);
     for (const auto& [_, item] : visible_) {
         const GpuMesh& g = upload(item->shape->mesh());
         const Material& m = item->shape->material();
+        if (m.blend != blending) {
+            blending = m.blend;
+            glEnable(GL_BLEND);
+            glDepthMask(GL_FALSE);
+            glBlendFunc(GL_SRC_ALPHA, blending == Material::Blend::additive ? GL_ONE : GL_ONE_MINUS_SRC_ALPHA);
+        }
+        if (g.index_count == 0) continue;
         if (m.two_sided == culling_faces) {
             culling_faces = !m.two_sided;
             if (culling_faces) glEnable(GL_CULL_FACE);
@@ -391,6 +424,7 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
         glUniform3fv(u.specular, 1, glm::value_ptr(m.specular));
         glUniform3fv(u.emissive, 1, glm::value_ptr(m.emissive));
         glUniform1f(u.shininess, m.shininess);
+        glUniform1f(u.opacity, m.opacity);
         if (gpu_skinned(*item->shape)) {
             const auto& joints = *item->shape->joints();
             glUniformMatrix4fv(u.joints, static_cast<GLsizei>(joints.size()), GL_FALSE, glm::value_ptr(joints[0]));
@@ -406,6 +440,8 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
         counts.triangles += g.index_count / 3;
     }
     glBindVertexArray(0);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
     return counts;
 }
 

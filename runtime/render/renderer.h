@@ -63,7 +63,7 @@ private:
         GLint point_position, point_color, point_attenuation;
         GLint ambient, diffuse, specular, emissive, shininess;
         GLint fog_color, fog_params;
-        GLint joints, base_color;
+        GLint joints, base_color, opacity;
     };
     struct Program {
         GlProgram program;

@@ -22,6 +22,9 @@ struct TextureImage {
 
 // Surface appearance for Blinn-Phong lighting, colours in linear RGB.
 struct Material {
+    // Opaque shapes are drawn first, front to back; then blended ones back to front, without
+    // writing depth: alpha (over) or additive (glowing: sparks, fire).
+    enum class Blend { opaque, alpha, additive };
     glm::vec3 ambient{0.2f};
     glm::vec3 diffuse{0.8f};
     glm::vec3 specular{0.0f};
@@ -29,6 +32,9 @@ struct Material {
     float shininess = 32.0f;       // Blinn-Phong exponent
     bool vertex_color = false;     // use the mesh's vertex colours for ambient and diffuse
     bool two_sided = false;        // light and draw back faces (open surfaces)
+    bool unlit = false;            // the colour as is (vertex colour or diffuse, times the texture), no lights
+    Blend blend = Blend::opaque;
+    float opacity = 1.0f;          // times the vertex colour's and the texture's alpha, when blended
     // Base colour texture (sRGB RGBA8, top row first), multiplying the diffuse and ambient
     // colours; sampled at the mesh's uv.
     std::shared_ptr<const TextureImage> texture;

@@ -29,6 +29,16 @@ void Scene::update(Time t) {
     for (auto& b : behaviors_) b->update(t);
 }
 
+ViewBehavior* Scene::add_view_behavior(std::unique_ptr<ViewBehavior> b) {
+    if (!b) throw std::invalid_argument("Scene::add_view_behavior: null");
+    view_behaviors_.push_back(std::move(b));
+    return view_behaviors_.back().get();
+}
+
+void Scene::update_view(const Viewer& viewer) {
+    for (auto& b : view_behaviors_) b->update_view(viewer);
+}
+
 void Scene::collect(std::vector<DrawItem>& out) {
     out.clear();
     visit(*root_, glm::dmat4(1.0), out);

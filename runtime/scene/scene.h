@@ -64,6 +64,9 @@ public:
     Behavior* add_behavior(std::unique_ptr<Behavior> b);
     // Runs every behaviour for time t (called once per fixed update).
     void update(Time t);
+    ViewBehavior* add_view_behavior(std::unique_ptr<ViewBehavior> b);
+    // Runs every view behaviour for the frame's centre eye (before collect).
+    void update_view(const Viewer& viewer);
 
     // Recomputes world bounds of every node, bottom up, and lists the visible shapes with
     // their world matrices. Switched-off subtrees are neither listed nor bounded.
@@ -73,6 +76,7 @@ private:
     Bounds visit(Node& n, const glm::dmat4& parent_world, std::vector<DrawItem>& out);
     std::unique_ptr<Group> root_;
     std::vector<std::unique_ptr<Behavior>> behaviors_;
+    std::vector<std::unique_ptr<ViewBehavior>> view_behaviors_;
 };
 
 }  // namespace vergence::runtime
