@@ -7,7 +7,7 @@ vergence_module(runtime
     dynamic/skinning.cpp dynamic/morph.cpp gltf/gltf_model.cpp gltf/gltf_scene.cpp
     render/egl_context.cpp render/glfw_window.cpp render/gl_program.cpp
     render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
-    effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp
+    effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
   MODULES base stereo devices
   LIBS glm::glm PkgConfig::EPOXY
-  PRIVATE_LIBS PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF)
+  PRIVATE_LIBS Freetype::Freetype PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF)

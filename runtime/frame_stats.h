@@ -31,6 +31,7 @@ struct FrameRecord {
     double ipd_mm = 0;
     double convergence_m = 0;
     std::string mode;
+    std::string fog;  // the scene's fog mode this frame
     double parallax_near_mm = 0, parallax_far_mm = 0;
     double parallax_near_deg = 0, parallax_far_deg = 0;
     bool over_budget = false;

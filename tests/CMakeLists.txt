@@ -57,7 +57,7 @@ vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/inter
   LIBS vergence_interaction nlohmann_json::nlohmann_json)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
-          integration/skinning_render_test.cpp
+          integration/skinning_render_test.cpp integration/text_render_test.cpp
   LIBS vergence_sims LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp

@@ -138,6 +138,19 @@ public:
         feed_outputs(head.pose);
         stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
         centre_eye_ = eyes.centre.position;
+        // Billboards, levels of detail and particle quads follow the centre eye, so both
+        // eyes see the same; the view's axes are the screen's (Kooima's projection).
+        {
+            const glm::dmat4 w = demo_.platform.world_from_tracking();
+            const glm::dmat3 axes = glm::transpose(glm::dmat3(eyes.centre.view));  // tracking axes of the view
+            runtime::Viewer viewer;
+            viewer.eye = glm::dvec3(w * glm::dvec4(eyes.centre.position, 1.0));
+            viewer.right = glm::normalize(demo_.platform.orientation * axes[0]);
+            viewer.up = glm::normalize(demo_.platform.orientation * axes[1]);
+            viewer.pixels_per_radian = o_.size.width * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) /
+                                       rig_.screen().width_m();
+            demo_.scene->update_view(viewer);
+        }
         demo_.scene->collect(items_);
 
         // Parallax of what the centre eye sees; in automatic mode the eye separation shrinks
@@ -250,6 +263,7 @@ public:
         rec.output_ms = to_millis(end - finished);
         rec.frame_ms = to_millis(end - start) + rec.update_ms;
         rec.mode = std::string(stereo::mode_name(mode_));
+        rec.fog = std::string(runtime::fog_mode_name(demo_.scene->fog.mode));
         rec.ipd_mm = rig_.ipd() * 1000.0;
         rec.eye_separation_mm = eyes.eye_separation_m * 1000.0;
         rec.convergence_m = viewing.convergence_m;
@@ -277,6 +291,12 @@ public:
                 auto_parallax_ = !auto_parallax_;
                 if (!auto_parallax_) rig_.set_separation_scale(1.0);
                 break;
+            case runtime::Key::next_fog: {
+                // none -> linear -> exp -> exp2 -> none
+                runtime::FogMode& f = demo_.scene->fog.mode;
+                f = static_cast<runtime::FogMode>((static_cast<int>(f) + 1) % 4);
+                break;
+            }
             case runtime::Key::quit: quit_ = true; break;
         }
     }
@@ -506,6 +526,8 @@ int run_demo(const DemoOptions& o) {
     }
     if (o.scene == "gltf" && o.model.empty()) return fail("demo gltf needs --model FILE (a .gltf or .glb)");
     if (o.scene != "gltf" && (!o.model.empty() || !o.clip.empty())) return fail("--model and --clip are for demo gltf");
+    if (o.particles && o.scene != "sparkler") return fail("--particles is for demo sparkler");
+    if (o.particles > 10'000'000) return fail("--particles " + std::to_string(o.particles) + ": at most 10000000");
     // The model first: a bad file fails before any window opens.
     std::optional<sims::DemoScene> gltf_scene;
     if (o.scene == "gltf") {
@@ -575,7 +597,13 @@ int run_demo(const DemoOptions& o) {
     std::unique_ptr<runtime::GlContext> gl;
     std::unique_ptr<runtime::Renderer> renderer;
     std::unique_ptr<runtime::Compositor> compositor;
-    sims::DemoScene demo = gltf_scene ? std::move(*gltf_scene) : info->build();
+    sims::DemoScene demo = gltf_scene ? std::move(*gltf_scene)
+                           : o.particles ? sims::build_sparkler_with(o.particles)
+                                         : info->build();
+    if (!o.fog.empty()) {
+        for (int m = 0; m < 4; ++m)
+            if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog) demo.scene->fog.mode = static_cast<runtime::FogMode>(m);
+    }
     if (o.render) {
         auto ctx = Result<std::unique_ptr<runtime::GlContext>>(Error{""});
         if (window) {

@@ -41,6 +41,8 @@ struct DemoOptions {
     std::string model, clip;      // demo gltf: the glTF file and its animation
     std::string skinning = "lbs"; // demo gltf: lbs (on the GPU) or dqs (on the CPU)
     bool collide = false;         // the viewer collides with the scene and slides along it
+    std::size_t particles = 0;    // demo sparkler: about this many sparks alive (0: the scene's default)
+    std::string fog;              // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json

@@ -26,7 +26,7 @@ void ParticleSystem::advance(double dt) {
     const double c = k > 0 ? (1 - a) / k : dt;           // how far a unit velocity carries
     const double e = k > 0 ? (dt - c) / k : dt * dt / 2;  // how far a unit acceleration does
     const glm::vec3 g = params_.gravity;
-    const float fa = static_cast<float>(a), fc = static_cast<float>(c), fdt = static_cast<float>(dt);
+    const float fa = static_cast<float>(a), fc = static_cast<float>(c);
     const glm::vec3 cg = g * static_cast<float>(c), eg = g * static_cast<float>(e);
     const std::size_t n = p_.x.size();
     float* __restrict x = p_.x.data();
@@ -35,7 +35,6 @@ void ParticleSystem::advance(double dt) {
     float* __restrict vx = p_.vx.data();
     float* __restrict vy = p_.vy.data();
     float* __restrict vz = p_.vz.data();
-    float* __restrict age = p_.age.data();
     for (std::size_t i = 0; i < n; ++i) {
         x[i] += fc * vx[i] + eg.x;
         y[i] += fc * vy[i] + eg.y;
@@ -43,8 +42,8 @@ void ParticleSystem::advance(double dt) {
         vx[i] = fa * vx[i] + cg.x;
         vy[i] = fa * vy[i] + cg.y;
         vz[i] = fa * vz[i] + cg.z;
-        age[i] += fdt;
     }
+    time_ += dt;
 }
 
 void ParticleSystem::step(double dt) {
@@ -52,14 +51,16 @@ void ParticleSystem::step(double dt) {
     // Deaths: the last particle moves into the dead one's slot.
     ParticleArrays& p = p_;
     for (std::size_t i = 0; i < p.x.size();) {
-        if (p.age[i] < p.life[i]) {
+        if (time_ - p.birth[i] < p.life[i]) {
             ++i;
             continue;
         }
-        for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.age, &p.life, &p.size}) {
+        for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.life, &p.size}) {
             (*v)[i] = v->back();
             v->pop_back();
         }
+        p.birth[i] = p.birth.back();
+        p.birth.pop_back();
         p.id[i] = p.id.back();
         p.id.pop_back();
     }
@@ -91,7 +92,7 @@ void ParticleSystem::emit(double dt) {
         p_.vx.push_back(static_cast<float>(v.x));
         p_.vy.push_back(static_cast<float>(v.y));
         p_.vz.push_back(static_cast<float>(v.z));
-        p_.age.push_back(0.0f);
+        p_.birth.push_back(time_);
         p_.life.push_back(static_cast<float>(life));
         p_.size.push_back(static_cast<float>(size));
         p_.id.push_back(id);
@@ -99,7 +100,7 @@ void ParticleSystem::emit(double dt) {
 }
 
 glm::vec4 ParticleSystem::color(std::size_t i) const {
-    const float t = p_.life[i] > 0 ? std::clamp(p_.age[i] / p_.life[i], 0.0f, 1.0f) : 1.0f;
+    const float t = p_.life[i] > 0 ? std::clamp(static_cast<float>(age(i) / p_.life[i]), 0.0f, 1.0f) : 1.0f;
     return glm::mix(params_.birth_color, params_.death_color, t);
 }
 

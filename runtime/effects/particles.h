@@ -6,8 +6,9 @@
 // Flood 2014) in the documented order below, so a test can replay the emitter's equations.
 //
 // One step of dt seconds:
-//   1. every living particle ages by dt and moves by the exact solution of dv/dt = g - k v
-//      over dt (k the drag; no integration error, whatever the step);
+//   1. the system's clock advances by dt, and every living particle moves by the exact
+//      solution of dv/dt = g - k v over dt (k the drag; no integration error, whatever the
+//      step); a particle's age is the clock less its birth time;
 //   2. those whose age reached their lifetime die (the last particle takes a dead one's slot);
 //   3. births: n = floor(carry + (rate + R * rate_variance) * dt), the fraction carried to the
 //      next step; each newborn takes, in this order: speed = speed + R * speed_variance, a
@@ -44,7 +45,8 @@ struct EmitterParams {
 
 // The living particles, structure of arrays (the update loop vectorizes over them).
 struct ParticleArrays {
-    std::vector<float> x, y, z, vx, vy, vz, age, life, size;
+    std::vector<float> x, y, z, vx, vy, vz, life, size;
+    std::vector<double> birth;      // the system's time at birth, seconds
     std::vector<std::uint64_t> id;  // birth order, from 0
 };
 
@@ -58,6 +60,8 @@ public:
     const ParticleArrays& particles() const { return p_; }
     const EmitterParams& params() const { return params_; }
     EmitterParams& params() { return params_; }
+    double time() const { return time_; }  // seconds of steps so far
+    double age(std::size_t i) const { return time_ - p_.birth[i]; }
     // A particle's colour and opacity now: birth to death colour by age / lifetime.
     glm::vec4 color(std::size_t i) const;
 
@@ -72,6 +76,7 @@ private:
     EmitterParams params_;
     std::uint64_t state_;
     double carry_ = 0;
+    double time_ = 0;
     std::uint64_t born_ = 0;
     ParticleArrays p_;
 };

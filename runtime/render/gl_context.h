@@ -38,7 +38,7 @@ public:
 Result<std::unique_ptr<GlContext>> create_headless_context();
 
 // Keys the runtime reacts to in a window (GLFW key codes are mapped onto these).
-enum class Key { ipd_down, ipd_up, convergence_near, convergence_far, next_mode, auto_parallax, quit };
+enum class Key { ipd_down, ipd_up, convergence_near, convergence_far, next_mode, auto_parallax, next_fog, quit };
 
 struct WindowOptions {
     stereo::Extent size{960, 540};

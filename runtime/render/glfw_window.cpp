@@ -61,6 +61,7 @@ private:
             case GLFW_KEY_EQUAL: self->on_key_(Key::convergence_far); break;
             case GLFW_KEY_M: self->on_key_(Key::next_mode); break;
             case GLFW_KEY_A: self->on_key_(Key::auto_parallax); break;
+            case GLFW_KEY_F: self->on_key_(Key::next_fog); break;
             case GLFW_KEY_ESCAPE:
             case GLFW_KEY_Q: self->on_key_(Key::quit); break;
             default: break;

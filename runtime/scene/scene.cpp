@@ -6,6 +6,16 @@
 
 namespace vergence::runtime {
 
+std::string_view fog_mode_name(FogMode m) {
+    switch (m) {
+        case FogMode::none: return "none";
+        case FogMode::linear: return "linear";
+        case FogMode::exp: return "exp";
+        case FogMode::exp2: return "exp2";
+    }
+    return "none";
+}
+
 double fog_factor(const Fog& fog, double d) {
     double f = 1.0;
     switch (fog.mode) {

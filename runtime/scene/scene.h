@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -35,6 +36,8 @@ struct Fog {
     float start = 0, end = 100;  // linear
     float density = 0.05f;       // exp, exp2
 };
+
+std::string_view fog_mode_name(FogMode m);  // none, linear, exp, exp2
 
 // Fog factor f in [0, 1] (1: no fog) for distance d; what the shader computes.
 double fog_factor(const Fog& fog, double distance);

@@ -5,7 +5,7 @@
 namespace vergence::sims {
 namespace {
 
-constexpr std::array<DemoInfo, 6> kDemos = {{
+constexpr std::array<DemoInfo, 8> kDemos = {{
     {"helicopter",
      "the textbook's scene of elementary objects: a helicopter with spinning rotors "
      "hovering over a helipad among trees",
@@ -16,6 +16,10 @@ constexpr std::array<DemoInfo, 6> kDemos = {{
     {"skinned", "the textbook's arm: a skeleton of three bones bending a cylinder skin", &build_skinned},
     {"collision", "a sphere and a box moving toward each other, red while they touch (collision entry and exit)",
      &build_collision},
+    {"sparkler", "the textbook's sparkler: a particle system throwing sparks that fall and fade (--particles N)",
+     &build_sparkler},
+    {"lod", "spheres under DistanceLOD nodes swinging near and far, a level per colour; axes with text labels",
+     &build_lod},
     {"pick", "objects on a table to pick, rotate, translate, zoom and grab (--hand, or the mouse in a window)",
      &build_pick},
 }};

@@ -9,6 +9,7 @@
 
 #include "base/result.h"
 
+#include "runtime/effects/particles.h"
 #include "runtime/scene/scene.h"
 #include "runtime/view_platform.h"
 
@@ -35,6 +36,12 @@ DemoScene build_morph();
 DemoScene build_skinned();
 DemoScene build_collision();
 DemoScene build_pick();
+inline constexpr std::size_t kSparklerParticles = 2000;
+DemoScene build_sparkler();  // about kSparklerParticles sparks alive
+DemoScene build_sparkler_with(std::size_t particles);
+// The sparkler's emitter for about `particles` alive (at the origin).
+runtime::EmitterParams sparkler_emitter(std::size_t particles);
+DemoScene build_lod();
 // `vergence demo gltf --model FILE [--clip NAME]`: any glTF 2.0 model, its clip looping.
 Result<DemoScene> build_gltf(const std::string& path, const std::string& clip, bool dqs = false);
 

@@ -1,5 +1,6 @@
 // The textbook's function surface z = x sin(7x) cos(4y) over [-1, 1]^2, coloured by height,
-// under exponential-squared fog.
+// under exponential-squared fog (linear and exponential with the same colour, and none, by
+// `--fog` or the F key).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -32,6 +33,8 @@ DemoScene build_landscape() {
     scene->fog.mode = runtime::FogMode::exp2;
     scene->fog.color = haze;
     scene->fog.density = 0.035f;
+    scene->fog.start = 2.0f;  // linear: clear to 2 units from the eye, all fog at 30
+    scene->fog.end = 30.0f;
 
     runtime::FunctionSurface s;
     s.f = [](double x, double y) { return x * std::sin(7 * x) * std::cos(4 * y); };

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -176,6 +177,51 @@ TEST(DemoCli, CollideStopsTheViewer) {
     const json free = run_demo(dir + "/free", free_args), stopped = run_demo(dir + "/stopped", collide_args);
     EXPECT_EQ(free["per_frame"][899]["parallax_near_mm"].get<double>(), 0.0);
     EXPECT_LT(stopped["per_frame"][899]["parallax_near_mm"].get<double>(), -1.0);
+}
+
+// The sparkler is deterministic for its seed: two runs give the same frames; more sparks
+// draw more triangles (two per spark per eye), about N alive after the first second.
+TEST(DemoCli, SparklerIsDeterministicAndScalesWithParticles) {
+    const std::string dir = scratch_dir("sparkler");
+    const std::vector<std::string> args{"sparkler", "--size", "96x54", "--frames", "120", "--no-frames"};
+    const json a = run_demo(dir + "/a", args), b = run_demo(dir + "/b", args);
+    EXPECT_EQ(a["frame_hashes"], b["frame_hashes"]);
+    EXPECT_NE(a["frame_hashes"][10], a["frame_hashes"][100]);
+    auto more = args;
+    more.insert(more.end(), {"--particles", "8000"});
+    const json c = run_demo(dir + "/c", more);
+    // The stick is 12 slices: 48 triangles, drawn in both eyes; the sparks' quads are the rest.
+    const auto sparks = [](const json& s) { return (s["per_frame"][119]["triangles"].get<long>() - 2 * 48) / 4; };
+    EXPECT_NEAR(static_cast<double>(sparks(a)), 2000, 400);
+    EXPECT_NEAR(static_cast<double>(sparks(c)), 8000, 1600);
+    const auto r = run_process({vergence_binary(), "demo", "helicopter", "--particles", "10", "--headless", "--frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--particles is for demo sparkler"), std::string::npos) << r.err;
+}
+
+// The lod demo's spheres swing away and back: the triangles drawn fall as the levels get
+// coarser (48 x 24 slices near, 4 x 2 far) and come back.
+TEST(DemoCli, LodLevelsFollowTheDistance) {
+    const json s = run_demo(scratch_dir("lod"), {"lod", "--size", "96x54", "--frames", "900", "--no-frames"});
+    const auto& f = s["per_frame"];
+    const long near = f[0]["triangles"].get<long>(), far = f[450]["triangles"].get<long>(), back = f[899]["triangles"].get<long>();
+    // Three spheres in two eyes: near 3 * 2 * (48 * 24 * 2 - 2 * 48) more than far's 4 x 2 ones.
+    EXPECT_EQ(near - far, 6 * ((48 * 24 * 2 - 2 * 48) - (4 * 2 * 2 - 2 * 4)));
+    EXPECT_EQ(back, near);
+}
+
+// Fog modes chosen on the command line: each draws the landscape differently, and the
+// frame records which.
+TEST(DemoCli, LandscapeFogModes) {
+    std::set<std::string> hashes;
+    for (const char* mode : {"none", "linear", "exp", "exp2"}) {
+        const json s = run_demo(scratch_dir(std::string("fog_") + mode), {"landscape", "--size", "96x54", "--frames", "1", "--no-frames", "--fog", mode});
+        EXPECT_EQ(s["per_frame"][0]["fog"], mode);
+        hashes.insert(s["frame_hashes"][0].get<std::string>());
+    }
+    EXPECT_EQ(hashes.size(), 4u);
+    const auto r = run_process({vergence_binary(), "demo", "landscape", "--fog", "thick", "--headless", "--frames", "1"});
+    EXPECT_EQ(r.exit_code, 2);
 }
 
 }  // namespace

@@ -71,7 +71,8 @@ TEST_F(Window, ContentsEqualTheHeadlessFramesOfTheSameVirtualTime) {
 TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
     const std::string dir = scratch_dir("window_keys");
     // The demo runs in real time until Escape; xdotool finds its window and types into it:
-    // ] ] ] (IPD +3 mm), - (convergence 10 % nearer), m (next output mode), then Escape.
+    // ] ] ] (IPD +3 mm), - (convergence 10 % nearer), m (next output mode), f (next fog
+    // mode), then Escape.
     const std::string script =
         "\"$VERGENCE\" demo helicopter --window --tracker sim:still --size 320x180 --frames 3000 --out " + dir +
         " & pid=$!\n"
@@ -79,7 +80,7 @@ TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
         "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
         "xdotool windowfocus --sync \"$wid\" 2>/dev/null || true\n"
         "sleep 0.3\n"
-        "for k in bracketright bracketright bracketright minus m; do xdotool key --window \"$wid\" $k; "
+        "for k in bracketright bracketright bracketright minus m f; do xdotool key --window \"$wid\" $k; "
         "sleep 0.15; done\n"
         "sleep 0.3\n"
         "xdotool key --window \"$wid\" Escape\n"
@@ -97,6 +98,8 @@ TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
     EXPECT_EQ(first["mode"], "anaglyph");
     EXPECT_NEAR(last["ipd_mm"].get<double>(), 66.0, 1e-9);
     EXPECT_EQ(last["mode"], "anaglyph-plain");
+    EXPECT_EQ(first["fog"], "none");
+    EXPECT_EQ(last["fog"], "linear");
     // From the screen (0.65 m away) 10 % nearer: 0.65 / 1.1.
     EXPECT_NEAR(first["convergence_m"].get<double>(), 0.65, 1e-9);
     EXPECT_NEAR(last["convergence_m"].get<double>(), 0.65 / 1.1, 1e-6);
