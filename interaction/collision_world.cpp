@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <unordered_map>
 
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
@@ -71,6 +72,7 @@ struct CollisionWorld::Impl {
     std::vector<std::unique_ptr<Body>> bodies;
     std::map<std::pair<std::size_t, std::size_t>, bool> contact;  // by body index pair (i < j)
     std::vector<runtime::DrawItem> items;
+    std::unordered_map<const runtime::Shape*, const runtime::DrawItem*> item_of;
 
     btGImpactCollisionAlgorithm::CreateFunc gimpact;
     Impl() {
@@ -133,10 +135,7 @@ struct CollisionWorld::Impl {
 
 CollisionWorld::CollisionWorld() : impl_(std::make_unique<Impl>()) {}
 
-CollisionWorld::~CollisionWorld() {
-    for (auto& b : impl_->bodies)
-        if (b->present) impl_->world.removeCollisionObject(b->object.get());
-}
+CollisionWorld::~CollisionWorld() = default;
 
 void CollisionWorld::arm(const runtime::Shape* shape, CollisionPrecision precision) {
     auto b = std::make_unique<Impl::Body>();
@@ -160,7 +159,6 @@ void CollisionWorld::add_volume(const std::string& name, const glm::dvec3& centr
     t.setIdentity();
     t.setOrigin(bt(centre));
     b->object->setWorldTransform(t);
-    impl_->world.addCollisionObject(b->object.get());
     b->present = true;
     impl_->bodies.push_back(std::move(b));
 }
@@ -168,14 +166,13 @@ void CollisionWorld::add_volume(const std::string& name, const glm::dvec3& centr
 std::vector<CollisionEvent> CollisionWorld::step(runtime::Scene& scene, std::int64_t step_index) {
     Impl& im = *impl_;
     scene.collect(im.items);
+    im.item_of.clear();
+    for (const auto& it : im.items) im.item_of[it.shape] = &it;
     for (auto& b : im.bodies) {
         if (!b->shape) continue;
-        const runtime::DrawItem* item = nullptr;
-        for (const auto& it : im.items)
-            if (it.shape == b->shape) item = &it;
-        const bool was = b->present;
+        const auto found = im.item_of.find(b->shape);
+        const runtime::DrawItem* item = found == im.item_of.end() ? nullptr : found->second;
         b->present = item != nullptr;
-        if (was && !b->present) im.world.removeCollisionObject(b->object.get());
         if (!b->present) continue;
         btTransform t;
         glm::dvec3 scale;
@@ -185,9 +182,7 @@ std::vector<CollisionEvent> CollisionWorld::step(runtime::Scene& scene, std::int
         t.setOrigin(bt(glm::dvec3(item->world * glm::dvec4(b->offset, 1.0))));
         b->moved = item->world != b->world;
         b->world = item->world;
-        b->object->setWorldTransform(t);
-        if (!was) im.world.addCollisionObject(b->object.get());
-        else im.world.updateSingleAabb(b->object.get());
+        b->object->setWorldTransform(t);  // the objects need no broad phase: pairs come from the sweep below
     }
     // Candidate pairs from the bodies' boxes as they are now (sort and sweep along x): only
     // pairs whose boxes overlap can touch, and only those get the narrow-phase test. The

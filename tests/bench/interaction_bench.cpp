@@ -1,13 +1,17 @@
 // Interaction benchmarks (docs/PERFORMANCE.md), one core:
 //   rays       closest-hit rays into 10,000 static boxes plus a 50,000-triangle sphere:
-//              Bullet by hand (a btBvhTriangleMeshShape per object, ClosestRayResultCallback)
-//              against PickWorld::pick on the same scene; rays per second and the ratio
+//              Bullet by hand (a btBvhTriangleMeshShape per object, ClosestRayResultCallback,
+//              its broadphase tree rebuilt top down as PickWorld's is; set
+//              VERGENCE_BENCH_RAW_UNOPTIMIZED=1 to leave Bullet's as inserted) against
+//              PickWorld::pick on the same scene, rays of the same length; rays per second
+//              and the ratio
 //   collision  one pass over 1,000 moving boxes: Bullet's performDiscreteCollisionDetection
 //              against CollisionWorld::step (fresh narrow phase for the pairs whose boxes
 //              overlap); milliseconds, median of 30 steps
 //   skinned    the Fox (1,728 vertices) posed at a new time, then one pick: sync + refit +
 //              ray, median of 100
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include <btBulletCollisionCommon.h>
@@ -72,17 +76,25 @@ void rays() {
     for (const auto& w : where) add(*box, w);
     add(*ball, {0, 15, 0});
     world.updateAabbs();
+    // The same top-down rebuild of the broadphase tree that PickWorld::sync does, so both
+    // trace the same trees (without it Bullet's incrementally built tree costs about 1.3x).
+    if (!std::getenv("VERGENCE_BENCH_RAW_UNOPTIMIZED")) broadphase.optimize();
     interaction::PickWorld pw;
     pw.sync(scene);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-100, 100);
     std::vector<interaction::Ray> rs;
     for (int i = 0; i < 20000; ++i) rs.push_back({{u(rng), 40, u(rng)}, glm::normalize(glm::dvec3(u(rng) * 0.002, -1, u(rng) * 0.002))});
+    interaction::PickOptions opts;
+    opts.max_distance = 1e4;  // the same ray length as Bullet's by hand
     SteadyClock clock;
     std::vector<double> raw_rates, ours_rates;
     std::size_t hits_raw = 0, hits_ours = 0;
     for (int run = 0; run < 5; ++run) {
         Time t0 = clock.now();
+        for (const auto& r : rs) hits_ours += !pw.pick(r, opts).empty();
+        ours_rates.push_back(rs.size() / to_seconds(clock.now() - t0));
+        t0 = clock.now();
         for (const auto& r : rs) {
             const btVector3 from(r.origin.x, r.origin.y, r.origin.z), to(from + btVector3(r.direction.x, r.direction.y, r.direction.z) * 1e4f);
             btCollisionWorld::ClosestRayResultCallback cb(from, to);
@@ -90,9 +102,6 @@ void rays() {
             hits_raw += cb.hasHit();
         }
         raw_rates.push_back(rs.size() / to_seconds(clock.now() - t0));
-        t0 = clock.now();
-        for (const auto& r : rs) hits_ours += !pw.pick(r).empty();
-        ours_rates.push_back(rs.size() / to_seconds(clock.now() - t0));
     }
     const double raw = percentiles(raw_rates).median, ours = percentiles(ours_rates).median;
     std::printf("rays: Bullet %.0f rays/s, PickWorld %.0f rays/s (overhead %.2fx); hits %zu and %zu of %zu\n", raw, ours, raw / ours,
