@@ -4,6 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "interaction/pick_rays.h"
+
 namespace vergence::interaction {
 namespace {
 
@@ -55,7 +57,7 @@ std::vector<ManipulationEvent> PickBehaviors::update(runtime::Scene& scene, cons
         // A press: the nearest shape under the ray, if a writable transform places it (what
         // is in front of it blocks the pick, as in Java 3D).
         world_.sync(scene);
-        const auto hits = world_.pick(p.ray, o_.pick);
+        const auto hits = pick_cone(world_, p.ray, o_.tolerance_rad, o_.pick);
         if (!hits.empty())
             if (runtime::Transform* t = writable_ancestor(hits.front().shape)) {
                 target_ = t;

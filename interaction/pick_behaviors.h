@@ -56,6 +56,7 @@ struct PickBehaviorOptions {
     double rotate_factor = 0.03;  // radians per pixel (Java 3D's MouseRotate)
     double zoom_factor = 0.04;    // world units per pixel (Java 3D's MouseZoom)
     double zoom_gain = 4.0;       // controller: object travel per unit of push along the ray
+    double tolerance_rad = 0;     // a press that misses tries a cone this wide (pick_cone)
     PickOptions pick;             // layers, faces; precision geometry
 };
 
@@ -68,6 +69,7 @@ public:
     std::vector<ManipulationEvent> update(runtime::Scene& scene, const Pointer& pointer, std::int64_t step);
     // The transform being moved, or null.
     const runtime::Transform* target() const { return target_; }
+    void set_tolerance(double radians) { o_.tolerance_rad = radians; }
     Manipulation active() const { return active_; }
 
 private:

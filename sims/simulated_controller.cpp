@@ -70,7 +70,8 @@ Result<std::vector<HidStep>> parse_controller_script(const std::string& text, co
         if (!(words >> t)) continue;  // blank
         const std::string where = origin + ":" + std::to_string(n) + ": ";
         double seconds = 0;
-        if (!number(t, seconds) || seconds < 0) return Error{where + "expected a time in seconds, got '" + t + "'"};
+        if (!number(t, seconds) || seconds < 0 || seconds > 9e9)
+            return Error{where + "expected a time in seconds (0 to 9e9), got '" + t + "'"};
         if (!(words >> cmd >> a)) return Error{where + "expected '<seconds> <axis|press|release|hat> ...'"};
         words >> b;
         if (words >> extra) return Error{where + "unexpected '" + extra + "' at the end"};

@@ -52,15 +52,20 @@ bool parse_seconds(std::string_view s, Duration& out) {
     std::int64_t sec = 0, frac = 0;
     const std::string_view whole = u.substr(0, dot);
     if (whole.empty() && dot == std::string_view::npos) return false;
+    // Seconds up to 9e9 (285 years): nanoseconds then fit in 63 bits.
+    constexpr std::int64_t kMaxSeconds = 9'000'000'000;
+    const auto digits = [](std::string_view d) { return d.find_first_not_of("0123456789") == std::string_view::npos; };
     if (!whole.empty()) {
+        if (!digits(whole)) return false;
         auto [p, ec] = std::from_chars(whole.data(), whole.data() + whole.size(), sec);
-        if (ec != std::errc() || p != whole.data() + whole.size()) return false;
+        if (ec != std::errc() || p != whole.data() + whole.size() || sec > kMaxSeconds) return false;
     }
     if (dot != std::string_view::npos) {
         const std::string_view f = u.substr(dot + 1);
+        if (!digits(f)) return false;
         if (f.size() > 9) {
             double d = 0;
-            if (!number(s, d)) return false;
+            if (!number(s, d) || std::abs(d) > static_cast<double>(kMaxSeconds)) return false;
             out = static_cast<Duration>(std::llround(d * 1e9));
             return true;
         }

@@ -408,6 +408,9 @@ private:
             using interaction::Manipulation;
             ptr.held = m.left ? Manipulation::rotate : m.right ? Manipulation::translate : m.middle ? Manipulation::zoom
                                                                                                   : Manipulation::none;
+            // Java 3D's PickCanvas tolerance: two pixels of the eye image around the cursor.
+            const double pixel_rad = sc.width_m() / o_.size.width / std::max(sc.distance(centre_eye_), 1e-3);
+            mouse_behaviors_.set_tolerance(2 * pixel_rad);
             report("mouse", mouse_behaviors_.update(*demo_.scene, ptr, step), mouse_behaviors_.target());
         }
     }

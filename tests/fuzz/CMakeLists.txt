@@ -80,3 +80,12 @@ vergence_fuzz(fuzz_gltf
   LINK -ltinygltf
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_gltf
   MAX_LEN 65536)
+vergence_fuzz(fuzz_tum
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_tum.cpp ${PROJECT_SOURCE_DIR}/devices/record/tum.cpp
+          ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
+vergence_fuzz(fuzz_script
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_script.cpp ${PROJECT_SOURCE_DIR}/sims/simulated_controller.cpp
+          ${PROJECT_SOURCE_DIR}/sims/simulated_hid.cpp ${PROJECT_SOURCE_DIR}/devices/hid/report_descriptor.cpp
+          ${PROJECT_SOURCE_DIR}/devices/hid/report_fields.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)

@@ -181,6 +181,18 @@ TEST(CandumpFormat, MalformedLines) {
     EXPECT_NE(err("vcan0 123#00\n").find("expected '(<seconds>)"), std::string::npos);
 }
 
+// Found by fuzz_tum: seconds times 1e9 overflowed; signs inside the number were taken.
+TEST(TumFormat, TimesOutOfRangeOrMalformedAreErrors) {
+    for (const char* t : {"144444441000000", "9000000001", "1.-5", "--5", "1e300"}) {
+        auto r = record::parse_tum(std::string(t) + " 0 0 0 0 0 0 1\n", "t.tum");
+        ASSERT_FALSE(r) << t;
+        EXPECT_NE(r.error().message.find("is not a time in seconds"), std::string::npos) << r.error().message;
+    }
+    auto ok = record::parse_tum("9000000000 0 0 0 0 0 0 1\n", "t.tum");
+    ASSERT_TRUE(ok) << ok.error().message;
+    EXPECT_EQ(ok->poses[0].time, 9'000'000'000LL * 1'000'000'000LL);
+}
+
 TEST(TumFormat, NumbersReadBackExactlyAndVelocitiesFromTheSidecar) {
     const std::string dir = test::scratch_dir("tum_round_trip");
     Pose p;

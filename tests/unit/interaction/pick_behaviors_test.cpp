@@ -214,3 +214,19 @@ TEST(PickBehaviors, AGrabbedObjectStillCollides) {
     EXPECT_EQ(events[0].step, 16);
     EXPECT_TRUE(c.in_contact("cube", "shelf"));
 }
+
+// With a tolerance (Java 3D's PickCanvas), a press just beside the cube still picks it: the
+// cube's edge is at x = 0.5 on the face 4.5 away, 0.111 rad; a ray at 0.12 rad misses, and
+// a cone of 0.02 rad around it reaches the edge.
+TEST(PickBehaviors, AToleranceConePicksJustBeside) {
+    Table t;
+    PickBehaviorOptions o;
+    PickBehaviors strict(t.world);
+    const glm::dquat beside = glm::angleAxis(-0.12, glm::dvec3(0, 1, 0));  // turned right
+    EXPECT_TRUE(strict.update(t.scene, controller({0, 0, 0}, beside, Manipulation::grab), 0).empty());
+    o.tolerance_rad = 0.02;
+    PickBehaviors tolerant(t.world, o);
+    const auto e = tolerant.update(t.scene, controller({0, 0, 0}, beside, Manipulation::grab), 0);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_EQ(e[0].shape, "cube");
+}

@@ -36,6 +36,8 @@ TEST(ControllerScript, ParsesAndReportsErrorsByLine) {
     EXPECT_NE(err("x press 1\n").find("expected a time"), std::string::npos);
     EXPECT_NE(err("0 jump\n").find("pad.txt:1: expected '<seconds>"), std::string::npos);
     EXPECT_NE(err("0 hat up\n").find("hat direction"), std::string::npos);
+    // Found by fuzz_script: a time past the nanosecond clock's range came back negative.
+    EXPECT_NE(err("1e300 press 1\n").find("pad.txt:1: expected a time in seconds (0 to 9e9)"), std::string::npos);
 }
 
 TEST(SimulatedHid, ReportsFollowTheScriptAndDecodeBack) {
