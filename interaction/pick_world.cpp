@@ -184,6 +184,7 @@ void PickWorld::sync(runtime::Scene& scene) {
     scene.collect(im.items);
     for (auto& [_, e] : im.entries) e->seen = false;
     for (const runtime::DrawItem& item : im.items) {
+        if (item.shape->layers() == 0) continue;  // on no layer: neither picked nor in the way
         auto& slot = im.entries[item.shape];
         const bool fresh = !slot;
         if (fresh) {

@@ -50,6 +50,7 @@ public:
     PickWorld& operator=(const PickWorld&) = delete;
 
     // Brings the mirror up to date with the scene's visible shapes and their transforms.
+    // Shapes on no layer (mask 0: particles, labels, a pointer) are left out.
     void sync(runtime::Scene& scene);
     std::vector<PickHit> pick(const Ray& ray, const PickOptions& options = {});
     // Navigation: a capsule (radius, and the height of its cylinder part, along y) moved

@@ -28,6 +28,7 @@
 #include "runtime/render/gl_context.h"
 #include "runtime/render/renderer.h"
 #include "runtime/scene/depth_range.h"
+#include "runtime/scene/shapes.h"
 #include "sims/scenes/demo_scenes.h"
 #include "stereo/parallax.h"
 #include "stereo/rig.h"
@@ -391,6 +392,7 @@ private:
                 ptr.orientation = p.orientation * s.pose.orientation;
                 ptr.ray = interaction::ray_from_pose(ptr.position, ptr.orientation);
                 ptr.held = hand_held_;
+                show_pointer(ptr);
                 report("hand", hand_behaviors_.update(*demo_.scene, ptr, step), hand_behaviors_.target());
             }
         }
@@ -413,6 +415,23 @@ private:
             mouse_behaviors_.set_tolerance(2 * pixel_rad);
             report("mouse", mouse_behaviors_.update(*demo_.scene, ptr, step), mouse_behaviors_.target());
         }
+    }
+
+    // The hand's ray, drawn: a thin unlit cylinder 0.5 m long from the hand along its -z,
+    // on no pick layer (so it is neither picked nor in the way).
+    void show_pointer(const interaction::Pointer& p) {
+        if (!pointer_) {
+            const double scale = demo_.platform.world_units_per_metre, length = 0.5 * scale;
+            pointer_ = demo_.scene->root().add(std::make_unique<runtime::Transform>("hand pointer"));
+            auto* along = pointer_->add(std::make_unique<runtime::Transform>(
+                "hand ray", glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -length / 2)), -M_PI / 2, glm::dvec3(1, 0, 0))));
+            runtime::Material m;
+            m.unlit = true;
+            m.diffuse = {0.2f, 0.9f, 1.0f};
+            auto mesh = std::make_shared<const runtime::Mesh>(runtime::make_cylinder(0.002 * scale, length, 8));
+            along->add(std::make_unique<runtime::Shape>("hand ray", mesh, m))->set_layers(0);
+        }
+        pointer_->set_matrix(glm::translate(glm::dmat4(1.0), p.position) * glm::mat4_cast(p.orientation));
     }
 
     void report(const char* pointer, const std::vector<interaction::ManipulationEvent>& events, const runtime::Transform* target) {
@@ -496,6 +515,7 @@ private:
     glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
     std::vector<PickEventRecord> pick_events_;
     std::vector<const runtime::Transform*> moved_;
+    runtime::Transform* pointer_ = nullptr;  // the hand's ray, once a hand is seen
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;

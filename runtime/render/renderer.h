@@ -1,6 +1,9 @@
 // Draws a scene for one eye into its framebuffer: Blinn-Phong lighting with directional and
 // point lights, materials or per-vertex colour, and fog on the radial eye distance, all in
 // world space. Shapes outside the eye's frustum are culled by their bounding spheres.
+// Opaque shapes are drawn front to back; blended ones (alpha or additive materials:
+// particles, text) after them, farthest first, depth-tested without writing depth. Unlit
+// materials show their colour and texture as they are.
 // Each combination of light counts, fog mode, specular and vertex colour gets its own
 // compiled program: a software rasterizer pays for every branch and loop it cannot resolve
 // at compile time. Needs a current OpenGL 3.3 core context for its whole life.

@@ -150,7 +150,8 @@ public:
     void set_deformed(const std::vector<glm::vec3>* positions) { deformed_ = positions; ++deformed_revision_; }
     const std::vector<glm::vec3>* deformed() const { return deformed_; }
     std::uint64_t deformed_revision() const { return deformed_revision_; }
-    // Which pick layers the shape is on (a bit mask; default layer 1).
+    // Which pick layers the shape is on (a bit mask; default layer 1; 0: not in the pick
+    // world at all, neither picked nor met by navigation).
     void set_layers(std::uint32_t layers) { layers_ = layers; }
     std::uint32_t layers() const { return layers_; }
 
