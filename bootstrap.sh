@@ -17,8 +17,8 @@ packages=(
   # libraries (docs/ARCHITECTURE.md says what each is for)
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
   libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libtinygltf-dev libbullet-dev
-  # text labels: FreeType and the DejaVu fonts
-  libfreetype-dev fonts-dejavu-core
+  # text labels: FreeType and the DejaVu fonts; spatial sound: OpenAL Soft
+  libfreetype-dev fonts-dejavu-core libopenal-dev
   # devices: HID through hidapi's hidraw backend, USB through libusb, hotplug through libudev
   libhidapi-dev libusb-1.0-0-dev libudev-dev
   # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool

@@ -8,6 +8,7 @@ vergence_module(runtime
     render/egl_context.cpp render/glfw_window.cpp render/gl_program.cpp
     render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
+    audio/spatial_sound.cpp
   MODULES base stereo devices
   LIBS glm::glm PkgConfig::EPOXY
-  PRIVATE_LIBS Freetype::Freetype PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF)
+  PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF)

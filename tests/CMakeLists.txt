@@ -55,6 +55,7 @@ vergence_test(unit_devices
 vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/interaction/collision_test.cpp
   unit/interaction/pick_behaviors_test.cpp
   LIBS vergence_interaction nlohmann_json::nlohmann_json)
+vergence_test(integration_audio SOURCES integration/spatial_sound_test.cpp LIBS vergence_runtime LABELS audio)
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
           integration/skinning_render_test.cpp integration/text_render_test.cpp

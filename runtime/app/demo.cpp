@@ -151,6 +151,10 @@ public:
             viewer.pixels_per_radian = o_.size.width * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) /
                                        rig_.screen().width_m();
             demo_.scene->update_view(viewer);
+            if (audio_) {
+                const glm::dvec3 forward = -glm::normalize(demo_.platform.orientation * axes[2]);
+                audio_->set_listener(viewer.eye, forward, viewer.up);
+            }
         }
         demo_.scene->collect(items_);
 
@@ -270,6 +274,7 @@ public:
         rec.convergence_m = viewing.convergence_m;
         records_.push_back(rec);
         outputs_.push_back(frame_output(timing, head, rec.hash));
+        if (audio_) mix_audio(timing.index);
         progress_.update(timing.index + 1);
     }
 
@@ -311,6 +316,12 @@ public:
         return out;
     }
     const std::vector<FrameOutput>& outputs() const { return outputs_; }
+    void set_audio(std::unique_ptr<runtime::AudioRenderer> a) {
+        audio_ = std::move(a);
+        for (const runtime::SceneSound& s : demo_.scene->sounds) audio_->add(s.sound);
+    }
+    Status write_audio(const std::string& path) const { return runtime::write_wav(path, audio_samples_, audio_->rate()); }
+    std::size_t audio_frames() const { return audio_samples_.size() / 2; }
     std::int64_t frames_written() const { return frames_written_; }
     const std::optional<Error>& error() const { return error_; }
 
@@ -417,6 +428,18 @@ private:
         }
     }
 
+    // This frame's share of the audio: the sounds where their nodes are now, mixed up to the
+    // end of the frame's slot (sample counts rounded on the whole run's timeline).
+    void mix_audio(std::int64_t index) {
+        for (std::size_t i = 0; i < demo_.scene->sounds.size(); ++i) {
+            const runtime::SceneSound& s = demo_.scene->sounds[i];
+            const glm::dmat4 m = s.at ? runtime::world_matrix(*s.at) : glm::dmat4(1.0);
+            audio_->sound(i).position = glm::dvec3(m * glm::dvec4(s.sound.position, 1.0));
+        }
+        const auto until = static_cast<std::size_t>(std::llround(static_cast<double>(index + 1) * audio_->rate() / o_.rate_hz));
+        if (until > audio_samples_.size() / 2) audio_->render(until - audio_samples_.size() / 2, audio_samples_);
+    }
+
     // The hand's ray, drawn: a thin unlit cylinder 0.5 m long from the hand along its -z,
     // on no pick layer (so it is neither picked nor in the way).
     void show_pointer(const interaction::Pointer& p) {
@@ -516,6 +539,8 @@ private:
     std::vector<PickEventRecord> pick_events_;
     std::vector<const runtime::Transform*> moved_;
     runtime::Transform* pointer_ = nullptr;  // the hand's ray, once a hand is seen
+    std::unique_ptr<runtime::AudioRenderer> audio_;  // --audio
+    std::vector<float> audio_samples_;               // stereo, interleaved
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;
@@ -661,6 +686,14 @@ int run_demo(const DemoOptions& o) {
     DemoClient client(o, std::move(demo), *devices, std::move(rig), gl.get(), std::move(renderer), std::move(compositor),
                       out, stopwatch, frames, loop.origin(), screen[2]);
     client_ptr = &client;
+    if (!o.audio.empty()) {
+        auto a = runtime::AudioRenderer::create_loopback();
+        if (!a) {
+            if (out) out->abandon();
+            return fail(a.error().message);
+        }
+        client.set_audio(std::move(*a));
+    }
     loop.run(client);
     client_ptr = nullptr;
     if (devices->recorder) {
@@ -701,6 +734,10 @@ int run_demo(const DemoOptions& o) {
             return fail(s.error().message);
     }
     print_summary(ri, client.records());
+    if (!o.audio.empty()) {
+        if (auto s = client.write_audio(o.audio); !s) return fail(s.error().message);
+        std::printf("  audio:  %s (%zu sample frames at 48000 Hz, stereo)\n", o.audio.c_str(), client.audio_frames());
+    }
     if (!o.write_expected.empty())
         if (auto s = write_expected(o.write_expected, client.outputs()); !s) return fail(s.error().message);
     if (!o.check_expected.empty()) {

@@ -65,6 +65,7 @@ void add_demo_options(CLI::App& d, app::DemoOptions& demo, DemoFlags& f) {
     last(d.add_option("--particles", demo.particles, "demo sparkler: about N sparks alive (default 2000)"));
     last(d.add_option("--fog", demo.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
              ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));
+    last(d.add_option("--audio", demo.audio, "Render the scene's sounds (spatial, heard from the centre eye) into this WAV file, in step with the frames"));
     d.add_flag("--collide", demo.collide, "The viewer (a capsule) stops at what it flies into and slides along it");
     d.add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
     d.add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");

@@ -43,6 +43,7 @@ struct DemoOptions {
     bool collide = false;         // the viewer collides with the scene and slides along it
     std::size_t particles = 0;    // demo sparkler: about this many sparks alive (0: the scene's default)
     std::string fog;              // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
+    std::string audio;            // render the scene's sounds into this WAV file
     // vergence record / replay
     std::string record_dir;       // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json

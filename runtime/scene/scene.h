@@ -11,6 +11,7 @@
 
 #include "base/time.h"
 #include "runtime/animation/interpolators.h"
+#include "runtime/audio/spatial_sound.h"
 #include "runtime/scene/node.h"
 
 namespace vergence::runtime {
@@ -42,6 +43,13 @@ std::string_view fog_mode_name(FogMode m);  // none, linear, exp, exp2
 // Fog factor f in [0, 1] (1: no fog) for distance d; what the shader computes.
 double fog_factor(const Fog& fog, double distance);
 
+// A sound in the scene (Java 3D's PointSound): at its position in `at`'s coordinates (the
+// world when null), heard from the centre eye when a run renders audio (`demo --audio`).
+struct SceneSound {
+    PointSound sound;
+    const Node* at = nullptr;
+};
+
 inline constexpr int kMaxDirectionalLights = 4;
 inline constexpr int kMaxPointLights = 4;
 
@@ -63,6 +71,7 @@ public:
     std::vector<DirectionalLight> directional_lights;
     std::vector<PointLight> point_lights;
     Fog fog;
+    std::vector<SceneSound> sounds;
 
     Behavior* add_behavior(std::unique_ptr<Behavior> b);
     // Runs every behaviour for time t (called once per fixed update).

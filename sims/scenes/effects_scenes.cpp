@@ -12,6 +12,7 @@
 #include "runtime/scene/shapes.h"
 #include "sims/scenes/demo_scenes.h"
 #include "sims/scenes/scene_building.h"
+#include "sims/scenes/scene_sounds.h"
 
 namespace vergence::sims {
 
@@ -55,6 +56,14 @@ DemoScene build_sparkler_with(std::size_t particles) {
     e.position = {static_cast<float>(-0.7 * std::sin(0.15)), static_cast<float>(-0.1 + 0.7 * std::cos(0.15)), -0.3f};
     scene->point_lights[0].position = e.position;
     runtime::add_particles(*scene, *tip, "sparks", e, 1983);
+    // Its crackle, fading by OpenAL's clamped inverse distance from 2 units.
+    runtime::SceneSound crackle;
+    crackle.sound.name = "crackle";
+    crackle.sound.samples = crackle_sound();
+    crackle.sound.position = glm::dvec3(e.position);
+    crackle.sound.model = runtime::DistanceModel::inverse_clamped;
+    crackle.sound.reference_distance = 2.0;
+    scene->sounds.push_back(crackle);
     DemoScene demo;
     demo.scene = std::move(scene);
     demo.platform.world_units_per_metre = 14.0;  // the sparks' depth fits the parallax budget

@@ -8,6 +8,7 @@
 #include "runtime/scene/shapes.h"
 #include "sims/scenes/demo_scenes.h"
 #include "sims/scenes/scene_building.h"
+#include "sims/scenes/scene_sounds.h"
 
 namespace vergence::sims {
 namespace {
@@ -72,6 +73,14 @@ void add_helicopter(runtime::Scene& scene, runtime::Group& root) {
                                                                            x_to_y));
     }
     auto* heli = place(*hover, "airframe", glm::dmat4(1.0));
+    // Its sound moves with it; Java 3D's distance-gain table (world units).
+    runtime::SceneSound noise;
+    noise.sound.name = "rotor";
+    noise.sound.samples = rotor_sound();
+    noise.sound.position = {0, 1.0, 0};
+    noise.sound.distance_gain = {{5, 1.0}, {30, 0.5}, {80, 0.1}, {150, 0.0}};
+    noise.at = heli;
+    scene.sounds.push_back(noise);
 
     auto* cabin = place(*heli, "cabin", glm::scale(glm::dmat4(1.0), glm::dvec3(1.35, 1.0, 0.95)));
     add_shape(*cabin, "cabin", share(runtime::make_sphere(1.0, 32, 16)), body);
