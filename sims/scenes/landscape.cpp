@@ -33,8 +33,8 @@ DemoScene build_landscape() {
     scene->fog.mode = runtime::FogMode::exp2;
     scene->fog.color = haze;
     scene->fog.density = 0.035f;
-    scene->fog.start = 2.0f;  // linear: clear to 2 units from the eye, all fog at 30
-    scene->fog.end = 30.0f;
+    scene->fog.start = 8.0f;  // linear: clear to 8 units from the eye, all fog at 45
+    scene->fog.end = 45.0f;
 
     runtime::FunctionSurface s;
     s.f = [](double x, double y) { return x * std::sin(7 * x) * std::cos(4 * y); };
