@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <memory>
 #include <optional>
 
@@ -687,6 +688,11 @@ int run_demo(const DemoOptions& o) {
                       out, stopwatch, frames, loop.origin(), screen[2]);
     client_ptr = &client;
     if (!o.audio.empty()) {
+        // Fail before the run, not after it, when the file cannot be written.
+        if (!std::ofstream(o.audio, std::ios::binary | std::ios::app)) {
+            if (out) out->abandon();
+            return fail("--audio " + o.audio + ": cannot write there");
+        }
         auto a = runtime::AudioRenderer::create_loopback();
         if (!a) {
             if (out) out->abandon();

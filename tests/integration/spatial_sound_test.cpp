@@ -128,6 +128,11 @@ TEST(SpatialSound, DemoWritesTheRunsAudio) {
         loud += std::abs(v) > 1000;
     }
     EXPECT_GT(loud, 1000);
+    // A file that cannot be written is said before the run.
+    const auto bad = run_process({vergence_binary(), "demo", "helicopter", "--headless", "--frames", "2", "--size", "32x18",
+                                  "--out", dir + "/bad", "--audio", dir + "/no/such/dir/x.wav"});
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("cannot write there"), std::string::npos) << bad.err;
 }
 
 }  // namespace
