@@ -93,7 +93,7 @@ target_link_libraries(integration_hidraw PRIVATE vergence_devices PkgConfig::UMO
 add_dependencies(integration_hidraw vergence)
 add_test(NAME hidraw_umockdev COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:integration_hidraw>)
 set_tests_properties(hidraw_umockdev PROPERTIES LABELS umockdev SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-                     ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0")
+                     ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:intercept_tls_get_addr=0")
 add_subdirectory(fuzz)
 
 # The virtual hardware lane (label kernel): one boot of Debian's kernel under QEMU runs every
