@@ -34,6 +34,28 @@ protected:
         return run_process({"xvfb-run", "-a", "-s", "-screen 0 1024x768x24", "sh", "-c", script},
                            {{"VERGENCE", vergence_binary()}});
     }
+    // Runs `vergence demo <scene> <args> --window --out <dir>` in real time under Xvfb:
+    // xdotool finds its window ("Vergence: <scene>"), focuses it, runs `actions` (shell, the
+    // window in $wid), then types Escape. Fills the run's stats.json into `stats` and
+    // returns the process result.
+    static ProcessResult drive(const std::string& scene, const std::string& args, const std::string& dir,
+                               const std::string& actions, json& stats) {
+        const std::string script =
+            "\"$VERGENCE\" demo " + scene + " --window " + args + " --out " + dir + " & pid=$!\n"
+            "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: " + scene + "' | head -n 1)\n"
+            "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
+            "xdotool windowfocus --sync \"$wid\" 2>/dev/null || true\n"
+            "sleep 0.5\n" + actions + "\n"
+            "sleep 0.3\n"
+            "xdotool key --window \"$wid\" Escape\n"
+            "wait $pid\n";
+        const auto r = under_xvfb(script);
+        if (r.exit_code == 0) {
+            std::ifstream in(dir + "/stats.json");
+            stats = json::parse(in);
+        }
+        return r;
+    }
 };
 
 TEST_F(Window, ContentsEqualTheHeadlessFramesOfTheSameVirtualTime) {
@@ -73,22 +95,12 @@ TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
     // The demo runs in real time until Escape; xdotool finds its window and types into it:
     // ] ] ] (IPD +3 mm), - (convergence 10 % nearer), m (next output mode), f (next fog
     // mode), then Escape.
-    const std::string script =
-        "\"$VERGENCE\" demo helicopter --window --tracker sim:still --size 320x180 --frames 3000 --out " + dir +
-        " & pid=$!\n"
-        "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: helicopter' | head -n 1)\n"
-        "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
-        "xdotool windowfocus --sync \"$wid\" 2>/dev/null || true\n"
-        "sleep 0.3\n"
-        "for k in bracketright bracketright bracketright minus m f; do xdotool key --window \"$wid\" $k; "
-        "sleep 0.15; done\n"
-        "sleep 0.3\n"
-        "xdotool key --window \"$wid\" Escape\n"
-        "wait $pid\n";
-    const auto r = under_xvfb(script);
+    json s;
+    const auto r = drive("helicopter", "--tracker sim:still --size 320x180 --frames 3000", dir,
+                         "for k in bracketright bracketright bracketright minus m f; do xdotool key --window \"$wid\" $k; "
+                         "sleep 0.15; done",
+                         s);
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-    std::ifstream in(dir + "/stats.json");
-    const json s = json::parse(in);
     const auto& frames = s["per_frame"];
     ASSERT_GT(frames.size(), 2u);
     EXPECT_LT(frames.size(), 3000u) << "Escape did not stop the run";
@@ -114,22 +126,14 @@ TEST_F(Window, MouseDragsTranslateRotateAndZoomInEveryHalf) {
     // The cube's front face centre, world (-1.5, -0.75, 0.4), is tracking (-0.15, -0.075,
     // 0.04): seen from the eye through the screen at pixel (74, 132) of an eye image, so
     // (394, 132) in the right half.
-    const std::string script =
-        "\"$VERGENCE\" demo pick --window --stereo side-by-side --tracker sim:still --size 320x180 --frames 5000 --out " + dir +
-        " & pid=$!\n"
-        "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: pick' | head -n 1)\n"
-        "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
-        "sleep 0.5\n"
-        "m() { xdotool mousemove --window \"$wid\" $1 $2; sleep 0.2; }\n"
-        "m 394 132; xdotool mousedown 3; sleep 0.2; m 414 132; m 434 132; xdotool mouseup 3; sleep 0.2\n"
-        "xdotool mousedown 1; sleep 0.2; m 444 132; xdotool mouseup 1; sleep 0.2\n"
-        "xdotool mousedown 2; sleep 0.2; m 444 157; xdotool mouseup 2; sleep 0.3\n"
-        "xdotool key --window \"$wid\" Escape\n"
-        "wait $pid\n";
-    const auto r = under_xvfb(script);
+    json s;
+    const auto r = drive("pick", "--stereo side-by-side --tracker sim:still --size 320x180 --frames 5000", dir,
+                         "m() { xdotool mousemove --window \"$wid\" $1 $2; sleep 0.2; }\n"
+                         "m 394 132; xdotool mousedown 3; sleep 0.2; m 414 132; m 434 132; xdotool mouseup 3; sleep 0.2\n"
+                         "xdotool mousedown 1; sleep 0.2; m 444 132; xdotool mouseup 1; sleep 0.2\n"
+                         "xdotool mousedown 2; sleep 0.2; m 444 157; xdotool mouseup 2",
+                         s);
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-    std::ifstream in(dir + "/stats.json");
-    const json s = json::parse(in);
     ASSERT_TRUE(s.contains("interaction")) << r.out;
     const json& ev = s["interaction"]["events"];
     ASSERT_EQ(ev.size(), 6u) << ev.dump();
