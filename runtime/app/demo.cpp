@@ -151,6 +151,7 @@ public:
             viewer.up = glm::normalize(demo_.platform.orientation * axes[1]);
             viewer.pixels_per_radian = o_.size.width * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) /
                                        rig_.screen().width_m();
+            pixels_per_radian_ = viewer.pixels_per_radian;
             demo_.scene->update_view(viewer);
             if (audio_) {
                 const glm::dvec3 forward = -glm::normalize(demo_.platform.orientation * axes[2]);
@@ -423,8 +424,7 @@ private:
             ptr.held = m.left ? Manipulation::rotate : m.right ? Manipulation::translate : m.middle ? Manipulation::zoom
                                                                                                   : Manipulation::none;
             // Java 3D's PickCanvas tolerance: two pixels of the eye image around the cursor.
-            const double pixel_rad = sc.width_m() / o_.size.width / std::max(sc.distance(centre_eye_), 1e-3);
-            mouse_behaviors_.set_tolerance(2 * pixel_rad);
+            mouse_behaviors_.set_tolerance(2 / pixels_per_radian_);
             report("mouse", mouse_behaviors_.update(*demo_.scene, ptr, step), mouse_behaviors_.target());
         }
     }
@@ -537,6 +537,7 @@ private:
     interaction::Manipulation hand_held_ = interaction::Manipulation::none;
     std::deque<std::pair<Time, interaction::Manipulation>> held_changes_;  // from when
     glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
+    double pixels_per_radian_ = 1000;  // of an eye image at the centre eye, at the last frame
     std::vector<PickEventRecord> pick_events_;
     std::vector<const runtime::Transform*> moved_;
     runtime::Transform* pointer_ = nullptr;  // the hand's ray, once a hand is seen

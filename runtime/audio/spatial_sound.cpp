@@ -41,6 +41,9 @@ double openal_gain(DistanceModel m, double d, double ref, double rolloff, double
 
 namespace {
 
+// A sample in [-1, 1] (clipped) as 16-bit PCM.
+std::int16_t pcm16(float s) { return static_cast<std::int16_t>(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767.0f)); }
+
 ALenum al_model(DistanceModel m) {
     switch (m) {
         case DistanceModel::table:
@@ -111,10 +114,10 @@ std::size_t AudioRenderer::add(const PointSound& sound) {
     const std::vector<float> none(1, 0.0f);
     const std::vector<float>& pcm = sound.samples && !sound.samples->empty() ? *sound.samples : none;
     // 16-bit PCM: every OpenAL takes it (float buffers are an extension).
-    std::vector<std::int16_t> pcm16(pcm.size());
+    std::vector<std::int16_t> samples16(pcm.size());
     for (std::size_t i = 0; i < pcm.size(); ++i)
-        pcm16[i] = static_cast<std::int16_t>(std::lround(std::clamp(pcm[i], -1.0f, 1.0f) * 32767.0f));
-    alBufferData(s.buffer, AL_FORMAT_MONO16, pcm16.data(), static_cast<ALsizei>(pcm16.size() * 2), rate_);
+        samples16[i] = pcm16(pcm[i]);
+    alBufferData(s.buffer, AL_FORMAT_MONO16, samples16.data(), static_cast<ALsizei>(samples16.size() * 2), rate_);
     alGenSources(1, &s.source);
     alSourcei(s.source, AL_BUFFER, static_cast<ALint>(s.buffer));
     alSourcei(s.source, AL_LOOPING, AL_TRUE);
@@ -174,7 +177,7 @@ Status write_wav(const std::string& path, const std::vector<float>& stereo, int 
     u16(16);
     f.write("data", 4);
     u32(bytes);
-    for (float s : stereo) u16(static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(std::clamp(s, -1.0f, 1.0f) * 32767.0f))));
+    for (float s : stereo) u16(static_cast<std::uint16_t>(pcm16(s)));
     if (!f) return Error{"cannot write " + path};
     return {};
 }

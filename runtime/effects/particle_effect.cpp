@@ -32,9 +32,7 @@ public:
         const glm::dvec3 up = glm::normalize(glm::dvec3(inv * glm::dvec4(v.up, 0.0)));
         build_particle_quads(*system_, right, up, *mesh_);
         ++mesh_->revision;
-        Aabb box;
-        for (const Vertex& x : mesh_->vertices) box.add(glm::dvec3(x.position));
-        shape_->set_local_bounds(box, mesh_->bounding_sphere());
+        shape_->set_local_bounds(mesh_->bounds(), mesh_->bounding_sphere());
     }
 
 private:
