@@ -25,8 +25,9 @@ function(vergence_allow name)
 endfunction()
 
 # vergence_module(<name> SOURCES ... [MODULES <vergence modules>] [LIBS <other libraries>])
-# defines the static library vergence_<name>. Headers sit beside their sources and are
-# included from the repository root.
+# defines the static library vergence_<name> (a '/' in the name becomes '_': sims/devices is
+# vergence_sims_devices). Headers sit beside their sources and are included from the
+# repository root.
 function(vergence_module name)
   cmake_parse_arguments(M "" "" "SOURCES;MODULES;LIBS;PRIVATE_LIBS" ${ARGN})
   get_property(allowed GLOBAL PROPERTY VERGENCE_ALLOWED_${name})
@@ -40,15 +41,17 @@ function(vergence_module name)
                           "the module DAG allows only: ${allowed}")
     endif()
   endforeach()
-  list(TRANSFORM M_MODULES PREPEND vergence_ OUTPUT_VARIABLE module_targets)
+  list(TRANSFORM M_MODULES REPLACE "/" "_" OUTPUT_VARIABLE module_targets)
+  list(TRANSFORM module_targets PREPEND vergence_)
+  string(REPLACE "/" "_" target vergence_${name})
   if(M_SOURCES)
-    add_library(vergence_${name} STATIC ${M_SOURCES})
-    target_include_directories(vergence_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(vergence_${name} PUBLIC ${module_targets} ${M_LIBS}
+    add_library(${target} STATIC ${M_SOURCES})
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} PUBLIC ${module_targets} ${M_LIBS}
                           PRIVATE vergence_warnings ${M_PRIVATE_LIBS})
   else()
-    add_library(vergence_${name} INTERFACE)
-    target_include_directories(vergence_${name} INTERFACE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(vergence_${name} INTERFACE ${module_targets} ${M_LIBS})
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} INTERFACE ${module_targets} ${M_LIBS})
   endif()
 endfunction()

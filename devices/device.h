@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/can/can_frame.h"
-#include "devices/hid/hid_transport.h"
+#include "devices/can_transport.h"
+#include "devices/hid_transport.h"
 #include "devices/pose_stream.h"
 #include "devices/sample.h"
 #include "devices/spsc_ring.h"
-#include "devices/usb/usb_transport.h"
+#include "devices/usb_transport.h"
 
 namespace vergence::devices {
 

@@ -10,7 +10,7 @@ vergence_module(runtime
     render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
     audio/spatial_sound.cpp
-  MODULES base stereo devices
+  MODULES base stereo
   LIBS glm::glm PkgConfig::EPOXY
   PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF
                nlohmann_json::nlohmann_json)

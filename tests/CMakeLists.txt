@@ -42,16 +42,17 @@ vergence_test(unit_runtime
           unit/runtime/scene_test.cpp unit/runtime/shapes_test.cpp unit/runtime/stats_test.cpp
           unit/runtime/skinning_test.cpp unit/runtime/morph_test.cpp unit/runtime/effects_test.cpp
   LIBS vergence_runtime)
-vergence_test(unit_sims
-  SOURCES unit/sims/simulated_tracker_test.cpp unit/sims/demo_scenes_test.cpp unit/sims/simulated_devices_test.cpp
-  LIBS vergence_sims)
+vergence_test(unit_sims_devices
+  SOURCES unit/sims/devices/simulated_tracker_test.cpp unit/sims/devices/simulated_devices_test.cpp
+  LIBS vergence_sims_devices)
+vergence_test(unit_sims_scenes SOURCES unit/sims/scenes/demo_scenes_test.cpp LIBS vergence_sims_scenes)
 vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
           unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp unit/devices/device_clock_test.cpp
           unit/devices/hid_decoder_test.cpp unit/devices/hid_drivers_test.cpp unit/devices/imu_filter_test.cpp
           unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp unit/devices/dbc_test.cpp
           unit/devices/can_device_test.cpp unit/devices/hid_recorder_test.cpp unit/devices/hidraw_node_test.cpp
-  LIBS vergence_sims)
+  LIBS vergence_sims_devices)
 vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/interaction/collision_test.cpp
   unit/interaction/pick_behaviors_test.cpp
   LIBS vergence_interaction nlohmann_json::nlohmann_json)
@@ -59,7 +60,7 @@ vergence_test(integration_audio SOURCES integration/spatial_sound_test.cpp LIBS 
 vergence_test(integration_render
   SOURCES integration/render_parallax_test.cpp integration/compositor_test.cpp integration/shading_test.cpp
           integration/skinning_render_test.cpp integration/text_render_test.cpp
-  LIBS vergence_sims LABELS render)
+  LIBS vergence_runtime LABELS render)
 # Demo frames checked for what they show (the pick scene's colours at projected positions).
 vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp LIBS vergence_runtime LABELS render)
 vergence_test(integration_cli
@@ -73,7 +74,7 @@ add_test(NAME module_includes
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
 vergence_test(integration_devices
   SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp integration/hid_replay_test.cpp
-  LIBS vergence_sims nlohmann_json::nlohmann_json LABELS replay)
+  LIBS vergence_sims_devices nlohmann_json::nlohmann_json LABELS replay)
 vergence_test(integration_session_end SOURCES integration/session_end_test.cpp LIBS nlohmann_json::nlohmann_json LABELS replay)
 # One X server at a time: xvfb-run instances started together trip over each other.
 vergence_test(integration_window SOURCES integration/window_test.cpp
@@ -104,7 +105,7 @@ add_subdirectory(fuzz)
 # 77 (a skip, with the reason) where QEMU or the kernel package cannot be had. It runs alone
 # (RUN_SERIAL): QEMU emulates on the host's cores, and the CAN load test needs them both.
 add_executable(lane_tests lane/lane_test.cpp lane/can_lane_test.cpp)
-target_link_libraries(lane_tests PRIVATE vergence_sims vergence_test_support nlohmann_json::nlohmann_json GTest::gtest_main vergence_warnings)
+target_link_libraries(lane_tests PRIVATE vergence_sims_devices vergence_test_support nlohmann_json::nlohmann_json GTest::gtest_main vergence_warnings)
 add_dependencies(lane_tests vergence)
 add_test(NAME kernel_lane
          COMMAND ${PROJECT_SOURCE_DIR}/sims/vm/vergence-vm --rw ${CMAKE_BINARY_DIR} --timeout 800 --

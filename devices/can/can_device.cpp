@@ -7,9 +7,10 @@
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include "base/input_file.h"
 #include "base/json_nesting.h"
 #include "devices/can/socketcan.h"
-#include "devices/record/text_lines.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::can {
 namespace {
@@ -349,7 +350,7 @@ Result<CanDeviceConfig> parse_can_device(std::string_view text, const std::strin
 }
 
 Result<CanDeviceConfig> load_can_device(const std::string& path) {
-    auto text = record::read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     return parse_can_device(*text, path);
 }

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "devices/record/text_lines.h"
+#include "base/input_file.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::can {
 namespace {
@@ -931,7 +932,7 @@ Result<Database> parse_dbc(std::string_view text, const std::string& origin) {
 }
 
 Result<Database> read_dbc(const std::string& path) {
-    auto text = record::read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     return parse_dbc(*text, path);
 }

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/can/can_frame.h"
+#include "devices/can_transport.h"
 #include "devices/can/dbc.h"
 
 namespace vergence::devices::can {

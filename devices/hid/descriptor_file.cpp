@@ -1,6 +1,7 @@
 #include "devices/hid/descriptor_file.h"
 
-#include "devices/record/text_lines.h"
+#include "base/input_file.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::hid {
 
@@ -16,7 +17,7 @@ Result<std::optional<std::vector<std::uint8_t>>> parse_hex_text(std::string_view
     std::vector<std::uint8_t> out;
     bool any_token = false;
     auto separator = [](char c) { return c == ' ' || c == '\t' || c == ','; };
-    for (const record::Line& line : record::split_lines(text)) {
+    for (const Line& line : split_lines(text)) {
         std::string_view l = line.text;
         if (const auto c = l.find("//"); c != std::string_view::npos) l = l.substr(0, c);
         if (const auto c = l.find('#'); c != std::string_view::npos) l = l.substr(0, c);
@@ -29,9 +30,9 @@ Result<std::optional<std::vector<std::uint8_t>>> parse_hex_text(std::string_view
             std::string_view tok = l.substr(i, j - i);
             if (tok.size() > 2 && tok[0] == '0' && (tok[1] == 'x' || tok[1] == 'X')) tok.remove_prefix(2);
             std::uint8_t b = 0;
-            if (!record::parse_hex_byte(tok, b)) {
+            if (!parse_hex_byte(tok, b)) {
                 if (!any_token) return Bytes{};  // not a hex file
-                return Error{record::where(origin, line.number) + "'" + std::string(l.substr(i, j - i)) +
+                return Error{where(origin, line.number) + "'" + std::string(l.substr(i, j - i)) +
                              "' is not a hex byte"};
             }
             any_token = true;
@@ -44,7 +45,7 @@ Result<std::optional<std::vector<std::uint8_t>>> parse_hex_text(std::string_view
 }
 
 Result<std::vector<std::uint8_t>> read_descriptor_file(const std::string& path) {
-    auto text = record::read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     auto hex = parse_hex_text(*text, path);
     if (!hex) return hex.error();

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/hid/hid_transport.h"
+#include "devices/hid_transport.h"
 
 namespace vergence::devices::hid {
 

@@ -1,4 +1,5 @@
 #include "devices/record/candump.h"
+#include "base/input_file.h"
 
 #include <charconv>
 #include <cstdio>
@@ -246,7 +247,7 @@ Result<CanLog> parse_candump(std::string_view text, const std::string& origin, b
 }
 
 Result<CanLog> read_candump(const std::string& path, bool recorded) {
-    auto text = read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     return parse_candump(*text, path, recorded);
 }

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/can/can_frame.h"
-#include "devices/record/text_lines.h"
+#include "devices/can_transport.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::record {
 

@@ -1,4 +1,5 @@
 #include "devices/record/hid_recorder.h"
+#include "base/input_file.h"
 
 #include <charconv>
 #include <cstdio>
@@ -156,7 +157,7 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
 }
 
 Result<HidRecording> read_hid_recording(const std::string& path) {
-    auto text = read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     return parse_hid_recording(*text, path);
 }

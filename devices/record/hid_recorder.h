@@ -17,8 +17,8 @@
 
 #include "base/result.h"
 #include "base/time.h"
-#include "devices/hid/hid_transport.h"
-#include "devices/record/text_lines.h"
+#include "devices/hid_transport.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::record {
 

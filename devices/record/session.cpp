@@ -9,7 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "devices/record/json_fields.h"
-#include "devices/record/text_lines.h"
+#include "base/input_file.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::record {
 
@@ -27,7 +28,7 @@ Result<TransportKind> kind_from(const std::string& s) {
 
 Result<Session> read_session(const std::string& dir) {
     const std::string path = dir + "/session.json";
-    auto text = read_file(path);
+    auto text = read_input_file(path);
     if (!text) return Error{"not a recorded session: " + text.error().message};
     auto parsed = parse_json(*text, path);
     if (!parsed) return parsed.error();

@@ -1,4 +1,5 @@
 #include "devices/record/tum.h"
+#include "base/input_file.h"
 
 #include <charconv>
 #include <cmath>
@@ -185,11 +186,11 @@ Status parse_tum_velocities(std::string_view text, const std::string& origin, Tu
 
 Result<TumTrajectory> read_tum(const std::string& path, const std::optional<std::string>& velocity_path,
                                bool cut_short) {
-    auto text = read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     auto tr = parse_tum(*text, path, velocity_path.has_value());
     if (!tr || !velocity_path) return tr;
-    auto vtext = read_file(*velocity_path);
+    auto vtext = read_input_file(*velocity_path);
     if (!vtext) return vtext.error();
     if (auto s = parse_tum_velocities(*vtext, *velocity_path, *tr, cut_short); !s) return s.error();
     return tr;

@@ -11,7 +11,7 @@
 
 #include "base/result.h"
 #include "devices/pose.h"
-#include "devices/record/text_lines.h"
+#include "base/text_lines.h"
 
 namespace vergence::devices::record {
 

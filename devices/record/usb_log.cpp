@@ -1,4 +1,5 @@
 #include "devices/record/usb_log.h"
+#include "base/input_file.h"
 
 #include <charconv>
 #include <cstdio>
@@ -186,7 +187,7 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
 }
 
 Result<UsbLog> read_usb_log(const std::string& path, bool recorded) {
-    auto text = read_file(path);
+    auto text = read_input_file(path);
     if (!text) return text.error();
     return parse_usb_log(*text, path, recorded);
 }

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/record/text_lines.h"
-#include "devices/usb/usb_transport.h"
+#include "base/text_lines.h"
+#include "devices/usb_transport.h"
 
 namespace vergence::devices::record {
 

@@ -134,7 +134,7 @@ public:
                           (t.type != UsbTransferType::control || s.transfer.setup == t.setup) &&
                           (t.in() || s.transfer.data == t.data);
         if (!same)
-            return Error{record::where(origin_, s.line) + "the replay diverged: the driver submitted " +
+            return Error{where(origin_, s.line) + "the replay diverged: the driver submitted " +
                          record::format_usb_transfer(t) + ", the recording has " +
                          record::format_usb_transfer(s.transfer)};
         const std::uint64_t id = next_id_++;

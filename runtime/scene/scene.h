@@ -10,8 +10,8 @@
 #include <glm/vec3.hpp>
 
 #include "base/time.h"
-#include "runtime/animation/interpolators.h"
 #include "runtime/audio/spatial_sound.h"
+#include "runtime/scene/behavior.h"
 #include "runtime/scene/node.h"
 
 namespace vergence::runtime {

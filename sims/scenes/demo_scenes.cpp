@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "runtime/animation/interpolators.h"
+
 namespace vergence::sims {
 namespace {
 

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "runtime/animation/interpolators.h"
 #include "runtime/scene/node.h"
 
 namespace vergence::sims {

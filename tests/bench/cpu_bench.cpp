@@ -3,6 +3,7 @@
 //   cpu_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include "runtime/animation/interpolators.h"
 #include "runtime/scene/depth_range.h"
 #include "sims/scenes/demo_scenes.h"
 #include "stereo/rig.h"

@@ -17,8 +17,8 @@
 #include "devices/pose_driver.h"
 #include "runtime/frame_loop.h"
 #include "runtime/frame_stats.h"
-#include "sims/simulated_source.h"
-#include "sims/tracker_stream.h"
+#include "sims/devices/simulated_source.h"
+#include "sims/devices/tracker_stream.h"
 #include "tests/support/process.h"
 
 using namespace vergence;

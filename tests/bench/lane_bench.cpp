@@ -20,10 +20,10 @@
 #include "devices/usb/libusb_source.h"
 #include "devices/usb/xbox360_driver.h"
 #include "runtime/frame_stats.h"
-#include "sims/hid_gadget_peer.h"
-#include "sims/simulated_controller.h"
-#include "sims/usb_gadget.h"
-#include "sims/xbox360_peer.h"
+#include "sims/devices/hid_gadget_peer.h"
+#include "sims/devices/simulated_controller.h"
+#include "sims/devices/usb_gadget.h"
+#include "sims/devices/xbox360_peer.h"
 
 using namespace vergence;
 

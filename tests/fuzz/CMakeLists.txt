@@ -12,7 +12,7 @@ set(fuzz_hid_sources
   ${PROJECT_SOURCE_DIR}/devices/hid/descriptor_text.cpp
   ${PROJECT_SOURCE_DIR}/devices/hid/descriptor_file.cpp
   ${PROJECT_SOURCE_DIR}/devices/hid/usages.cpp
-  ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+  ${PROJECT_SOURCE_DIR}/base/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   ${PROJECT_SOURCE_DIR}/devices/record/hid_recorder.cpp)
 
 set(fuzz_probe ${CMAKE_CURRENT_BINARY_DIR}/fuzz_probe.cpp)
@@ -65,19 +65,19 @@ vergence_fuzz(fuzz_hid SOURCES ${fuzz_hid_sources}
               CORPUS ${PROJECT_SOURCE_DIR}/tests/data/hid ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds)
 vergence_fuzz(fuzz_dbc
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dbc.cpp ${PROJECT_SOURCE_DIR}/devices/can/dbc.cpp
-          ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp
-          ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+          ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp ${PROJECT_SOURCE_DIR}/devices/can_transport.cpp
+          ${PROJECT_SOURCE_DIR}/base/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/data/can ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_dbc
   MAX_LEN 16384)
 vergence_fuzz(fuzz_candump
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_candump.cpp ${PROJECT_SOURCE_DIR}/devices/record/candump.cpp
-          ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+          ${PROJECT_SOURCE_DIR}/devices/can_transport.cpp ${PROJECT_SOURCE_DIR}/base/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds)
 vergence_fuzz(fuzz_can_device
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_can_device.cpp ${PROJECT_SOURCE_DIR}/devices/can/can_device.cpp
           ${PROJECT_SOURCE_DIR}/devices/device.cpp ${PROJECT_SOURCE_DIR}/devices/can/socketcan.cpp
           ${PROJECT_SOURCE_DIR}/devices/can/dbc.cpp ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp
-          ${PROJECT_SOURCE_DIR}/devices/can/can_frame.cpp ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp
+          ${PROJECT_SOURCE_DIR}/devices/can_transport.cpp ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
           ${PROJECT_SOURCE_DIR}/base/input_file.cpp ${PROJECT_SOURCE_DIR}/base/json_nesting.cpp ${PROJECT_SOURCE_DIR}/base/clock.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_can_device
   MAX_LEN 16384)
@@ -92,15 +92,15 @@ vergence_fuzz(fuzz_gltf
   MAX_LEN 65536)
 vergence_fuzz(fuzz_tum
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_tum.cpp ${PROJECT_SOURCE_DIR}/devices/record/tum.cpp
-          ${PROJECT_SOURCE_DIR}/devices/record/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+          ${PROJECT_SOURCE_DIR}/base/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
 vergence_fuzz(fuzz_script
-  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_script.cpp ${PROJECT_SOURCE_DIR}/sims/simulated_controller.cpp
-          ${PROJECT_SOURCE_DIR}/sims/simulated_hid.cpp ${PROJECT_SOURCE_DIR}/devices/hid/report_descriptor.cpp
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_script.cpp ${PROJECT_SOURCE_DIR}/sims/devices/simulated_controller.cpp
+          ${PROJECT_SOURCE_DIR}/sims/devices/simulated_hid.cpp ${PROJECT_SOURCE_DIR}/devices/hid/report_descriptor.cpp
           ${PROJECT_SOURCE_DIR}/devices/hid/report_fields.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
 vergence_fuzz(fuzz_options
-  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_options.cpp ${PROJECT_SOURCE_DIR}/runtime/app/options.cpp
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_options.cpp ${PROJECT_SOURCE_DIR}/app/options.cpp
           ${PROJECT_SOURCE_DIR}/stereo/output_mode.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_options
   MAX_LEN 256)

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "devices/can/can_frame.h"
+#include "devices/can_transport.h"
 #include "devices/record/candump.h"
 
 using namespace vergence::devices;

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "sims/simulated_controller.h"
+#include "sims/devices/simulated_controller.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     auto steps = vergence::sims::parse_controller_script(std::string(reinterpret_cast<const char*>(data), size), "fuzz");

@@ -13,8 +13,8 @@
 #include "devices/hub.h"
 #include "devices/record/recorder.h"
 #include "devices/replay/replay_source.h"
-#include "sims/simulated_hid.h"
-#include "sims/simulated_source.h"
+#include "sims/devices/simulated_hid.h"
+#include "sims/devices/simulated_source.h"
 #include "tests/support/process.h"
 
 namespace vergence::devices {

@@ -273,7 +273,7 @@ protected:
 };
 json* ControllerFlight::outputs_ = nullptr;
 
-// sims/simulated_tracker.h: the wobble sways around the base, x = A sin(wt), y = A/2 sin(2wt),
+// sims/devices/simulated_tracker.h: the wobble sways around the base, x = A sin(wt), y = A/2 sin(2wt),
 // with yaw Y sin(wt) and pitch P sin(1.5wt), w = 2 pi f, orientation Ry(yaw) Rx(pitch); its
 // defaults A = 0.02 m, f = 0.25 Hz, Y = 0.05 rad, P = 0.03 rad, base (0, 0, 0.65) (the
 // default screen distance). Each frame's head is predicted at its display time t from the

@@ -8,7 +8,7 @@
 #include "base/clock.h"
 #include "devices/can/can_device.h"
 #include "devices/can/socketcan.h"
-#include "sims/simulated_can_bus.h"
+#include "sims/devices/simulated_can_bus.h"
 #include "tests/support/process.h"
 
 using namespace vergence;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "base/input_file.h"
 #include "devices/record/candump.h"
 #include "devices/record/hid_recorder.h"
 #include "devices/record/session.h"
@@ -15,7 +16,7 @@
 namespace vergence::devices::record {
 namespace {
 
-std::string slurp(const std::string& path) { return read_file(path).value(); }
+std::string slurp(const std::string& path) { return read_input_file(path).value(); }
 
 // A hid-recorder file as hid-tools writes it: hid-decode's comments, two devices.
 constexpr const char* kHidTools = R"(# Logitech USB Receiver

@@ -8,7 +8,7 @@
 #include "devices/hid/descriptor_text.h"
 #include "devices/hid/report_descriptor.h"
 #include "devices/hid/report_fields.h"
-#include "sims/simulated_controller.h"
+#include "sims/devices/simulated_controller.h"
 #include "tests/support/process.h"
 
 namespace vergence::devices::hid {

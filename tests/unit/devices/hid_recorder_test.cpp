@@ -5,13 +5,14 @@
 // "P: <phys>"); and the reader against the faults a file from outside can have.
 #include <gtest/gtest.h>
 
+#include "base/input_file.h"
 #include "devices/record/hid_recorder.h"
 #include "tests/support/process.h"
 
 namespace vergence::devices::record {
 namespace {
 
-std::string slurp(const std::string& path) { return read_file(path).value(); }
+std::string slurp(const std::string& path) { return read_input_file(path).value(); }
 
 TEST(HidRecorderWriter, WritesTheTextHidToolsWrites) {
     const std::string dir = test::scratch_dir("hid_recorder_literal");

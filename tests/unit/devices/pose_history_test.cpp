@@ -13,7 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "devices/pose_history.h"
-#include "sims/simulated_tracker.h"
+#include "sims/devices/simulated_tracker.h"
 
 namespace vergence::devices {
 namespace {

@@ -4,6 +4,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "runtime/animation/interpolators.h"
 #include "runtime/scene/depth_range.h"
 #include "runtime/scene/scene.h"
 #include "runtime/scene/shapes.h"

@@ -1,0 +1,150 @@
+// `vergence devices`: what the hub sees; and the copy of a CAN description a recorded session keeps.
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include "base/input_file.h"
+#include "base/json_nesting.h"
+#include "devices/can/can_device.h"
+#include "devices/hid/hid_drivers.h"
+#include "base/text_lines.h"
+#include "devices/hid/hidraw_source.h"
+#include "devices/usb/libusb_source.h"
+#include "devices/usb/xbox360_driver.h"
+#include "app/demo_devices.h"
+#include "app/options.h"
+
+namespace vergence::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Every hidraw node hidapi sees, the driver that would take it, and whether this user may
+// open it (without opening it).
+int list_hid(bool json) {
+    VirtualClock clock(0);
+    devices::DeviceHub hub(clock, devices::DeviceHub::Mode::pumped);
+    for (auto& d : devices::hid::hid_drivers()) hub.add_driver(std::move(d));
+    const auto entries = devices::hid::enumerate_hidraw();
+    nlohmann::json j = {{"hid", nlohmann::json::array()}};
+    if (!json && entries.empty()) std::printf("no hidraw devices\n");
+    for (const auto& e : entries) {
+        const auto& d = e.descriptor;
+        const std::string driver = hub.driver_name(d);
+        const bool accessible = ::access(d.path.c_str(), R_OK | W_OK) == 0;
+        if (json) {
+            j["hid"].push_back({{"path", d.path}, {"name", d.name}, {"bus", d.bus}, {"vendor", d.vendor},
+                                {"product", d.product}, {"serial", d.serial}, {"usage_page", d.usage_page},
+                                {"usage", d.usage}, {"driver", driver}, {"accessible", accessible}});
+            continue;
+        }
+        std::printf("%s  %s  [hid %04x:%04x, usage %04x:%04x]  driver %s%s\n", d.path.c_str(), d.name.c_str(), d.vendor,
+                    d.product, d.usage_page, d.usage, driver.empty() ? "none" : driver.c_str(),
+                    accessible ? "" : "  (no permission: install udev/70-vergence.rules, see the README)");
+    }
+    if (json) std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+}
+
+// Every USB interface libusb sees and the driver that would claim it.
+int list_usb(bool json) {
+    VirtualClock clock(0);
+    devices::DeviceHub hub(clock, devices::DeviceHub::Mode::pumped);
+    hub.add_driver(std::make_unique<devices::usb::Xbox360Driver>());
+    const auto entries = devices::usb::enumerate_usb();
+    nlohmann::json j = {{"usb", nlohmann::json::array()}};
+    if (!json && entries.empty()) std::printf("no USB devices\n");
+    for (const auto& d : entries) {
+        const std::string driver = hub.driver_name(d);
+        if (json) {
+            j["usb"].push_back({{"path", d.path}, {"name", d.name}, {"vendor", d.vendor}, {"product", d.product},
+                                {"serial", d.serial}, {"interface", d.interface_number},
+                                {"class", d.interface_class}, {"subclass", d.interface_subclass},
+                                {"protocol", d.interface_protocol}, {"driver", driver}});
+            continue;
+        }
+        std::printf("%s  %s  [usb %04x:%04x, interface %u class %02x/%02x/%02x]  driver %s\n", d.path.c_str(),
+                    d.name.c_str(), d.vendor, d.product, unsigned{d.interface_number}, unsigned{d.interface_class},
+                    unsigned{d.interface_subclass}, unsigned{d.interface_protocol},
+                    driver.empty() ? "none" : driver.c_str());
+    }
+    if (json) std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+}
+
+}  // namespace
+
+int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
+    if (hid || usb) {
+        if (hid) list_hid(json);
+        if (usb) list_usb(json);
+        return 0;
+    }
+    VirtualClock clock(0);
+    auto devices = make_demo_devices(o, clock, true, 0, kDefaultScreen[2]);
+    if (!devices) return fail(devices.error().message);
+    devices->hub->update(0);
+    for (const std::string& m : devices->hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
+    const auto list = devices->hub->devices();
+    if (json) {
+        nlohmann::json j = {{"devices", nlohmann::json::array()}};
+        for (const auto& d : list) {
+            nlohmann::json channels = nlohmann::json::array();
+            for (const auto& c : d.channels)
+                channels.push_back({{"kind", std::string(devices::channel_kind_name(c.kind))},
+                                    {"name", c.name},
+                                    {"unit", c.unit},
+                                    {"min", c.min},
+                                    {"max", c.max}});
+            j["devices"].push_back({{"path", d.descriptor.path},
+                                    {"name", d.descriptor.name},
+                                    {"transport", std::string(devices::transport_kind_name(d.descriptor.transport))},
+                                    {"bus", d.descriptor.bus},
+                                    {"vendor", d.descriptor.vendor},
+                                    {"product", d.descriptor.product},
+                                    {"serial", d.descriptor.serial},
+                                    {"role", d.descriptor.role},
+                                    {"source", d.descriptor.source},
+                                    {"driver", d.driver},
+                                    {"state", "connected"},
+                                    {"channels", channels},
+                                    {"samples", d.samples},
+                                    {"overflows", d.overflows}});
+        }
+        std::printf("%s\n", j.dump(2).c_str());
+        return 0;
+    }
+    if (list.empty()) std::printf("no devices\n");
+    for (const auto& d : list) {
+        std::printf("%s  %s  [%s %04x:%04x%s%s]  driver %s, connected\n", d.descriptor.path.c_str(),
+                    d.descriptor.name.c_str(), std::string(devices::transport_kind_name(d.descriptor.transport)).c_str(),
+                    d.descriptor.vendor, d.descriptor.product, d.descriptor.serial.empty() ? "" : " serial ",
+                    d.descriptor.serial.c_str(), d.driver.c_str());
+        std::string ch;
+        for (const auto& c : d.channels) ch += (ch.empty() ? "" : ", ") + c.name;
+        std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(), ch.c_str());
+    }
+    return 0;
+}
+
+Result<std::vector<SessionFolder::File>> session_can_files(const std::string& description) {
+    auto config = devices::can::load_can_device(description);
+    if (!config) return config.error();
+    // Read again to keep the user's own keys; the file may have changed since the load.
+    auto text = read_input_file(description);
+    if (!text) return text.error();
+    if (auto deep = check_json_nesting(*text, description); !deep) return deep.error();
+    nlohmann::json j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object()) return Error{description + ": changed while being read; try again"};
+    auto dbc = read_input_file(config->dbc_path);
+    if (!dbc) return Error{"cannot copy the DBC into the session: " + dbc.error().message};
+    const std::string dbc_name = fs::path(config->dbc_path).filename().string();
+    j["dbc"] = dbc_name;
+    return std::vector<SessionFolder::File>{{dbc_name, std::move(*dbc)}, {kSessionCanDevice, j.dump(2) + "\n"}};
+}
+
+}  // namespace vergence::app

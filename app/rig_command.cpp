@@ -1,0 +1,87 @@
+// `vergence rig`: the rig's eyes for one head position, as JSON or as a table.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include "app/options.h"
+#include "stereo/rig.h"
+
+namespace vergence::app {
+namespace {
+
+nlohmann::json matrix_json(const glm::dmat4& m) {
+    nlohmann::json a = nlohmann::json::array();
+    const double* p = glm::value_ptr(m);  // column-major, as OpenGL takes it
+    for (int i = 0; i < 16; ++i) a.push_back(p[i]);
+    return a;
+}
+
+nlohmann::json eye_json(const stereo::Eye& e) {
+    return {{"name", std::string(stereo::eye_name(e.name))},
+            {"position", {e.position.x, e.position.y, e.position.z}},
+            {"view", matrix_json(e.view)},
+            {"projection", matrix_json(e.projection)},
+            {"frustum", {{"left", e.frustum.left}, {"right", e.frustum.right},
+                         {"bottom", e.frustum.bottom}, {"top", e.frustum.top},
+                         {"near", e.frustum.near}, {"far", e.frustum.far}}}};
+}
+
+void print_eye(const stereo::Eye& e) {
+    std::printf("%s eye at (%.6f, %.6f, %.6f)\n", std::string(stereo::eye_name(e.name)).c_str(),
+                e.position.x, e.position.y, e.position.z);
+    std::printf("  frustum left %.6f right %.6f bottom %.6f top %.6f near %.6f far %.6f\n",
+                e.frustum.left, e.frustum.right, e.frustum.bottom, e.frustum.top, e.frustum.near,
+                e.frustum.far);
+    for (const char* what : {"view", "projection"}) {
+        const glm::dmat4& m = what[0] == 'v' ? e.view : e.projection;
+        std::printf("  %s (rows):\n", what);
+        for (int r = 0; r < 4; ++r)
+            std::printf("    % .6f % .6f % .6f % .6f\n", m[0][r], m[1][r], m[2][r], m[3][r]);
+    }
+}
+
+double radians(double deg) { return deg * std::numbers::pi / 180.0; }
+
+}  // namespace
+
+// Each number's own range is checked where the flags are read (main.cpp, parse_number);
+// here, how they must relate.
+int run_rig(const RigOptions& o) {
+    if (!(o.far_m > o.near_m)) return fail("--far must be greater than --near");
+
+    stereo::StereoRig rig;
+    glm::dvec3 head{0.0};
+    if (o.hmd) {
+        const std::array<double, 4> f = o.fov_deg.value_or(std::array<double, 4>{-45, 45, 45, -45});
+        if (!(f[0] < f[1] && f[3] < f[2]) ||
+            !std::all_of(f.begin(), f.end(), [](double a) { return std::abs(a) < 90; }))
+            return fail("--fov L,R,U,D: need left < right and down < up, each within (-90, 90) degrees");
+        const stereo::FovAngles fov{radians(f[0]), radians(f[1]), radians(f[2]), radians(f[3])};
+        rig = stereo::StereoRig::for_hmd(fov, fov);
+        if (o.head) head = {(*o.head)[0], (*o.head)[1], (*o.head)[2]};
+    } else {
+        const auto s = o.screen.value_or(kDefaultScreen);
+        rig = stereo::StereoRig::for_screen(stereo::centred_screen(s[0], s[1]));
+        head = o.head ? glm::dvec3((*o.head)[0], (*o.head)[1], (*o.head)[2]) : glm::dvec3(0, 0, s[2]);
+        // Kooima's frustum divides by the head's distance from the screen's plane.
+        if (head.z < 0.001) return fail("--head: the head must be in front of the screen (z at least 0.001 m)");
+    }
+    rig.set_ipd(o.ipd_mm / 1000.0);
+    rig.set_convergence(o.convergence_m);
+    rig.set_clip(o.near_m, o.far_m);
+    const stereo::EyeViews eyes = rig.eyes(head, glm::dquat(1, 0, 0, 0));
+    if (o.json) {
+        const nlohmann::json j = {{"eyes", {eye_json(eyes.left), eye_json(eyes.right)}}};
+        std::printf("%s\n", j.dump(2).c_str());
+    } else {
+        print_eye(eyes.left);
+        print_eye(eyes.right);
+    }
+    return 0;
+}
+
+}  // namespace vergence::app
