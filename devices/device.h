@@ -15,6 +15,7 @@
 
 #include "base/result.h"
 #include "devices/can_transport.h"
+#include "devices/gamepad.h"
 #include "devices/hid_transport.h"
 #include "devices/pose_stream.h"
 #include "devices/sample.h"
@@ -64,6 +65,8 @@ public:
     const DeviceDescriptor& descriptor() const { return descriptor_; }
     const std::string& driver() const { return driver_; }
     const std::vector<ChannelInfo>& channels() const { return channels_; }
+    // Which channels the standard gamepad controls are read from (empty: not a gamepad).
+    const GamepadLayout& gamepad() const { return gamepad_; }
 
     // Reads and parses one batch of input, waiting at most `timeout` for it. True when input
     // came, false on timeout, an error when the device is gone.
@@ -92,11 +95,14 @@ protected:
     // (or always, for relative axes whose every report counts).
     void emit_value(std::uint16_t channel, double v, Time arrival, bool always = false);
     int channel_index(std::string_view name) const;  // -1 when absent
+    // Publishes the driver's gamepad table (devices/gamepad.h), resolved against channels().
+    void set_gamepad(std::span<const GamepadBinding> table) { gamepad_ = GamepadLayout(table, channels_); }
 
 private:
     DeviceDescriptor descriptor_;
     std::string driver_;
     std::vector<ChannelInfo> channels_;
+    GamepadLayout gamepad_;
     SpscRing<Sample> ring_;
     std::atomic<std::uint64_t> emitted_{0};
     std::vector<double> last_values_;  // emit_value's, NaN until the first

@@ -16,11 +16,13 @@ bool DeviceMatch::matches(const DeviceDescriptor& d) const {
 
 // ---- DeviceProxy --------------------------------------------------------------------------
 
-void DeviceProxy::bind(DeviceHandle h, const DeviceDescriptor& d, const std::vector<ChannelInfo>& channels) {
+void DeviceProxy::bind(DeviceHandle h, const DeviceDescriptor& d, const std::vector<ChannelInfo>& channels,
+                       const GamepadLayout& gamepad) {
     handle_ = h;
     connected_ = true;
     ++binds_;
     descriptor_ = d;
+    gamepad_ = gamepad;
     // A device that comes back with the same channels keeps its history and last values.
     const bool same = channels.size() == channels_.size() &&
                       std::equal(channels.begin(), channels.end(), channels_.begin(),
@@ -65,6 +67,26 @@ bool DeviceProxy::button(std::string_view channel) const {
     if (i < 0 || channels_[static_cast<std::size_t>(i)].kind != ChannelKind::button) return false;
     const auto& s = last_[static_cast<std::size_t>(i)];
     return s && s->value != 0;
+}
+
+std::optional<Sample> DeviceProxy::last(GamepadButton b) const {
+    const int i = gamepad_.button(b).channel;
+    return i < 0 || static_cast<std::size_t>(i) >= last_.size() ? std::nullopt : last_[static_cast<std::size_t>(i)];
+}
+
+std::optional<Sample> DeviceProxy::last(GamepadAxis a) const {
+    const int i = gamepad_.axis(a).channel;
+    return i < 0 || static_cast<std::size_t>(i) >= last_.size() ? std::nullopt : last_[static_cast<std::size_t>(i)];
+}
+
+bool DeviceProxy::pressed(GamepadButton b) const {
+    const auto s = last(b);
+    return s && GamepadLayout::pressed(gamepad_.button(b), s->value);
+}
+
+double DeviceProxy::value(GamepadAxis a) const {
+    const auto s = last(a);
+    return s ? GamepadLayout::value(gamepad_.axis(a), s->value) : 0;
 }
 
 const PoseHistory* DeviceProxy::poses(std::string_view channel) const {
@@ -141,7 +163,7 @@ void DeviceHub::bind(DeviceSource* source, const DeviceDescriptor& d) {
     const DeviceHandle handle{index, slot.generation};
     for (DeviceProxy& p : proxies_)
         if (!p.connected() && p.match().matches(slot.device->descriptor()))
-            p.bind(handle, slot.device->descriptor(), slot.device->channels());
+            p.bind(handle, slot.device->descriptor(), slot.device->channels(), slot.device->gamepad());
     if (mode_ == Mode::threaded) {
         slot.reader = std::thread([&slot] {
             while (!slot.stop.load(std::memory_order_acquire)) {
@@ -253,7 +275,7 @@ DeviceProxy& DeviceHub::proxy(const DeviceMatch& m) {
     for (std::uint32_t i = 0; i < slots_.size(); ++i) {
         const Slot& slot = *slots_[i];
         if (slot.device && m.matches(slot.device->descriptor())) {
-            p.bind({i, slot.generation}, slot.device->descriptor(), slot.device->channels());
+            p.bind({i, slot.generation}, slot.device->descriptor(), slot.device->channels(), slot.device->gamepad());
             break;
         }
     }

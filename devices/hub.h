@@ -57,12 +57,21 @@ public:
     std::optional<Sample> last(std::string_view channel) const;
     std::optional<double> axis(std::string_view channel) const;
     bool button(std::string_view channel) const;
+    // The standard gamepad controls (devices/gamepad.h), through the bound device's layout:
+    // false and 0 for a control the pad lacks or a device that is no gamepad.
+    bool pressed(GamepadButton b) const;
+    double value(GamepadAxis a) const;
+    // The last sample of the channel a control is read from (its arrival time, for ordering).
+    std::optional<Sample> last(GamepadButton b) const;
+    std::optional<Sample> last(GamepadAxis a) const;
+    const GamepadLayout& gamepad() const { return gamepad_; }
     // The pose history of a pose channel (the first one when no name is given), or nullptr.
     const PoseHistory* poses(std::string_view channel = {}) const;
 
 private:
     friend class DeviceHub;
-    void bind(DeviceHandle h, const DeviceDescriptor& d, const std::vector<ChannelInfo>& channels);
+    void bind(DeviceHandle h, const DeviceDescriptor& d, const std::vector<ChannelInfo>& channels,
+              const GamepadLayout& gamepad);
     void apply(const Sample& s);
     int index_of(std::string_view channel) const;
 
@@ -73,6 +82,7 @@ private:
     std::string status_;
     DeviceDescriptor descriptor_;
     std::vector<ChannelInfo> channels_;
+    GamepadLayout gamepad_;
     std::vector<std::optional<Sample>> last_;
     std::vector<std::unique_ptr<PoseHistory>> histories_;  // per channel, pose channels only
 };

@@ -71,6 +71,17 @@ struct ButtonChannel {
     const char* name;
 };
 
+// The standard gamepad controls (devices/gamepad.h) of both pads, as SDL's mapping lays them out:
+// the face buttons by position (cross is a, circle b, square x, triangle y).
+constexpr GamepadBinding kSonyGamepad[] = {
+    {"a", "cross"},           {"b", "circle"},        {"x", "square"},     {"y", "triangle"},
+    {"back", "share"},        {"back", "create"},     {"guide", "ps"},     {"start", "options"},
+    {"leftstick", "l3"},      {"rightstick", "r3"},   {"leftshoulder", "l1"}, {"rightshoulder", "r1"},
+    {"dpup", "hat y", -1},    {"dpdown", "hat y", 1}, {"dpleft", "hat x", -1}, {"dpright", "hat x", 1},
+    {"leftx", "left x"},      {"lefty", "left y"},    {"rightx", "right x"}, {"righty", "right y"},
+    {"lefttrigger", "l2"},    {"righttrigger", "r2"},
+};
+
 class SonyDevice final : public Device {
 public:
     SonyDevice(const DeviceDescriptor& d, Model model, std::unique_ptr<HidTransport> t, ImuCalibration cal,
@@ -78,7 +89,9 @@ public:
         : Device(d, model == Model::dualshock4 ? "sony-dualshock4" : "sony-dualsense", make_channels(model)),
           model_(model), transport_(std::move(t)), cal_(cal), options_(o),
           clock_(model == Model::dualshock4 ? 16000.0 / 3.0 : 1000.0 / 3.0, model == Model::dualshock4 ? 16 : 32),
-          orientation_(o.gains) {}
+          orientation_(o.gains) {
+        set_gamepad(kSonyGamepad);
+    }
 
     static std::vector<ChannelInfo> make_channels(Model model) {
         std::vector<ChannelInfo> c = {{ChannelKind::raw, "report", "", 0, 0}};

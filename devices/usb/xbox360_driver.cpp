@@ -22,12 +22,23 @@ constexpr ButtonBit kButtons[] = {{"a", 3, 0x10},    {"b", 3, 0x20},     {"x", 3
                                   {"lb", 3, 0x01},   {"rb", 3, 0x02},    {"back", 2, 0x20}, {"start", 2, 0x10},
                                   {"guide", 3, 0x04}, {"ls", 2, 0x40},   {"rs", 2, 0x80}};
 
+// The standard gamepad controls (devices/gamepad.h): the pad SDL's naming was made from.
+constexpr GamepadBinding kXboxGamepad[] = {
+    {"a", "a"},           {"b", "b"},             {"x", "x"},              {"y", "y"},
+    {"back", "back"},     {"guide", "guide"},     {"start", "start"},      {"leftstick", "ls"},
+    {"rightstick", "rs"}, {"leftshoulder", "lb"}, {"rightshoulder", "rb"}, {"dpup", "hat y", -1},
+    {"dpdown", "hat y", 1}, {"dpleft", "hat x", -1}, {"dpright", "hat x", 1}, {"leftx", "left x"},
+    {"lefty", "left y"},  {"rightx", "right x"},  {"righty", "right y"},   {"lefttrigger", "lt"},
+    {"righttrigger", "rt"},
+};
+
 double stick(std::int16_t v) { return std::clamp(static_cast<double>(v) / 32767.0, -1.0, 1.0); }
 
 class Xbox360Device final : public Device {
 public:
     Xbox360Device(const DeviceDescriptor& d, std::unique_ptr<UsbTransport> t)
         : Device(d, "xbox360", make_channels()), transport_(std::move(t)) {
+        set_gamepad(kXboxGamepad);
         for (const UsbEndpointInfo& e : transport_->info().endpoints) {
             if ((e.attributes & 3) != 3) continue;  // interrupt endpoints only
             if (e.address & 0x80) in_ = in_ ? in_ : e.address;

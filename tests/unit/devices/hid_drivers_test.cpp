@@ -15,7 +15,7 @@
 #include "devices/hid/generic_driver.h"
 #include "devices/hid/report_fields.h"
 #include "devices/hid/sony_driver.h"
-#include "sims/simulated_hid.h"
+#include "sims/devices/simulated_hid.h"
 #include "tests/support/process.h"
 #include "tests/unit/devices/hid_bit_packing.h"
 
@@ -328,6 +328,34 @@ TEST(DualShock4, ReportDecodesToSticksButtonsTriggersTouchAndImu) {
     const Pose& o = r.last.at("orientation").pose;
     EXPECT_TRUE(o.validity & kOrientationValid);
     EXPECT_NEAR(o.angular_velocity.x, imu.imu.gyro_radps.x, 1e-12);
+}
+
+// The standard gamepad vocabulary as SDL lays out a DualShock 4: the face buttons by position
+// (cross a, circle b, square x, triangle y), share back, options start, PS guide, every
+// control of the vocabulary present.
+TEST(DualShock4, PublishesEveryStandardGamepadControl) {
+    DualShock4Driver drv;
+    DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {ds4_report(1000)}, {{0x02, ds4_calibration_report()}},
+                      kSonyVendor, kDualShock4, 2 * kNanosPerMilli);
+    ASSERT_TRUE(r.device);
+    const GamepadLayout& g = r.device->gamepad();
+    const auto channel = [&](GamepadLayout::Source s) {
+        return s.channel < 0 ? std::string("-") : r.device->channels()[static_cast<std::size_t>(s.channel)].name;
+    };
+    EXPECT_EQ(channel(g.button(GamepadButton::a)), "cross");
+    EXPECT_EQ(channel(g.button(GamepadButton::b)), "circle");
+    EXPECT_EQ(channel(g.button(GamepadButton::x)), "square");
+    EXPECT_EQ(channel(g.button(GamepadButton::y)), "triangle");
+    EXPECT_EQ(channel(g.button(GamepadButton::back)), "share");
+    EXPECT_EQ(channel(g.button(GamepadButton::start)), "options");
+    EXPECT_EQ(channel(g.button(GamepadButton::guide)), "ps");
+    EXPECT_EQ(channel(g.button(GamepadButton::dpup)), "hat y");
+    EXPECT_EQ(g.button(GamepadButton::dpup).sign, -1);  // north is y = -1 (hid-playstation)
+    EXPECT_EQ(channel(g.axis(GamepadAxis::lefttrigger)), "l2");
+    for (std::size_t i = 0; i < kGamepadButtons; ++i)
+        EXPECT_GE(g.button(static_cast<GamepadButton>(i)).channel, 0) << gamepad_name(static_cast<GamepadButton>(i));
+    for (std::size_t i = 0; i < kGamepadAxes; ++i)
+        EXPECT_GE(g.axis(static_cast<GamepadAxis>(i)).channel, 0) << gamepad_name(static_cast<GamepadAxis>(i));
 }
 
 TEST(DualShock4, MissingCalibrationWarnsAndUsesTheNominalScale) {

@@ -8,9 +8,9 @@
 #include "devices/hid/generic_driver.h"
 #include "devices/hub.h"
 #include "devices/pose_driver.h"
-#include "sims/simulated_controller.h"
-#include "sims/simulated_source.h"
-#include "sims/tracker_stream.h"
+#include "sims/devices/simulated_controller.h"
+#include "sims/devices/simulated_source.h"
+#include "sims/devices/tracker_stream.h"
 
 namespace vergence::devices {
 namespace {
@@ -95,6 +95,67 @@ TEST(Hub, BindsByProbeTableAndFillsProxies) {
     // An axis is not a button, whatever its value: a pad's axis "x" at 0.5 does not press an
     // Xbox-style button "x".
     EXPECT_FALSE(pad.button("x"));
+}
+
+// The standard gamepad vocabulary through the generic driver's layout: button 1 is a, button
+// 4 is b (bottom and right face buttons), X and Rz the left and right sticks' x, the hat's
+// west half dpleft; a control the pad lacks reads as released and 0.
+TEST(Hub, AGenericPadAnswersInTheGamepadVocabulary) {
+    Rig r;
+    auto script = sims::parse_controller_script("0.01 axis x 0.5\n0.01 axis rz -1\n0.02 press 4\n0.02 hat w\n");
+    ASSERT_TRUE(script);
+    r.sims->add(controller_descriptor(), controller_opener(r.clock, *script));
+    DeviceProxy& pad = r.hub.proxy({"", "", "controller"});
+    r.advance_to(0);
+    r.advance_to(30 * kNanosPerMilli);
+    ASSERT_TRUE(pad.connected());
+    EXPECT_TRUE(pad.pressed(GamepadButton::b));
+    EXPECT_FALSE(pad.pressed(GamepadButton::a));
+    EXPECT_TRUE(pad.pressed(GamepadButton::dpleft));
+    EXPECT_FALSE(pad.pressed(GamepadButton::dpright));
+    EXPECT_FALSE(pad.pressed(GamepadButton::dpup));
+    EXPECT_NEAR(pad.value(GamepadAxis::leftx), 16384.0 * 2 / 65534, 1e-9);
+    EXPECT_DOUBLE_EQ(pad.value(GamepadAxis::rightx), -1.0);
+    EXPECT_FALSE(pad.pressed(GamepadButton::guide));  // button 13 is not in the table
+    ASSERT_TRUE(pad.last(GamepadButton::b));
+    EXPECT_EQ(pad.last(GamepadButton::b)->arrival, 20 * kNanosPerMilli);
+    // A tracker is no gamepad: every control reads as released.
+    EXPECT_TRUE(r.hub.proxy({"", "", "head"}).gamepad().empty());
+}
+
+TEST(Gamepad, NamesAreSdlsAndRoundTrip) {
+    const char* buttons[] = {"a", "b", "x", "y", "back", "guide", "start", "leftstick", "rightstick",
+                             "leftshoulder", "rightshoulder", "dpup", "dpdown", "dpleft", "dpright"};
+    const char* axes[] = {"leftx", "lefty", "rightx", "righty", "lefttrigger", "righttrigger"};
+    for (const char* n : buttons) {
+        const auto b = gamepad_button(n);
+        ASSERT_TRUE(b) << n;
+        EXPECT_EQ(gamepad_name(*b), n);
+    }
+    for (const char* n : axes) {
+        const auto a = gamepad_axis(n);
+        ASSERT_TRUE(a) << n;
+        EXPECT_EQ(gamepad_name(*a), n);
+    }
+    EXPECT_FALSE(gamepad_button("cross"));
+    EXPECT_FALSE(gamepad_axis("x"));
+}
+
+TEST(Gamepad, AHalfAxisPressesPastHalfWayAndATableSkipsMissingChannels) {
+    const std::vector<ChannelInfo> channels = {{ChannelKind::axis, "hat x", "", -1, 1},
+                                               {ChannelKind::button, "cross", "", 0, 1}};
+    const GamepadBinding table[] = {{"dpleft", "hat x", -1}, {"dpright", "hat x", 1}, {"a", "cross"}, {"b", "circle"}};
+    const GamepadLayout g(table, channels);
+    EXPECT_EQ(g.button(GamepadButton::dpleft).channel, 0);
+    EXPECT_EQ(g.button(GamepadButton::a).channel, 1);
+    EXPECT_EQ(g.button(GamepadButton::b).channel, -1);  // no "circle" channel
+    EXPECT_TRUE(GamepadLayout::pressed(g.button(GamepadButton::dpleft), -1.0));
+    EXPECT_FALSE(GamepadLayout::pressed(g.button(GamepadButton::dpright), -1.0));
+    EXPECT_FALSE(GamepadLayout::pressed(g.button(GamepadButton::dpleft), -0.5));
+    EXPECT_DOUBLE_EQ(GamepadLayout::value(g.button(GamepadButton::dpright), 0.75), 0.75);
+    EXPECT_DOUBLE_EQ(GamepadLayout::value(g.button(GamepadButton::dpright), -0.75), 0.0);
+    EXPECT_FALSE(g.empty());
+    EXPECT_TRUE(GamepadLayout({}, channels).empty());
 }
 
 // A driver that makes devices which only say who made them, and one that bursts samples.

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "devices/usb/xbox360_driver.h"
-#include "sims/simulated_usb.h"
-#include "sims/xbox360_peer.h"
+#include "sims/devices/simulated_usb.h"
+#include "sims/devices/xbox360_peer.h"
 
 namespace vergence::devices::usb {
 namespace {
@@ -59,6 +59,13 @@ TEST(Xbox360, DriverDecodesAndSendsOutputs) {
     d.path = "sim:xbox";
     auto dev = Xbox360Driver().open(d, std::move(tr));
     ASSERT_TRUE(dev) << dev.error().message;
+    // The pad SDL's vocabulary was named after: every control present, LB the left shoulder.
+    const GamepadLayout& g = (*dev)->gamepad();
+    for (std::size_t i = 0; i < kGamepadButtons; ++i)
+        EXPECT_GE(g.button(static_cast<GamepadButton>(i)).channel, 0) << gamepad_name(static_cast<GamepadButton>(i));
+    for (std::size_t i = 0; i < kGamepadAxes; ++i)
+        EXPECT_GE(g.axis(static_cast<GamepadAxis>(i)).channel, 0) << gamepad_name(static_cast<GamepadAxis>(i));
+    EXPECT_EQ((*dev)->channels()[static_cast<std::size_t>(g.button(GamepadButton::leftshoulder).channel)].name, "lb");
     std::vector<std::map<std::string, double>> states(1);
     clock.set(kNanosPerMilli);
     auto read_all = [&] {

@@ -1,0 +1,65 @@
+#include "devices/gamepad.h"
+
+#include <algorithm>
+
+namespace vergence::devices {
+
+namespace {
+
+constexpr std::array<std::string_view, kGamepadButtons> kButtonNames = {
+    "a",     "b",         "x",          "y",            "back",          "guide", "start",  "leftstick",
+    "rightstick", "leftshoulder", "rightshoulder", "dpup", "dpdown", "dpleft", "dpright"};
+constexpr std::array<std::string_view, kGamepadAxes> kAxisNames = {"leftx",       "lefty",       "rightx",
+                                                                   "righty",      "lefttrigger", "righttrigger"};
+
+template <typename E, std::size_t N>
+std::optional<E> find_name(const std::array<std::string_view, N>& names, std::string_view name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) return std::nullopt;
+    return static_cast<E>(it - names.begin());
+}
+
+}  // namespace
+
+std::string_view gamepad_name(GamepadButton b) { return kButtonNames[static_cast<std::size_t>(b)]; }
+std::string_view gamepad_name(GamepadAxis a) { return kAxisNames[static_cast<std::size_t>(a)]; }
+std::optional<GamepadButton> gamepad_button(std::string_view name) {
+    return find_name<GamepadButton>(kButtonNames, name);
+}
+std::optional<GamepadAxis> gamepad_axis(std::string_view name) { return find_name<GamepadAxis>(kAxisNames, name); }
+
+GamepadLayout::GamepadLayout(std::span<const GamepadBinding> table, const std::vector<ChannelInfo>& channels) {
+    for (const GamepadBinding& g : table) {
+        int index = -1;
+        for (std::size_t i = 0; i < channels.size(); ++i)
+            if (channels[i].name == g.channel && (channels[i].kind == ChannelKind::button ||
+                                                   channels[i].kind == ChannelKind::axis)) {
+                index = static_cast<int>(i);
+                break;
+            }
+        if (index < 0) continue;
+        Source* slot = nullptr;
+        if (const auto b = gamepad_button(g.control)) slot = &buttons_[static_cast<std::size_t>(*b)];
+        else if (const auto a = gamepad_axis(g.control)) slot = &axes_[static_cast<std::size_t>(*a)];
+        if (slot && slot->channel < 0) *slot = {index, g.sign};
+    }
+}
+
+bool GamepadLayout::empty() const {
+    const auto unset = [](const Source& s) { return s.channel < 0; };
+    return std::all_of(buttons_.begin(), buttons_.end(), unset) && std::all_of(axes_.begin(), axes_.end(), unset);
+}
+
+bool GamepadLayout::pressed(const Source& s, double v) {
+    if (s.channel < 0) return false;
+    if (s.sign == 0) return v != 0;
+    return v * s.sign > 0.5;
+}
+
+double GamepadLayout::value(const Source& s, double v) {
+    if (s.channel < 0) return 0;
+    if (s.sign == 0) return v;
+    return std::max(0.0, v * s.sign);
+}
+
+}  // namespace vergence::devices
