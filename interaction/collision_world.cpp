@@ -6,14 +6,13 @@
 
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <BulletCollision/Gimpact/btGImpactShape.h>
-#include <btBulletCollisionCommon.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_access.hpp>
 
+#include "interaction/bullet_world.h"
+
 namespace vergence::interaction {
 namespace {
-
-btVector3 bt(const glm::dvec3& v) { return {static_cast<btScalar>(v.x), static_cast<btScalar>(v.y), static_cast<btScalar>(v.z)}; }
 
 // A world matrix as Bullet's rigid transform plus the scale along each axis (no shear).
 void decompose(const glm::dmat4& m, btTransform& t, glm::dvec3& scale) {
@@ -49,11 +48,7 @@ std::string_view collision_kind_name(CollisionEvent::Kind k) {
     return "?";
 }
 
-struct CollisionWorld::Impl {
-    btDefaultCollisionConfiguration config;
-    btCollisionDispatcher dispatcher{&config};
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world{&dispatcher, &broadphase, &config};
+struct CollisionWorld::Impl : BulletWorld {
 
     struct Body {
         std::string name;
@@ -118,9 +113,7 @@ struct CollisionWorld::Impl {
                 for (const runtime::Vertex& v : m.vertices)
                     for (int k = 0; k < 3; ++k) b.vertices.push_back(static_cast<btScalar>(v.position[k] * scale[k]));
                 b.indices.assign(m.indices.begin(), m.indices.end());
-                b.array = std::make_unique<btTriangleIndexVertexArray>(
-                    static_cast<int>(b.indices.size() / 3), b.indices.data(), static_cast<int>(3 * sizeof(int)),
-                    static_cast<int>(b.vertices.size() / 3), b.vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
+                b.array = triangle_array(b.indices, b.vertices);
                 auto g = std::make_unique<btGImpactMeshShape>(b.array.get());
                 g->setMargin(0);
                 g->updateBound();

@@ -4,15 +4,14 @@
 #include <cmath>
 #include <unordered_map>
 
-#include <btBulletCollisionCommon.h>
 #include <glm/geometric.hpp>
+
+#include "interaction/bullet_world.h"
 
 namespace vergence::interaction {
 namespace {
 
-btVector3 bt(const glm::dvec3& v) { return btVector3(static_cast<btScalar>(v.x), static_cast<btScalar>(v.y), static_cast<btScalar>(v.z)); }
-
-btTransform bt(const glm::dmat4& m) {
+btTransform rigid(const glm::dmat4& m) {
     // Bullet's transforms are rigid; a scaled shape's scale goes into its mesh's vertices.
     btTransform t;
     t.setIdentity();
@@ -122,11 +121,7 @@ struct IntoSurface final : btCollisionWorld::ConvexResultCallback {
 
 }  // namespace
 
-struct PickWorld::Impl {
-    btDefaultCollisionConfiguration config;
-    btCollisionDispatcher dispatcher{&config};
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world{&dispatcher, &broadphase, &config};
+struct PickWorld::Impl : BulletWorld {
     std::unordered_map<const runtime::Shape*, std::unique_ptr<Entry>> entries;
     std::vector<runtime::DrawItem> items;
     std::vector<Entry*> dirty;  // moved or deformed since their last refit
@@ -146,14 +141,12 @@ struct PickWorld::Impl {
         if (e.object) world.removeCollisionObject(e.object.get());
         fill_vertices(e);
         e.indices.assign(e.mesh->indices.begin(), e.mesh->indices.end());
-        e.array = std::make_unique<btTriangleIndexVertexArray>(
-            static_cast<int>(e.indices.size() / 3), e.indices.data(), static_cast<int>(3 * sizeof(int)),
-            static_cast<int>(e.vertices.size() / 3), e.vertices.data(), static_cast<int>(3 * sizeof(btScalar)));
+        e.array = triangle_array(e.indices, e.vertices);
         e.bvh = std::make_unique<btBvhTriangleMeshShape>(e.array.get(), true);
         e.bvh->setMargin(0);  // the triangles themselves (sweeps stop at them, not 4 cm before)
         e.object = std::make_unique<btCollisionObject>();
         e.object->setCollisionShape(e.bvh.get());
-        e.object->setWorldTransform(bt(e.world));
+        e.object->setWorldTransform(rigid(e.world));
         e.object->setUserPointer(&e);
         world.addCollisionObject(e.object.get());
         e.dirty = false;
@@ -211,7 +204,7 @@ void PickWorld::sync(runtime::Scene& scene) {
             e.dirty = true;
             im.dirty.push_back(&e);
         }
-        if (moved) e.object->setWorldTransform(bt(e.world));
+        if (moved) e.object->setWorldTransform(rigid(e.world));
     }
     // Shapes gone from the scene or switched off leave the mirror.
     bool removed = false;
