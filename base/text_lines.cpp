@@ -1,8 +1,9 @@
 #include "base/text_lines.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
-
 
 namespace vergence {
 
@@ -39,6 +40,22 @@ std::vector<Line> split_lines(std::string_view text) {
 }
 
 std::string where(const std::string& file, int line) { return file + ":" + std::to_string(line) + ": "; }
+
+std::vector<std::string_view> split_words(std::string_view line, std::string_view separators) {
+    std::vector<std::string_view> out;
+    std::size_t i = 0;
+    while ((i = line.find_first_not_of(separators, i)) != std::string_view::npos) {
+        const std::size_t j = std::min(line.find_first_of(separators, i), line.size());
+        out.push_back(line.substr(i, j - i));
+        i = j;
+    }
+    return out;
+}
+
+bool parse_number(std::string_view s, double& out) {
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return !s.empty() && ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
+}
 
 std::optional<UnterminatedLine> unterminated_last_line(const Line& line, const std::string& origin, bool recorded,
                                                        std::string_view what) {

@@ -1,8 +1,12 @@
-// Line-oriented text files (recordings, descriptor and DBC files, logs): a writer that flushes every record, so that a
-// killed recording loses at most the record being written, and a reader that hands out
-// numbered lines and knows whether the last one was cut short.
+// Line-oriented text files (recordings, descriptor and DBC files, logs, scripts): a writer
+// that flushes every record, so that a killed recording loses at most the record being
+// written, and a reader that hands out numbered lines and knows whether the last one was cut
+// short, splits a line into words and reads the numbers in them. The readers say what is
+// wrong themselves, each in its format's words, after where()'s "file:line: ".
 #pragma once
 
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -55,6 +59,24 @@ std::optional<UnterminatedLine> unterminated_last_line(const Line& line, const s
                                                        std::string_view what);
 // "file:line: " for messages.
 std::string where(const std::string& file, int line);
+
+// Separators for split_words: space and tab (the default), and with the comma (TUM files
+// and hex dumps, which may separate by either).
+inline constexpr std::string_view kSpaceTab = " \t", kSpaceTabComma = " \t,";
+// The words of a line: the runs of characters between separators, none of them empty.
+std::vector<std::string_view> split_words(std::string_view line, std::string_view separators = kSpaceTab);
+
+// A decimal number (std::from_chars: an optional '-', digits, a fraction, an exponent) that is
+// all of `s` and finite; false for anything else ("", "+1", "1 ", "inf", "1e999").
+bool parse_number(std::string_view s, double& out);
+
+// A whole number of digits only (no sign, no spaces) that is all of `s` and fits in T.
+template <class T>
+bool parse_whole(std::string_view s, T& out) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size();
+}
 
 // Hex helpers shared by the formats: two digits per byte.
 bool parse_hex_byte(std::string_view s, std::uint8_t& out);

@@ -33,7 +33,7 @@ function(vergence_test name)
                        PROPERTIES LABELS "${T_LABELS}" ${lock})
 endfunction()
 
-vergence_test(unit_base SOURCES unit/base/clock_test.cpp unit/base/input_file_test.cpp unit/base/output_file_test.cpp LIBS vergence_base)
+vergence_test(unit_base SOURCES unit/base/clock_test.cpp unit/base/input_file_test.cpp unit/base/output_file_test.cpp unit/base/text_lines_test.cpp LIBS vergence_base)
 vergence_test(unit_stereo
   SOURCES unit/stereo/rig_test.cpp unit/stereo/parallax_test.cpp unit/stereo/output_mode_test.cpp
   LIBS vergence_stereo)

@@ -16,28 +16,20 @@ Result<std::optional<std::vector<std::uint8_t>>> parse_hex_text(std::string_view
     if (!is_text(text)) return Bytes{};
     std::vector<std::uint8_t> out;
     bool any_token = false;
-    auto separator = [](char c) { return c == ' ' || c == '\t' || c == ','; };
     for (const Line& line : split_lines(text)) {
         std::string_view l = line.text;
         if (const auto c = l.find("//"); c != std::string_view::npos) l = l.substr(0, c);
         if (const auto c = l.find('#'); c != std::string_view::npos) l = l.substr(0, c);
-        std::size_t i = 0;
-        while (i < l.size()) {
-            while (i < l.size() && separator(l[i])) ++i;
-            std::size_t j = i;
-            while (j < l.size() && !separator(l[j])) ++j;
-            if (j == i) break;
-            std::string_view tok = l.substr(i, j - i);
+        for (const std::string_view word : split_words(l, kSpaceTabComma)) {
+            std::string_view tok = word;
             if (tok.size() > 2 && tok[0] == '0' && (tok[1] == 'x' || tok[1] == 'X')) tok.remove_prefix(2);
             std::uint8_t b = 0;
             if (!parse_hex_byte(tok, b)) {
                 if (!any_token) return Bytes{};  // not a hex file
-                return Error{where(origin, line.number) + "'" + std::string(l.substr(i, j - i)) +
-                             "' is not a hex byte"};
+                return Error{where(origin, line.number) + "'" + std::string(word) + "' is not a hex byte"};
             }
             any_token = true;
             out.push_back(b);
-            i = j;
         }
     }
     if (!any_token) return Bytes{};

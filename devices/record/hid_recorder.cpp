@@ -1,34 +1,12 @@
 #include "devices/record/hid_recorder.h"
 #include "base/input_file.h"
 
-#include <charconv>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 
 namespace vergence::devices::record {
 namespace {
-
-std::vector<std::string_view> words(std::string_view s) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-        while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-        const std::size_t j = s.find_first_of(" \t", i);
-        if (i < s.size()) out.push_back(s.substr(i, j == std::string_view::npos ? std::string_view::npos : j - i));
-        if (j == std::string_view::npos) break;
-        i = j;
-    }
-    return out;
-}
-
-// Digits only (no sign, no spaces), and in range for T.
-template <class T>
-bool decimal(std::string_view s, T& out) {
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && p == s.data() + s.size();
-}
 
 // Seconds in an E: line: at most what a Duration of nanoseconds holds (292 years).
 constexpr std::int64_t kMaxEventSeconds = std::numeric_limits<Duration>::max() / kNanosPerSecond - 1;
@@ -38,7 +16,7 @@ Result<std::vector<std::uint8_t>> counted_bytes(const std::vector<std::string_vi
                                                 const std::string& at) {
     std::size_t len = 0;
     if (first >= w.size()) return Error{at + "expected a byte count"};
-    if (!decimal(w[first], len)) return Error{at + "expected a byte count, got '" + std::string(w[first]) + "'"};
+    if (!parse_whole(w[first], len)) return Error{at + "expected a byte count, got '" + std::string(w[first]) + "'"};
     if (w.size() - first - 1 != len)
         return Error{at + "the count says " + std::to_string(len) + " bytes but " + std::to_string(w.size() - first - 1) +
                      " follow"};
@@ -75,7 +53,7 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
         std::string_view l = line.text;
         constexpr std::string_view kFeature = "# vergence feature: ";
         if (l.starts_with(kFeature)) {  // a comment to hid-tools: a bad one is skipped, with a word
-            auto bytes = counted_bytes(words(l.substr(kFeature.size())), 0, at);
+            auto bytes = counted_bytes(split_words(l.substr(kFeature.size())), 0, at);
             if (bytes && !bytes->empty()) device(current).features[(*bytes)[0]] = std::move(*bytes);
             else rec.warnings.push_back((bytes ? at + "an empty feature report" : bytes.error().message) + "; skipped");
             continue;
@@ -91,10 +69,10 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
         if (l.size() < 2 || l[1] != ':') return fail(Error{at + "expected a line like 'E: ...', got '" + std::string(l) + "'"});
         const char tag = l[0];
         const std::string_view body = l.size() > 2 ? l.substr(l[2] == ' ' ? 3 : 2) : std::string_view{};
-        const auto w = words(body);
+        const auto w = split_words(body);
         switch (tag) {
             case 'D': {
-                if (w.size() != 1 || !decimal(w[0], current))
+                if (w.size() != 1 || !parse_whole(w[0], current))
                     return fail(Error{at + "expected 'D: <device number>' (0.." +
                                       std::to_string(std::numeric_limits<int>::max()) + "), got '" + std::string(l) +
                                       "'"});
@@ -125,8 +103,8 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
                 if (w.empty()) return fail(Error{at + "expected 'E: <seconds>.<microseconds> <count> <bytes>'"});
                 const auto dot = w[0].find('.');
                 std::int64_t sec = 0, usec = 0;
-                if (dot == std::string_view::npos || !decimal(w[0].substr(0, dot), sec) ||
-                    w[0].size() - dot - 1 != 6 || !decimal(w[0].substr(dot + 1), usec))
+                if (dot == std::string_view::npos || !parse_whole(w[0].substr(0, dot), sec) ||
+                    w[0].size() - dot - 1 != 6 || !parse_whole(w[0].substr(dot + 1), usec))
                     return fail(Error{at + "the time '" + std::string(w[0]) + "' is not <seconds>.<6 digits>"});
                 if (sec > kMaxEventSeconds)
                     return fail(Error{at + "the time '" + std::string(w[0]) + "' is past " +

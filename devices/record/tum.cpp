@@ -8,25 +8,6 @@
 namespace vergence::devices::record {
 namespace {
 
-std::vector<std::string_view> fields(std::string_view s) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-        while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == ',')) ++i;
-        if (i >= s.size()) break;
-        std::size_t j = i;
-        while (j < s.size() && s[j] != ' ' && s[j] != '\t' && s[j] != ',') ++j;
-        out.push_back(s.substr(i, j - i));
-        i = j;
-    }
-    return out;
-}
-
-bool number(std::string_view s, double& out) {
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
-}
-
 // Shortest text that reads back as the same double.
 std::string exact(double v) {
     char buf[40];
@@ -57,22 +38,19 @@ bool parse_seconds(std::string_view s, Duration& out) {
     constexpr std::int64_t kMaxSeconds = 9'000'000'000;
     const auto digits = [](std::string_view d) { return d.find_first_not_of("0123456789") == std::string_view::npos; };
     if (!whole.empty()) {
-        if (!digits(whole)) return false;
-        auto [p, ec] = std::from_chars(whole.data(), whole.data() + whole.size(), sec);
-        if (ec != std::errc() || p != whole.data() + whole.size() || sec > kMaxSeconds) return false;
+        if (!parse_whole(whole, sec) || sec > kMaxSeconds) return false;
     }
     if (dot != std::string_view::npos) {
         const std::string_view f = u.substr(dot + 1);
         if (!digits(f)) return false;
         if (f.size() > 9) {
             double d = 0;
-            if (!number(s, d) || std::abs(d) > static_cast<double>(kMaxSeconds)) return false;
+            if (!parse_number(s, d) || std::abs(d) > static_cast<double>(kMaxSeconds)) return false;
             out = static_cast<Duration>(std::llround(d * 1e9));
             return true;
         }
         if (!f.empty()) {
-            auto [p, ec] = std::from_chars(f.data(), f.data() + f.size(), frac);
-            if (ec != std::errc() || p != f.data() + f.size()) return false;
+            if (!parse_whole(f, frac)) return false;
             for (std::size_t k = f.size(); k < 9; ++k) frac *= 10;
         }
     }
@@ -96,7 +74,7 @@ Result<TumTrajectory> parse_tum(std::string_view text, const std::string& origin
     tr.origin = origin;
     for (const Line& line : split_lines(text)) {
         if (line.text.empty() || line.text.front() == '#') continue;
-        const auto f = fields(line.text);
+        const auto f = split_words(line.text, kSpaceTabComma);
         if (f.empty()) continue;
         auto fail = [&](const std::string& why) -> Result<TumTrajectory> {
             if (line.unterminated) {
@@ -115,7 +93,7 @@ Result<TumTrajectory> parse_tum(std::string_view text, const std::string& origin
         double v[7];
         if (!parse_seconds(f[0], s.time)) return fail("'" + std::string(f[0]) + "' is not a time in seconds");
         for (int k = 0; k < 7; ++k)
-            if (!number(f[1 + k], v[k])) return fail("'" + std::string(f[1 + k]) + "' is not a number");
+            if (!parse_number(f[1 + k], v[k])) return fail("'" + std::string(f[1 + k]) + "' is not a number");
         if (!tr.poses.empty() && s.time < tr.poses.back().time) return fail("time goes backwards");
         const double qn = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
         if (std::abs(qn - 1) > 1e-3) return fail("the quaternion's length is " + exact(qn) + ", not 1");
@@ -136,7 +114,7 @@ Status parse_tum_velocities(std::string_view text, const std::string& origin, Tu
     int last_line = 0;
     for (const Line& line : split_lines(text)) {
         if (line.text.empty() || line.text.front() == '#') continue;
-        const auto f = fields(line.text);
+        const auto f = split_words(line.text, kSpaceTabComma);
         if (f.empty()) continue;
         if (auto cut = unterminated_last_line(line, origin, true, "")) {  // the sidecar is recorded
             tr.warnings.push_back(cut->warning);
@@ -149,9 +127,8 @@ Status parse_tum_velocities(std::string_view text, const std::string& origin, Tu
         std::uint32_t validity = 0;
         if (!parse_seconds(f[0], t)) return bad("'" + std::string(f[0]) + "' is not a time in seconds");
         for (int i = 0; i < 6; ++i)
-            if (!number(f[1 + i], v[i])) return bad("'" + std::string(f[1 + i]) + "' is not a number");
-        auto [p, ec] = std::from_chars(f[7].data(), f[7].data() + f[7].size(), validity);
-        if (ec != std::errc() || p != f[7].data() + f[7].size() || validity > kPoseAllValid)
+            if (!parse_number(f[1 + i], v[i])) return bad("'" + std::string(f[1 + i]) + "' is not a number");
+        if (!parse_whole(f[7], validity) || validity > kPoseAllValid)
             return bad("validity must be 0.." + std::to_string(kPoseAllValid));
         if (k == tr.poses.size())
             return bad("a velocity at " + std::string(f[0]) + " s after the last pose" +

@@ -1,33 +1,12 @@
 #include "devices/record/usb_log.h"
 #include "base/input_file.h"
 
-#include <charconv>
 #include <cstdio>
 
 #include "devices/record/tum.h"
 
 namespace vergence::devices::record {
 namespace {
-
-std::vector<std::string_view> words(std::string_view s) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-        while (i < s.size() && s[i] == ' ') ++i;
-        if (i >= s.size()) break;
-        std::size_t j = s.find(' ', i);
-        if (j == std::string_view::npos) j = s.size();
-        out.push_back(s.substr(i, j - i));
-        i = j;
-    }
-    return out;
-}
-
-template <class T>
-bool decimal(std::string_view s, T& out) {
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && p == s.data() + s.size();
-}
 
 std::string hex16(std::uint16_t v) {
     char b[8];
@@ -52,7 +31,7 @@ void append_bytes(std::string& out, const std::vector<std::uint8_t>& data) {
 // "len b0 b1 ..." from words[i]; for IN transfers only the length.
 bool read_counted(const std::vector<std::string_view>& w, std::size_t i, bool with_bytes, std::uint16_t& len,
                   std::vector<std::uint8_t>& bytes) {
-    if (i >= w.size() || !decimal(w[i], len)) return false;
+    if (i >= w.size() || !parse_whole(w[i], len)) return false;
     if (!with_bytes) return w.size() == i + 1;
     if (w.size() != i + 1 + len) return false;
     bytes.resize(len);
@@ -102,7 +81,7 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
             return log;
         }
         if (line.text.size() < 3 || line.text[1] != ':') return fail("expected a line starting 'D:', 'S:' or 'C:'");
-        const auto w = words(line.text.substr(2));
+        const auto w = split_words(line.text.substr(2), " ");  // spaces only: a tab is part of a word
         const char tag = line.text[0];
         if (tag == 'D') {
             std::uint32_t v = 0, p = 0, c = 0, sc = 0, pr = 0;
@@ -132,7 +111,7 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
         if (w.size() < 3) return fail("too few fields");
         Duration t = 0;
         std::uint64_t id = 0;
-        if (!parse_seconds(w[0], t) || !decimal(w[1], id)) return fail("expected '<seconds> <transfer id>' after the tag");
+        if (!parse_seconds(w[0], t) || !parse_whole(w[1], id)) return fail("expected '<seconds> <transfer id>' after the tag");
         if (t < last) return fail("time goes backwards");
         if (tag == 'S') {
             UsbSubmitEntry e{t, id, {}, line.number};

@@ -1,12 +1,11 @@
 #include "sims/devices/simulated_controller.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <sstream>
 
 #include "base/input_file.h"
+#include "base/text_lines.h"
 #include "devices/hid/usages.h"
 
 namespace vergence::sims {
@@ -51,10 +50,9 @@ const std::vector<std::uint8_t>& controller_descriptor() {
 
 namespace {
 
-bool number(std::string_view s, double& out) {
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return !s.empty() && ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
-}
+// What separates a script's words: white space as the C locale's isspace has it (the script
+// reader split lines with std::istream's >> before it used base/text_lines.h).
+constexpr std::string_view kScriptSpace = " \t\r\v\f";
 
 // One script line, split into words: the time, the command and what each command takes.
 struct ScriptLine {
@@ -75,21 +73,16 @@ struct ScriptLine {
 
 Result<std::vector<HidStep>> parse_controller_script(const std::string& text, const std::string& origin) {
     std::vector<HidStep> steps;
-    std::istringstream in(text);
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-        ++n;
-        const auto hash = line.find('#');
-        if (hash != std::string::npos) line.resize(hash);
+    for (const Line& line : split_lines(text)) {
+        std::string_view text_line = line.text;
+        if (const auto hash = text_line.find('#'); hash != std::string_view::npos) text_line = text_line.substr(0, hash);
         ScriptLine l;
-        l.where = origin + ":" + std::to_string(n) + ": ";
-        std::istringstream split(line);
-        for (std::string w; split >> w;) l.words.push_back(w);
+        l.where = where(origin, line.number);
+        for (const std::string_view w : split_words(text_line, kScriptSpace)) l.words.emplace_back(w);
         if (l.words.empty()) continue;  // blank
         const std::string& t = l.words[0];
         double seconds = 0;
-        if (!number(t, seconds) || seconds < 0 || seconds > 9e9)
+        if (!parse_number(t, seconds) || seconds < 0 || seconds > 9e9)
             return Error{l.where + "expected a time in seconds (0 to 9e9), got '" + t + "'"};
         if (l.words.size() < 2)
             return Error{l.where + "expected a command after the time: axis, press, release or hat"};
@@ -112,14 +105,14 @@ Result<std::vector<HidStep>> parse_controller_script(const std::string& text, co
                 if (a == name) s.usage = u;
             if (!s.usage) return Error{l.where + "unknown axis '" + a + "'; the controller has x, y, z, rz"};
             double v = 0;
-            if (!number(b, v) || v < -1 || v > 1)
+            if (!parse_number(b, v) || v < -1 || v > 1)
                 return Error{l.where + "axis value must be a number in -1..1, got '" + b + "'"};
             s.value = std::lround(v * 32767);
         } else if (cmd == "press" || cmd == "release") {
             if (auto e = l.arity(1, "a button number 1..16")) return *e;
             const std::string& a = l.words[2];
             double button = 0;
-            if (!number(a, button) || button < 1 || button > 16 || button != std::floor(button))
+            if (!parse_number(a, button) || button < 1 || button > 16 || button != std::floor(button))
                 return Error{l.where + "expected a button number 1..16, got '" + a + "'"};
             s.usage = usage(devices::hid::kPageButton, static_cast<std::uint16_t>(button));
             s.value = cmd == "press" ? 1 : 0;

@@ -98,6 +98,7 @@ vergence_fuzz(fuzz_script
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_script.cpp ${PROJECT_SOURCE_DIR}/sims/devices/simulated_controller.cpp
           ${PROJECT_SOURCE_DIR}/sims/devices/simulated_hid.cpp ${PROJECT_SOURCE_DIR}/devices/hid/report_descriptor.cpp
           ${PROJECT_SOURCE_DIR}/devices/hid/report_fields.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+          ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
 vergence_fuzz(fuzz_options
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_options.cpp ${PROJECT_SOURCE_DIR}/app/options.cpp
