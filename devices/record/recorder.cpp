@@ -18,124 +18,113 @@ namespace {
 // write is reported once through the recorder and the stream goes on unrecorded.
 using Report = std::function<void(const std::string&)>;
 
-class RecordingHid final : public HidTransport {
+// A stream file's writer for as long as its writes succeed: the first failure is reported
+// and the writer dropped, so that the device goes on, unrecorded.
+template <class W>
+class StreamWriter {
 public:
-    RecordingHid(std::unique_ptr<HidTransport> inner, std::optional<HidRecorderWriter> w, Time base, Report report)
-        : inner_(std::move(inner)), w_(std::move(w)), base_(base), report_(std::move(report)) {}
+    StreamWriter(std::optional<W> w, Report report) : w_(std::move(w)), report_(std::move(report)) {}
+    // Calls f(writer) while there is a writer; f returns the write's Status.
+    template <class F>
+    void write(F&& f) {
+        if (!w_) return;
+        if (const Status s = f(*w_); !s) {
+            report_(s.error().message);
+            w_.reset();
+        }
+    }
+
+private:
+    std::optional<W> w_;
+    Report report_;
+};
+
+// What every wrapper holds: the transport `T` it wraps, the writer `W` of its stream, and the
+// timeline time that stream times count from.
+template <class T, class W>
+class Recording : public T {
+public:
+    Recording(std::unique_ptr<T> inner, StreamWriter<W> w, Time base)
+        : inner_(std::move(inner)), w_(std::move(w)), base_(base) {}
+
+protected:
+    std::unique_ptr<T> inner_;
+    StreamWriter<W> w_;
+    Time base_;
+};
+
+class RecordingHid final : public Recording<HidTransport, HidRecorderWriter> {
+public:
+    using Recording::Recording;
     const HidDeviceInfo& info() const override { return inner_->info(); }
     Result<std::vector<std::uint8_t>> report_descriptor() override { return inner_->report_descriptor(); }
     Result<std::optional<HidReport>> read(Duration timeout) override {
         auto r = inner_->read(timeout);
-        if (r && *r && w_) check(w_->event((*r)->arrival - base_, (*r)->data));
+        if (r && *r) w_.write([&](HidRecorderWriter& w) { return w.event((*r)->arrival - base_, (*r)->data); });
         return r;
     }
     Status write(std::span<const std::uint8_t> report) override { return inner_->write(report); }
     Result<std::vector<std::uint8_t>> get_feature(std::uint8_t id, std::size_t length) override {
         auto r = inner_->get_feature(id, length);
-        if (r && w_) check(w_->feature(*r));
+        if (r) w_.write([&](HidRecorderWriter& w) { return w.feature(*r); });
         return r;
     }
     Status set_feature(std::span<const std::uint8_t> report) override { return inner_->set_feature(report); }
-
-private:
-    void check(const Status& s) {
-        if (!s) {
-            report_(s.error().message);
-            w_.reset();
-        }
-    }
-    std::unique_ptr<HidTransport> inner_;
-    std::optional<HidRecorderWriter> w_;
-    Time base_;
-    Report report_;
 };
 
-class RecordingPose final : public PoseStream {
+class RecordingPose final : public Recording<PoseStream, TumWriter> {
 public:
-    RecordingPose(std::unique_ptr<PoseStream> inner, std::optional<TumWriter> w, Time base, Report report)
-        : inner_(std::move(inner)), w_(std::move(w)), base_(base), report_(std::move(report)) {}
+    using Recording::Recording;
     const std::string& name() const override { return inner_->name(); }
     Result<std::optional<PoseReading>> read(Duration timeout) override {
         auto r = inner_->read(timeout);
-        if (r && *r && w_) {
-            if (auto s = w_->write((*r)->sample.time - base_, (*r)->sample.pose); !s) {
-                report_(s.error().message);
-                w_.reset();
-            }
-        }
+        if (r && *r) w_.write([&](TumWriter& w) { return w.write((*r)->sample.time - base_, (*r)->sample.pose); });
         return r;
     }
-
-private:
-    std::unique_ptr<PoseStream> inner_;
-    std::optional<TumWriter> w_;
-    Time base_;
-    Report report_;
 };
 
-class RecordingCan final : public CanTransport {
+class RecordingCan final : public Recording<CanTransport, CandumpWriter> {
 public:
-    RecordingCan(std::unique_ptr<CanTransport> inner, std::optional<CandumpWriter> w, Time base, Report report)
-        : inner_(std::move(inner)), w_(std::move(w)), base_(base), report_(std::move(report)) {}
+    using Recording::Recording;
     const std::string& interface_name() const override { return inner_->interface_name(); }
     Result<std::optional<CanFrame>> read(Duration timeout) override {
         auto r = inner_->read(timeout);
-        if (r && *r && w_) {
-            if (auto s = w_->write((*r)->arrival - base_, inner_->interface_name(), **r); !s) {
-                report_(s.error().message);
-                w_.reset();
-            }
-        }
+        if (r && *r)
+            w_.write([&](CandumpWriter& w) { return w.write((*r)->arrival - base_, inner_->interface_name(), **r); });
         return r;
     }
     Status write(const CanFrame& f) override { return inner_->write(f); }
     Status set_filters(std::span<const CanFilter> filters) override { return inner_->set_filters(filters); }
-
-private:
-    std::unique_ptr<CanTransport> inner_;
-    std::optional<CandumpWriter> w_;
-    Time base_;
-    Report report_;
 };
 
-class RecordingUsb final : public UsbTransport {
+class RecordingUsb final : public Recording<UsbTransport, UsbLogWriter> {
 public:
-    RecordingUsb(std::unique_ptr<UsbTransport> inner, std::optional<UsbLogWriter> w, Clock& clock, Time base,
-                 Report report)
-        : inner_(std::move(inner)), w_(std::move(w)), clock_(clock), base_(base), report_(std::move(report)) {}
+    RecordingUsb(std::unique_ptr<UsbTransport> inner, StreamWriter<UsbLogWriter> w, Clock& clock, Time base)
+        : Recording(std::move(inner), std::move(w), base), clock_(clock) {}
     const UsbDeviceInfo& info() const override { return inner_->info(); }
     Result<std::uint64_t> submit(const UsbTransfer& t) override {
         auto id = inner_->submit(t);
-        if (id && w_) check(w_->submitted(clock_.now() - base_, *id, t));
+        if (id) w_.write([&](UsbLogWriter& w) { return w.submitted(clock_.now() - base_, *id, t); });
         return id;
     }
     Result<std::optional<UsbCompletion>> next_completion(Duration timeout) override {
         auto c = inner_->next_completion(timeout);
-        if (c && *c && w_) check(w_->completed((*c)->completed - base_, **c));
+        if (c && *c) w_.write([&](UsbLogWriter& w) { return w.completed((*c)->completed - base_, **c); });
         return c;
     }
 
 private:
-    void check(const Status& s) {
-        if (!s) {
-            report_(s.error().message);
-            w_.reset();
-        }
-    }
-    std::unique_ptr<UsbTransport> inner_;
-    std::optional<UsbLogWriter> w_;
-    Clock& clock_;
-    Time base_;
-    Report report_;
+    Clock& clock_;  // submissions are stamped when they are made
 };
 
+// The writer of a stream file just created, or none (reported) when it could not be.
 template <class W>
-std::optional<W> opened(Result<W> r, const Report& report) {
+StreamWriter<W> opened(Result<W> r, const Report& report) {
     if (!r) {
         report(r.error().message);
-        return std::nullopt;
+        return {std::nullopt, report};
     }
-    return std::move(*r);
+    return {std::move(*r), report};
 }
 
 }  // namespace
@@ -178,25 +167,25 @@ Transport SessionRecorder::wrap(const DeviceDescriptor& d, Transport t) {
     if (t.hid) {
         dev.stream = dev.id + ".hid";
         auto desc = t.hid->report_descriptor();
-        std::optional<HidRecorderWriter> w;
+        StreamWriter<HidRecorderWriter> w{std::nullopt, report};
         if (desc) w = opened(HidRecorderWriter::create(stem + ".hid", t.hid->info(), *desc), report);
         else report("cannot read the report descriptor: " + desc.error().message);
-        t.hid = std::make_unique<RecordingHid>(std::move(t.hid), std::move(w), base_, report);
+        t.hid = std::make_unique<RecordingHid>(std::move(t.hid), std::move(w), base_);
     } else if (t.pose) {
         dev.stream = dev.id + ".tum";
         dev.velocities = dev.id + ".velocity";
         t.pose = std::make_unique<RecordingPose>(
-            std::move(t.pose), opened(TumWriter::create(stem + ".tum", stem + ".velocity"), report), base_, report);
+            std::move(t.pose), opened(TumWriter::create(stem + ".tum", stem + ".velocity"), report), base_);
     } else if (t.can) {
         dev.stream = dev.id + ".log";
         dev.interface = t.can->interface_name();
         t.can = std::make_unique<RecordingCan>(std::move(t.can), opened(CandumpWriter::create(stem + ".log"), report),
-                                               base_, report);
+                                               base_);
     } else if (t.usb) {
         dev.stream = dev.id + ".usb";
         t.usb = std::make_unique<RecordingUsb>(std::move(t.usb),
                                                opened(UsbLogWriter::create(stem + ".usb", t.usb->info()), report),
-                                               clock_, base_, report);
+                                               clock_, base_);
     }
     session_.devices.push_back(dev);
     if (auto s = write_session(dir_, session_); !s) report(s.error().message);
