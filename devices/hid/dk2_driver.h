@@ -24,11 +24,13 @@
 #include <glm/vec3.hpp>
 
 #include "devices/device.h"
+#include "devices/device_identity.h"
 #include "devices/imu_filter.h"
 
 namespace vergence::devices::hid {
 
-inline constexpr std::uint16_t kOculusVendor = 0x2833, kRiftDk2 = 0x0021;
+using devices::kOculusVendor;  // devices/device_identity.h
+inline constexpr std::uint16_t kRiftDk2 = 0x0021;
 
 struct TrackerSample {
     glm::dvec3 accel_mps2{0.0};

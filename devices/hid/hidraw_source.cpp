@@ -10,6 +10,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "devices/device_identity.h"
 #include "devices/hid/hidraw_node.h"
 #include "devices/hid/usages.h"
 
@@ -163,15 +164,8 @@ std::vector<HidrawEntry> enumerate_hidraw() {
         e.info.bus = linux_bus(i->bus_type);
         e.info.vendor = i->vendor_id;
         e.info.product = i->product_id;
-        DeviceDescriptor& d = e.descriptor;
-        d.path = e.info.path;
-        d.serial = e.info.serial;
-        d.name = e.info.name;
+        DeviceDescriptor& d = e.descriptor = hid_descriptor(e.info);
         d.source = "hidraw";
-        d.transport = TransportKind::hid;
-        d.bus = e.info.bus;
-        d.vendor = e.info.vendor;
-        d.product = e.info.product;
         d.usage_page = i->usage_page;
         d.usage = i->usage;
         out.push_back(std::move(e));
@@ -216,9 +210,7 @@ void HidrawSource::consider(const HidrawEntry& e, Time now) {
     for (const Pending& p : pending_)
         if (p.entry.info.path == e.info.path) return;
     HidrawEntry entry = e;
-    entry.descriptor.role = options_.role_of ? options_.role_of(entry.descriptor)
-                            : entry.descriptor.vendor == 0x2833 ? "head"
-                                                                : "controller";
+    entry.descriptor.role = options_.role_of ? options_.role_of(entry.descriptor) : default_role(entry.descriptor);
     if (options_.wanted && !options_.wanted(entry.descriptor)) return;
     pending_.push_back({std::move(entry), 0, now, ""});
 }
@@ -292,13 +284,7 @@ Result<Transport> HidrawSource::open(const DeviceDescriptor& d) {
         opened_.erase(it);
         return t;
     }
-    HidDeviceInfo info;
-    info.serial = d.serial;
-    info.name = d.name;
-    info.vendor = d.vendor;
-    info.product = d.product;
-    info.bus = d.bus;
-    auto h = HidapiTransport::open(d.path, clock_, info);
+    auto h = HidapiTransport::open(d.path, clock_, hid_info(d));
     if (!h) return h.error();
     t.hid = std::move(*h);
     return t;

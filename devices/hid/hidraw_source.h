@@ -60,8 +60,8 @@ struct HidrawSourceOptions {
     std::string only_path;  // present just this node (empty: every wanted one)
     // Which devices to present (the hub's probe table, typically); all when unset.
     std::function<bool(const DeviceDescriptor&)> wanted;
-    // The role a device gets; unset: "head" for head trackers (DK2-style), "controller" for
-    // the rest. `wanted` sees the device with its role.
+    // The role a device gets; unset: default_role (devices/device_identity.h), "head" for
+    // head trackers (Oculus), "controller" for the rest. `wanted` sees the device with its role.
     std::function<std::string(const DeviceDescriptor&)> role_of;
     // Opening a new node: the delays between tries (udev may not have set its permissions).
     std::vector<Duration> retry_delays = {0, 20 * kNanosPerMilli, 50 * kNanosPerMilli, 100 * kNanosPerMilli,

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "devices/device_identity.h"
 #include "devices/record/json_fields.h"
 #include "base/input_file.h"
 #include "base/text_lines.h"
@@ -111,17 +112,10 @@ Status write_session(const std::string& dir, const Session& s) {
     j["devices"] = json::array();
     for (const SessionDevice& d : s.devices) {
         json o = {{"id", d.id},
-                  {"kind", std::string(transport_kind_name(d.descriptor.transport))},
                   {"stream", d.stream},
-                  {"name", d.descriptor.name},
-                  {"path", d.descriptor.path},
-                  {"serial", d.descriptor.serial},
-                  {"role", d.descriptor.role},
-                  {"bus", d.descriptor.bus},
-                  {"vendor", d.descriptor.vendor},
-                  {"product", d.descriptor.product},
                   {"usage_page", d.descriptor.usage_page},
                   {"usage", d.descriptor.usage}};
+        for_each_identity_field(d.descriptor, "kind", [&](std::string_view k, const auto& v) { o[std::string(k)] = v; });
         if (d.descriptor.transport == TransportKind::usb) {
             o["interface_class"] = d.descriptor.interface_class;
             o["interface_subclass"] = d.descriptor.interface_subclass;

@@ -10,6 +10,8 @@
 #include <set>
 #include <thread>
 
+#include "devices/device_identity.h"
+
 namespace vergence::devices::usb {
 
 // The context and its event thread, shared by the source and every transport it opened (a
@@ -320,16 +322,7 @@ Result<Transport> LibusbSource::open(const DeviceDescriptor& d) {
         libusb_close(h);
         return Error{d.path + ": claiming interface " + std::to_string(d.interface_number) + ": " + libusb_strerror(rc)};
     }
-    UsbDeviceInfo info;
-    info.path = d.path;
-    info.name = d.name;
-    info.serial = d.serial;
-    info.vendor = d.vendor;
-    info.product = d.product;
-    info.interface_class = d.interface_class;
-    info.interface_subclass = d.interface_subclass;
-    info.interface_protocol = d.interface_protocol;
-    info.interface_number = d.interface_number;
+    UsbDeviceInfo info = usb_info(d);
     libusb_config_descriptor* cfg = nullptr;
     if (libusb_get_active_config_descriptor(dev, &cfg) == 0 && cfg) {
         for (int i = 0; i < cfg->bNumInterfaces; ++i) {
