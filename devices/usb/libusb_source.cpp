@@ -6,10 +6,10 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <thread>
 
+#include "base/input_file.h"
 #include "devices/device_identity.h"
 
 namespace vergence::devices::usb {
@@ -80,12 +80,12 @@ std::string sysfs_dir(libusb_device* d) {
     return p;
 }
 
+// The first line of a sysfs attribute; empty when the device has none.
 std::string sysfs_string(const std::string& dir, const char* name) {
     if (dir.empty()) return {};
-    std::ifstream in(dir + "/" + name);
-    std::string s;
-    std::getline(in, s);
-    return s;
+    auto text = read_input_file(dir + "/" + name);
+    if (!text) return {};
+    return text->substr(0, text->find('\n'));
 }
 
 // The shared state of one transport: in-flight transfers and finished ones.

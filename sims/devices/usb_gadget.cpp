@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
+
+#include "base/input_file.h"
 
 namespace vergence::sims {
 namespace {
@@ -90,7 +92,8 @@ Status UsbGadget::add_ffs(const std::string& instance) {
 }
 
 Result<std::string> UsbGadget::hidg_path(const std::string& instance) const {
-    std::ifstream in(dir_ + "/functions/hid." + instance + "/dev");
+    auto text = read_input_file(dir_ + "/functions/hid." + instance + "/dev");
+    std::istringstream in(text ? *text : std::string());
     unsigned major = 0, minor = 0;
     char colon = 0;
     if (!(in >> major >> colon >> minor)) return Error{"hid." + instance + ": no device number"};
