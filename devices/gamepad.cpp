@@ -1,6 +1,7 @@
 #include "devices/gamepad.h"
 
 #include <algorithm>
+#include <string>
 
 namespace vergence::devices {
 
@@ -27,6 +28,16 @@ std::optional<GamepadButton> gamepad_button(std::string_view name) {
     return find_name<GamepadButton>(kButtonNames, name);
 }
 std::optional<GamepadAxis> gamepad_axis(std::string_view name) { return find_name<GamepadAxis>(kAxisNames, name); }
+
+std::vector<ChannelInfo> gamepad_channels(std::string_view left_trigger, std::string_view right_trigger) {
+    std::vector<ChannelInfo> c = {{ChannelKind::raw, "report", "", 0, 0}};
+    for (const char* n : {"left x", "left y", "right x", "right y"}) c.push_back({ChannelKind::axis, n, "", -1, 1});
+    c.push_back({ChannelKind::axis, std::string(left_trigger), "", 0, 1});
+    c.push_back({ChannelKind::axis, std::string(right_trigger), "", 0, 1});
+    c.push_back({ChannelKind::axis, "hat x", "", -1, 1});
+    c.push_back({ChannelKind::axis, "hat y", "", -1, 1});
+    return c;
+}
 
 GamepadLayout::GamepadLayout(std::span<const GamepadBinding> table, const std::vector<ChannelInfo>& channels) {
     for (const GamepadBinding& g : table) {

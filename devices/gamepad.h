@@ -31,6 +31,12 @@ std::string_view gamepad_name(GamepadAxis a);
 std::optional<GamepadButton> gamepad_button(std::string_view name);
 std::optional<GamepadAxis> gamepad_axis(std::string_view name);
 
+// The channels a gamepad's device starts with, in the order its drivers emit them: the raw
+// "report", the sticks "left x", "left y", "right x", "right y" (-1..1, y down), the triggers
+// under the driver's names (0..1: a DualShock's "l2" and "r2", an Xbox pad's "lt" and "rt"),
+// and the hat "hat x", "hat y" (-1, 0, 1; north is y = -1). The driver's buttons follow.
+std::vector<ChannelInfo> gamepad_channels(std::string_view left_trigger, std::string_view right_trigger);
+
 // One line of a driver's table: the control (an SDL name) and the channel it is read from.
 // `sign` picks half of an axis channel: a hat's "hat x" gives dpleft (-1) and dpright (+1).
 struct GamepadBinding {

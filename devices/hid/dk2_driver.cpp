@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "devices/device_clock.h"
+#include "devices/hid/hid_device.h"
 
 namespace vergence::devices::hid {
 namespace {
@@ -17,67 +18,50 @@ constexpr Duration kSamplePeriod = kNanosPerMilli;  // 1 kHz
 
 std::int32_t sign21(std::uint32_t v) { return static_cast<std::int32_t>(v << 11) >> 11; }
 
-class Dk2Device final : public Device {
+class Dk2Device final : public HidDevice {
 public:
     Dk2Device(const DeviceDescriptor& d, std::unique_ptr<HidTransport> t, MahonyGains g)
-        : Device(d, "rift-dk2",
-                 {{ChannelKind::raw, "report", "", 0, 0},
-                  {ChannelKind::imu, "imu", "m/s^2, rad/s, uT", 0, 0},
-                  {ChannelKind::pose, "head", "", 0, 0},
-                  {ChannelKind::axis, "temperature", "degC", -40, 85}}),
-          transport_(std::move(t)), clock_(1000.0, 32), orientation_(g) {}
+        : HidDevice(d, "rift-dk2",
+                    {{ChannelKind::raw, "report", "", 0, 0},
+                     {ChannelKind::imu, "imu", "m/s^2, rad/s, uT", 0, 0},
+                     {ChannelKind::pose, "head", "", 0, 0},
+                     {ChannelKind::axis, "temperature", "degC", -40, 85}},
+                    std::move(t)),
+          clock_(1000.0, 32), orientation_(g) {}
 
+private:
     void keep_alive(Time now) {
-        if (auto s = transport_->set_feature(keep_alive_report(kKeepAliveMs)); !s)
+        if (auto s = transport().set_feature(keep_alive_report(kKeepAliveMs)); !s)
             warn("keep-alive feature report failed: " + s.error().message);
         last_keep_alive_ = now;
     }
 
-    Result<bool> read_input(Duration timeout) override {
-        auto r = transport_->read(timeout);
-        if (!r) return r.error();
-        if (!*r) return false;
-        const HidReport& rep = **r;
-        if (!last_keep_alive_ || rep.arrival - *last_keep_alive_ > kKeepAliveEvery) keep_alive(rep.arrival);
-        emit(raw_sample(0, rep.arrival, rep.data));
-        const auto report = parse_tracker_report(rep.data);
-        if (!report) return true;
-        const Time newest = clock_.map(report->timestamp_us, rep.arrival);
+    void decode(std::span<const std::uint8_t> bytes, Time arrival) override {
+        if (!last_keep_alive_ || arrival - *last_keep_alive_ > kKeepAliveEvery) keep_alive(arrival);
+        const auto report = parse_tracker_report(bytes);
+        if (!report) return;
+        const Time newest = clock_.map(report->timestamp_us, arrival);
         const std::size_t n = report->samples.size();
         for (std::size_t i = 0; i < n; ++i) {
             const TrackerSample& ts = report->samples[i];
-            Sample imu;
-            imu.kind = ChannelKind::imu;
-            imu.channel = 1;
-            imu.arrival = rep.arrival;
-            imu.device_time = newest - static_cast<Duration>(n - 1 - i) * kSamplePeriod;
-            imu.imu.accel_mps2 = ts.accel_mps2;
-            imu.imu.gyro_radps = ts.gyro_radps;
-            imu.imu.mag_ut = report->mag_ut;
-            imu.imu.valid = 1 | 2 | 4;
-            emit(imu);
-            Sample pose;
-            pose.kind = ChannelKind::pose;
-            pose.channel = 2;
-            pose.arrival = rep.arrival;
-            pose.device_time = imu.device_time;
-            pose.pose = orientation_.update(ts.gyro_radps, ts.accel_mps2, imu.device_time);
-            emit(pose);
+            ImuReading imu;
+            imu.accel_mps2 = ts.accel_mps2;
+            imu.gyro_radps = ts.gyro_radps;
+            imu.mag_ut = report->mag_ut;
+            imu.valid = 1 | 2 | 4;
+            emit_imu(1, 2, imu, arrival, newest - static_cast<Duration>(n - 1 - i) * kSamplePeriod, orientation_);
         }
         if (report->temperature_c != last_temperature_) {
             last_temperature_ = report->temperature_c;
             Sample t;
             t.kind = ChannelKind::axis;
             t.channel = 3;
-            t.arrival = rep.arrival;
+            t.arrival = arrival;
             t.value = report->temperature_c;
             emit(t);
         }
-        return true;
     }
 
-private:
-    std::unique_ptr<HidTransport> transport_;
     DeviceClock clock_;
     ImuOrientation orientation_;
     std::optional<Time> last_keep_alive_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "devices/hid/hid_device.h"
 #include "devices/hid/report_decoder.h"
 #include "devices/hid/report_descriptor.h"
 #include "devices/hid/report_fields.h"
@@ -129,11 +130,11 @@ constexpr GamepadBinding kGenericGamepad[] = {
     {"rightx", "rz"},            {"righty", "z"},
 };
 
-class GenericDevice final : public Device {
+class GenericDevice final : public HidDevice {
 public:
     GenericDevice(const DeviceDescriptor& d, std::string driver, std::unique_ptr<HidTransport> t,
                   std::unique_ptr<Descriptor> desc, Plan p, GenericOptions o)
-        : Device(d, std::move(driver), std::move(p.channels)), transport_(std::move(t)), desc_(std::move(desc)),
+        : HidDevice(d, std::move(driver), std::move(p.channels), std::move(t)), desc_(std::move(desc)),
           decoder_(*desc_, ReportType::input), values_(decoder_.max_values()), options_(o), navigation_(p.navigation) {
         for (Mapping& m : p.maps) {
             const ReportDecoder::CompiledReport* r = decoder_.find(m.report_id);
@@ -143,14 +144,10 @@ public:
         set_gamepad(kGenericGamepad);
     }
 
-    Result<bool> read_input(Duration timeout) override {
-        auto r = transport_->read(timeout);
-        if (!r) return r.error();
-        if (!*r) return false;
-        const HidReport& rep = **r;
-        emit(raw_sample(0, rep.arrival, rep.data));
-        const ReportDecoder::CompiledReport* report = decoder_.decode(rep.data, values_);
-        if (!report) return true;  // an ID the descriptor lacks: only the raw channel has it
+private:
+    void decode(std::span<const std::uint8_t> data, Time arrival) override {
+        const ReportDecoder::CompiledReport* report = decoder_.decode(data, values_);
+        if (!report) return;  // an ID the descriptor lacks: only the raw channel has it
         bool nav = false;
         for (const Mapping& m : by_report_[report->report->id]) {
             const Field& f = *report->fields[m.field].field;
@@ -160,20 +157,20 @@ public:
                 case Kind::one_sided_axis: {
                     const double a = normalize_axis(v, f.logical_min, f.logical_max, m.kind == Kind::one_sided_axis,
                                                     options_.dead_zone);
-                    emit_value(m.channel, a, rep.arrival);
+                    emit_value(m.channel, a, arrival);
                     if (m.nav_axis >= 0) {
                         twist_[static_cast<std::size_t>(m.nav_axis)] = a;
                         nav = true;
                     }
                     break;
                 }
-                case Kind::relative_axis: emit_value(m.channel, static_cast<double>(v), rep.arrival, true); break;
-                case Kind::button: emit_value(m.channel, v != 0 ? 1 : 0, rep.arrival); break;
+                case Kind::relative_axis: emit_value(m.channel, static_cast<double>(v), arrival, true); break;
+                case Kind::button: emit_value(m.channel, v != 0 ? 1 : 0, arrival); break;
                 case Kind::array_button: {
                     bool on = false;
                     for (std::uint32_t i = 0; i < f.count; ++i)
                         on |= array_usage(f, values_[m.value + i]) == m.usage;
-                    emit_value(m.channel, on ? 1 : 0, rep.arrival);
+                    emit_value(m.channel, on ? 1 : 0, arrival);
                     break;
                 }
                 case Kind::hat: {
@@ -185,17 +182,15 @@ public:
                         x = std::round(std::sin(a));
                         y = -std::round(std::cos(a));
                     }
-                    emit_value(m.channel, x, rep.arrival);
-                    emit_value(static_cast<std::uint16_t>(m.channel + 1), y, rep.arrival);
+                    emit_value(m.channel, x, arrival);
+                    emit_value(static_cast<std::uint16_t>(m.channel + 1), y, arrival);
                     break;
                 }
             }
         }
-        if (nav && navigation_ >= 0) emit_navigation(rep.arrival);
-        return true;
+        if (nav && navigation_ >= 0) emit_navigation(arrival);
     }
 
-private:
     // The six axes as a twist in tracking space (x right, y up, z toward the viewer). HID's
     // axes (HUT 1.3, 4.2) run X left to right, Y far to near, Z high to low: tracking
     // (x, y, z) = (X, -Z, Y), a proper rotation, so the rotations map the same way.
@@ -210,7 +205,6 @@ private:
         emit(s);
     }
 
-    std::unique_ptr<HidTransport> transport_;
     std::unique_ptr<Descriptor> desc_;
     ReportDecoder decoder_;
     std::vector<std::int64_t> values_;

@@ -7,6 +7,7 @@
 
 #include "devices/device_clock.h"
 #include "devices/hid/generic_driver.h"
+#include "devices/hid/hid_device.h"
 #include "devices/hid/report_descriptor.h"
 
 namespace vergence::devices::hid {
@@ -82,24 +83,20 @@ constexpr GamepadBinding kSonyGamepad[] = {
     {"lefttrigger", "l2"},    {"righttrigger", "r2"},
 };
 
-class SonyDevice final : public Device {
+class SonyDevice final : public HidDevice {
 public:
     SonyDevice(const DeviceDescriptor& d, Model model, std::unique_ptr<HidTransport> t, ImuCalibration cal,
                SonyOptions o)
-        : Device(d, model == Model::dualshock4 ? "sony-dualshock4" : "sony-dualsense", make_channels(model)),
-          model_(model), transport_(std::move(t)), cal_(cal), options_(o),
+        : HidDevice(d, model == Model::dualshock4 ? "sony-dualshock4" : "sony-dualsense", make_channels(model),
+                    std::move(t)),
+          model_(model), cal_(cal), options_(o),
           clock_(model == Model::dualshock4 ? 16000.0 / 3.0 : 1000.0 / 3.0, model == Model::dualshock4 ? 16 : 32),
           orientation_(o.gains) {
         set_gamepad(kSonyGamepad);
     }
 
     static std::vector<ChannelInfo> make_channels(Model model) {
-        std::vector<ChannelInfo> c = {{ChannelKind::raw, "report", "", 0, 0}};
-        for (const char* n : {"left x", "left y", "right x", "right y"}) c.push_back({ChannelKind::axis, n, "", -1, 1});
-        c.push_back({ChannelKind::axis, "l2", "", 0, 1});
-        c.push_back({ChannelKind::axis, "r2", "", 0, 1});
-        c.push_back({ChannelKind::axis, "hat x", "", -1, 1});
-        c.push_back({ChannelKind::axis, "hat y", "", -1, 1});
+        std::vector<ChannelInfo> c = gamepad_channels("l2", "r2");
         for (const ButtonChannel& b : buttons(model)) c.push_back({ChannelKind::button, b.name, "", 0, 1});
         const double h = model == Model::dualshock4 ? 941 : 1079;
         for (const char* n : {"touch 0", "touch 1"}) {
@@ -124,19 +121,13 @@ public:
         return b;
     }
 
-    Result<bool> read_input(Duration timeout) override {
-        auto r = transport_->read(timeout);
-        if (!r) return r.error();
-        if (!*r) return false;
-        const HidReport& rep = **r;
-        emit(raw_sample(0, rep.arrival, rep.data));
-        const auto in = model_ == Model::dualshock4 ? parse_dualshock4_usb(rep.data) : parse_dualsense_usb(rep.data);
-        if (!in) return true;  // another report (or a short one): only the raw channel has it
-        apply(*in, rep.arrival);
-        return true;
+private:
+    void decode(std::span<const std::uint8_t> report, Time arrival) override {
+        const auto in = model_ == Model::dualshock4 ? parse_dualshock4_usb(report) : parse_dualsense_usb(report);
+        if (!in) return;  // another report (or a short one): only the raw channel has it
+        apply(*in, arrival);
     }
 
-private:
     void apply(const SonyInput& in, Time arrival) {
         std::uint16_t ch = 1;
         for (std::uint8_t v : in.sticks) emit_value(ch++, normalize_axis(v, 0, 255, false, options_.dead_zone), arrival);
@@ -159,26 +150,14 @@ private:
         if (in.battery_percent >= 0) emit_value(ch, in.battery_percent, arrival);
         ++ch;
 
-        Sample imu;
-        imu.kind = ChannelKind::imu;
-        imu.channel = ch++;
-        imu.arrival = arrival;
-        imu.device_time = clock_.map(in.timestamp, arrival);
-        imu.imu.gyro_radps = calibrated_gyro(cal_, in.gyro);
-        imu.imu.accel_mps2 = calibrated_accel(cal_, in.accel);
-        imu.imu.valid = 1 | 2;
-        emit(imu);
-        Sample pose;
-        pose.kind = ChannelKind::pose;
-        pose.channel = ch;
-        pose.arrival = arrival;
-        pose.device_time = imu.device_time;
-        pose.pose = orientation_.update(imu.imu.gyro_radps, imu.imu.accel_mps2, imu.device_time);
-        emit(pose);
+        ImuReading imu;
+        imu.gyro_radps = calibrated_gyro(cal_, in.gyro);
+        imu.accel_mps2 = calibrated_accel(cal_, in.accel);
+        imu.valid = 1 | 2;
+        emit_imu(ch, static_cast<std::uint16_t>(ch + 1), imu, arrival, clock_.map(in.timestamp, arrival), orientation_);
     }
 
     Model model_;
-    std::unique_ptr<HidTransport> transport_;
     ImuCalibration cal_;
     SonyOptions options_;
     DeviceClock clock_;

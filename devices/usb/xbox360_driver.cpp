@@ -49,12 +49,7 @@ public:
     }
 
     static std::vector<ChannelInfo> make_channels() {
-        std::vector<ChannelInfo> c = {{ChannelKind::raw, "report", "", 0, 0}};
-        for (const char* n : {"left x", "left y", "right x", "right y"}) c.push_back({ChannelKind::axis, n, "", -1, 1});
-        c.push_back({ChannelKind::axis, "lt", "", 0, 1});
-        c.push_back({ChannelKind::axis, "rt", "", 0, 1});
-        c.push_back({ChannelKind::axis, "hat x", "", -1, 1});
-        c.push_back({ChannelKind::axis, "hat y", "", -1, 1});
+        std::vector<ChannelInfo> c = gamepad_channels("lt", "rt");
         for (const ButtonBit& b : kButtons) c.push_back({ChannelKind::button, b.name, "", 0, 1});
         return c;
     }
