@@ -1,5 +1,5 @@
 vergence_module(devices
-  SOURCES pose.cpp pose_history.cpp device.cpp device_identity.cpp gamepad.cpp device_clock.cpp hub.cpp pose_driver.cpp can_transport.cpp usb_transport.cpp can/dbc.cpp can/dbc_codec.cpp can/socketcan.cpp can/can_device.cpp
+  SOURCES pose.cpp pose_history.cpp device.cpp device_identity.cpp gamepad.cpp device_clock.cpp hub.cpp pose_driver.cpp can_transport.cpp usb_transport.cpp can/dbc.cpp can/dbc_codec.cpp can/socketcan.cpp can/can_description.cpp can/can_device.cpp
           hid/report_descriptor.cpp hid/report_fields.cpp hid/report_decoder.cpp hid/usages.cpp
           hid/descriptor_text.cpp hid/descriptor_file.cpp hid/hidraw_node.cpp hid/hid_device.cpp hid/generic_driver.cpp hid/sony_driver.cpp
           hid/dk2_driver.cpp hid/hid_drivers.cpp hid/hidraw_source.cpp imu_filter.cpp
