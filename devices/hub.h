@@ -83,6 +83,9 @@ private:
     DeviceDescriptor descriptor_;
     std::vector<ChannelInfo> channels_;
     GamepadLayout gamepad_;
+    // The last sample per channel since this proxy bound, whichever device it was: kept while
+    // the device is away and across a return with the same channels. Not the hub's
+    // channel_state (the live device's since it bound, gone with it); see Slot::last.
     std::vector<std::optional<Sample>> last_;
     std::vector<std::unique_ptr<PoseHistory>> histories_;  // per channel, pose channels only
 };
@@ -144,6 +147,12 @@ private:
     struct Slot {
         std::uint32_t generation = 0;
         std::unique_ptr<Device> device;  // null when free
+        // channel_state(): the last sample per channel of this device since it bound, cleared
+        // when it goes. Both this and a proxy's last_ are written in drain(), on the caller's
+        // thread; they differ in what they cover, so neither can be read from the other
+        // without changing what callers see: a proxy keeps the values of a device that went
+        // (and of the one before, when a device returns with the same channels), and a proxy
+        // made after its device bound starts empty, while this starts at the bind.
         std::vector<std::optional<Sample>> last;
         std::thread reader;
         std::atomic<bool> stop{false}, gone{false};
