@@ -1,11 +1,12 @@
 # The vergence executable: the CLI over every module, the top of the DAG. The commands live in
-# the library vergence_app; main.cpp only dispatches.
+# the library vergence_app, one file each (commands.h); main.cpp only dispatches.
 vergence_module(app
-  SOURCES options.cpp output_dir.cpp stats_report.cpp demo.cpp demo_devices.cpp expected.cpp
-          devices_command.cpp hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
-          rig_command.cpp
+  SOURCES options.cpp cli_flags.cpp output_dir.cpp stats_report.cpp expected.cpp
+          demo_command.cpp demo.cpp demo_devices.cpp
+          record_command.cpp replay_command.cpp rig_command.cpp devices_command.cpp
+          hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
   MODULES base stereo devices runtime interaction sims/devices sims/scenes
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS nlohmann_json::nlohmann_json CLI11::CLI11)
 add_executable(vergence main.cpp)
 target_link_libraries(vergence PRIVATE vergence_app CLI11::CLI11 vergence_warnings)
 set_target_properties(vergence PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,9 +8,17 @@
 #include <cstdio>
 #include <iostream>
 #include <iterator>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_flags.h"
+#include "app/commands.h"
+#include "app/options.h"
 #include "base/clock.h"
 #include "base/input_file.h"
 #include "base/stop_request.h"
@@ -19,11 +27,20 @@
 #include "devices/can/socketcan.h"
 #include "devices/record/candump.h"
 #include "base/text_lines.h"
-#include "app/can_decode.h"
-#include "app/options.h"
 
 namespace vergence::app {
 namespace {
+
+// The paths and interface as typed (absent when not given), checked by run_can_decode: an
+// empty one is an error.
+struct CanDecodeOptions {
+    std::optional<std::string> dbc;    // optional: without it, the frames only
+    std::optional<std::string> log;    // a candump -l log, "-" for standard input (the default)
+    std::optional<std::string> iface;  // or a live SocketCAN interface
+    bool json = false;
+    long long count = -1;  // stop after this many frames (-1: the whole log; live, until interrupted)
+};
+
 
 namespace can = devices::can;
 using devices::CanFrame;
@@ -152,8 +169,6 @@ int decode_live(const can::Database* db, const CanDecodeOptions& o, std::uint64_
     return 0;
 }
 
-}  // namespace
-
 int run_can_decode(const CanDecodeOptions& o) {
     if (o.log && o.iface) return fail("can-decode: give --log or --iface, not both");
     if (o.dbc && o.dbc->empty()) return fail("can-decode: --dbc names no file: give the DBC file's path");
@@ -173,6 +188,21 @@ int run_can_decode(const CanDecodeOptions& o) {
     }
     if (count == 0) return 0;
     return o.iface ? decode_live(db ? &*db : nullptr, o, count) : decode_log(db ? &*db : nullptr, o, count);
+}
+
+}  // namespace
+
+Command add_can_decode_command(CLI::App& cli) {
+    auto s = std::make_shared<TypedOptions<CanDecodeOptions>>();
+    CanDecodeOptions& can_decode = s->options;
+    auto* cd = cli.add_subcommand("can-decode", "Decode CAN frames from a candump log or a live interface through a DBC");
+    cd->add_option("--dbc", can_decode.dbc, "The DBC file that says what the frames mean (without it: the frames only)");
+    auto* cd_log = cd->add_option("--log", can_decode.log, "A candump -l log (- for standard input; the default)");
+    cd->add_option("--iface", can_decode.iface, "A live SocketCAN interface (vcan0, can0)")->excludes(cd_log);
+    cd->add_flag("--json", can_decode.json, "One JSON object per frame (docs/FORMATS.md)");
+    s->numbers.whole(*cd, "--count", can_decode.count, 0, std::numeric_limits<long long>::max(),
+                     "Stop after this many frames (of a log or live)");
+    return {cd, run_after_numbers(s, run_can_decode)};
 }
 
 }  // namespace vergence::app

@@ -22,6 +22,7 @@
 #include "interaction/pick_world.h"
 #include "app/demo_devices.h"
 #include "app/expected.h"
+#include "app/demo_options.h"
 #include "app/options.h"
 #include "app/output_dir.h"
 #include "app/stats_report.h"
@@ -679,9 +680,9 @@ int run_demo(const DemoOptions& o) {
         if (!s) return fail(s.error().message);
         gltf_scene = std::move(*s);
     }
-    bool window = o.display == Display::window;
-    if (o.display == Display::automatic) window = runtime::display_available();
-    if (!o.render && o.display == Display::window) return fail("--no-render and --window exclude each other");
+    bool window = o.display == DisplayKind::window;
+    if (o.display == DisplayKind::automatic) window = runtime::display_available();
+    if (!o.render && o.display == DisplayKind::window) return fail("--no-render and --window exclude each other");
     if (!o.render) window = false;
     if (o.mode == OutputMode::quad_buffer && !window)
         return fail("quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "

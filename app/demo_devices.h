@@ -12,7 +12,7 @@
 #include "devices/hub.h"
 #include "devices/record/recorder.h"
 #include "devices/replay/replay_source.h"
-#include "app/options.h"
+#include "app/demo_options.h"
 #include "app/output_dir.h"
 #include "sims/devices/simulated_source.h"
 

@@ -1,6 +1,9 @@
 // `vergence devices`: what the hub sees; and the copy of a CAN description a recorded session keeps.
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +17,7 @@
 #include "devices/hid/hidraw_source.h"
 #include "devices/usb/libusb_source.h"
 #include "devices/usb/xbox360_driver.h"
+#include "app/commands.h"
 #include "app/demo_devices.h"
 #include "app/options.h"
 
@@ -76,8 +80,8 @@ int list_usb(bool json) {
     return 0;
 }
 
-}  // namespace
-
+// hid, usb: list the hidraw devices, the USB interfaces, and their drivers instead of the
+// demo's devices.
 int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
     if (hid || usb) {
         if (hid) list_hid(json);
@@ -129,6 +133,34 @@ int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
         std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(), ch.c_str());
     }
     return 0;
+}
+
+}  // namespace
+
+Command add_devices_command(CLI::App& cli) {
+    struct State {
+        bool json = false, hid = false, usb = false;
+        DemoOptions options;
+        std::string session;
+    };
+    auto s = std::make_shared<State>();
+    s->options.tracker = "sim:still";
+    auto* dv = cli.add_subcommand("devices", "List the devices the hub sees");
+    dv->add_flag("--json", s->json, "Print JSON");
+    dv->add_option("--tracker", s->options.tracker, "Simulated head tracker (sim:still, sim:orbit, sim:wobble)")
+        ->capture_default_str();
+    dv->add_option("--controller", s->options.controller, "A simulated controller: sim:SCRIPT");
+    dv->add_option("--session", s->session, "A recorded session's devices");
+    dv->add_flag("--hid", s->hid, "List the HID devices (hidraw) and the driver each would get");
+    dv->add_flag("--usb", s->usb, "List the USB interfaces (libusb) and the driver each would get");
+    return {dv, [s] {
+                if (!s->session.empty()) {
+                    if (auto st = check_session_folder("--session " + s->session, s->session); !st)
+                        return fail(st.error().message);
+                    s->options.tracker = "replay:" + s->session;
+                }
+                return run_devices(s->options, s->json, s->hid, s->usb);
+            }};
 }
 
 Result<std::vector<SessionFolder::File>> session_can_files(const std::string& description) {

@@ -11,9 +11,17 @@
 #include <cstring>
 #include <iostream>
 #include <iterator>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_flags.h"
+#include "app/commands.h"
+#include "app/options.h"
 #include "base/stop_request.h"
 #include "base/input_file.h"
 #include "devices/hid/descriptor_file.h"
@@ -23,11 +31,17 @@
 #include "devices/hid/report_fields.h"
 #include "devices/record/hid_recorder.h"
 #include "base/text_lines.h"
-#include "app/hid_decode.h"
-#include "app/options.h"
 
 namespace vergence::app {
 namespace {
+
+struct HidDecodeOptions {
+    std::string source;  // a file (binary, hex or hid-recorder), "-" for stdin, or /dev/hidrawN
+    bool json = false;
+    bool events = false; // decode the recording's E: lines too (or a hidraw node's reports as they come)
+    std::optional<int> device;  // which D: device of a recording with several (only for recordings)
+};
+
 
 namespace hid = devices::hid;
 namespace record = devices::record;
@@ -187,8 +201,6 @@ nlohmann::json event_json(const hid::ReportDecoder& decoder, std::span<const std
     return e;
 }
 
-}  // namespace
-
 int run_hid_decode(const HidDecodeOptions& o) {
     if (o.device && *o.device < 0)
         return fail("hid-decode: --device " + std::to_string(*o.device) +
@@ -287,6 +299,24 @@ int run_hid_decode(const HidDecodeOptions& o) {
     }
     ::close(in->hidraw_fd);
     return status;
+}
+
+}  // namespace
+
+Command add_hid_decode_command(CLI::App& cli) {
+    auto s = std::make_shared<TypedOptions<HidDecodeOptions>>();
+    HidDecodeOptions& hid_decode = s->options;
+    auto* hd = cli.add_subcommand("hid-decode",
+                                  "Print a HID report descriptor item by item and its report layouts: hid-decode SOURCE");
+    hd->add_option("source", hid_decode.source,
+                   "A descriptor file (binary or hex bytes), a hid-recorder file, - for standard input, or /dev/hidrawN")
+        ->required();
+    hd->add_flag("--json", hid_decode.json, "Print the report layouts as JSON (docs/FORMATS.md)");
+    hd->add_flag("--events", hid_decode.events,
+                 "Decode the input reports too: a recording's E: lines, or a hidraw node's reports as they come");
+    s->numbers.whole(*hd, "--device", hid_decode.device, 0, std::numeric_limits<int>::max(),
+                     "Which device (its D: number) of a recording with several");
+    return {hd, run_after_numbers(s, run_hid_decode)};
 }
 
 }  // namespace vergence::app

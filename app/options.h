@@ -1,83 +1,18 @@
-// What the vergence commands take, and the parsers for their composite values. Every parser
-// returns an Error whose message names the flag and the value, in one line.
+// The parsers of what the vergence commands take: numbers, sizes, modes and composite values.
+// Every parser returns an Error whose message names the flag and the value, in one line.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "base/result.h"
 #include "stereo/output_mode.h"
 
 namespace vergence::app {
 
-enum class Display { automatic, headless, window };
-enum class ClockKind { automatic, virtual_clock, steady };
-
-struct DemoOptions {
-    std::string scene = "helicopter";
-    stereo::OutputMode mode = stereo::OutputMode::anaglyph;
-    double ipd_mm = 63.0;
-    std::optional<double> convergence_m;
-    std::optional<std::array<double, 3>> screen;  // W, H, D metres
-    std::string tracker = "sim:orbit";
-    stereo::Extent size{960, 540};  // each eye
-    std::int64_t frames = -1;       // -1: default (headless 180, window until closed)
-    double rate_hz = 90.0;
-    double update_rate_hz = 120.0;
-    Display display = Display::automatic;
-    ClockKind clock = ClockKind::automatic;
-    std::string out_dir;  // empty: vergence-out/<scene>
-    bool auto_parallax = false;
-    bool save_eyes = false;
-    bool write_frames = true;
-    bool render = true;           // false: no OpenGL; the loop, devices and rig still run
-    std::string controller;       // sim:SCRIPT, hid, hid:/dev/hidrawN
-    std::string hand;             // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
-    std::string can_device;       // a CAN device description (JSON, docs/DEVICES.md)
-    std::string can_log;          // play this candump log on the CAN device's interface instead of the bus
-    std::string model, clip;      // demo gltf: the glTF file and its animation
-    std::string skinning = "lbs"; // demo gltf: lbs (on the GPU) or dqs (on the CPU)
-    bool collide = false;         // the viewer collides with the scene and slides along it
-    std::size_t particles = 0;    // demo sparkler: about this many sparks alive (0: the scene's default)
-    std::string fog;              // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
-    std::string audio;            // render the scene's sounds into this WAV file
-    // vergence record / replay
-    std::string record_dir;       // record every device's stream into this session folder
-    std::vector<std::string> command;  // the demo command line, kept in session.json
-    std::string replay_dir;       // replay every device of this session
-    double replay_speed = 1.0;    // 0: as fast as possible
-    std::string check_expected;   // compare per-frame outputs with this file
-    std::string write_expected;   // write per-frame outputs to this file
-};
-
-struct RigOptions {
-    bool json = false;
-    double ipd_mm = 63.0;
-    std::optional<std::array<double, 3>> screen;
-    std::optional<std::array<double, 3>> head;
-    std::optional<double> convergence_m;
-    double near_m = 0.05, far_m = 100.0;
-    bool hmd = false;
-    std::optional<std::array<double, 4>> fov_deg;  // L, R, U, D
-};
-
-struct SkinOptions {
-    std::string model, clip, method = "lbs";
-    double time_s = 0;
-    bool json = false;
-};
-int run_skin(const SkinOptions& options);
-
-struct PickOptions {
-    std::string scene, model, clip, ray;
-    double time_s = 0;
-    bool all = false, both_sides = false, json = false;
-};
-int run_pick(const PickOptions& options);
-
+// The screen a demo and `vergence rig` assume: W, H, D metres (0.6 m wide, 0.65 m away).
 inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
 
 // ---- numbers typed on the command line ----
@@ -115,6 +50,16 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
 // A screen or head geometry in metres: sizes and distances from 1 mm to 1 km.
 inline constexpr NumberRange kLengthRange{0.001, 1000, "m"};
 
+// Lengths, distances and times more than one command's flags accept.
+inline constexpr NumberRange kIpdRange{0, 200, "mm"};
+inline constexpr NumberRange kConvergenceRange{0.01, 10000, "m"};
+inline constexpr NumberRange kScreenSideRange{0.01, 100, "m"};
+inline constexpr std::array<NumberComponent, 3> kScreenComponents{
+    {{"W", kScreenSideRange}, {"H", kScreenSideRange}, {"D", kScreenSideRange}}};
+// Seconds into a scene or clip, either way of 0 (before a clip's first key is its first pose):
+// what a nanosecond Time holds.
+inline constexpr NumberRange kTimeRange{-9.2e9, 9.2e9, "s"};
+
 // Frames a run may have: a run with an output folder keeps each frame's record until the end
 // for stats.json (a few hundred bytes; a 20,000-frame --no-render run peaks at 29 MB), a
 // replay with --write-expected or --check each frame's outputs too, so a counted run is
@@ -128,15 +73,6 @@ Result<std::int64_t> frames_for_duration(const std::string& what, double duratio
 // "960x540": each side 16..8192 pixels.
 Result<stereo::Extent> parse_size(const std::string& flag, const std::string& text);
 Result<stereo::OutputMode> parse_mode(const std::string& text);
-
-int run_demo(const DemoOptions& options);
-// hid, usb: list the hidraw devices, the USB interfaces, and their drivers instead of the
-// demo's devices.
-int run_devices(const DemoOptions& options, bool json, bool hid = false, bool usb = false);
-// The name a recorded session gives its copy of the CAN description (`record -- demo --can`).
-inline constexpr const char* kSessionCanDevice = "can-device.json";
-int run_rig(const RigOptions& options);
-void list_demos();
 
 // The one-line error every command prints for bad input; returns the exit status 2.
 int fail(const std::string& message);

@@ -5,20 +5,28 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "interaction/pick_world.h"
+#include "app/cli_flags.h"
+#include "app/commands.h"
 #include "app/options.h"
+#include "interaction/pick_world.h"
 #include "runtime/gltf/gltf_scene.h"
 #include "sims/scenes/demo_scenes.h"
 
 namespace vergence::app {
 namespace {
 
-double largest_component(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+struct PickOptions {
+    std::string scene, model, clip, ray;
+    double time_s = 0;
+    bool all = false, both_sides = false, json = false;
+};
 
-}  // namespace
+double largest_component(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
 
 int run_pick(const PickOptions& o) {
     if (o.scene.empty() == o.model.empty()) return fail("pick: give a demo scene or --model FILE (one of them)");
@@ -81,6 +89,23 @@ int run_pick(const PickOptions& o) {
                     h.distance, h.point.x, h.point.y, h.point.z, h.normal.x, h.normal.y, h.normal.z, h.triangle,
                     h.back_face ? " (back face)" : "");
     return 0;
+}
+
+}  // namespace
+
+Command add_pick_command(CLI::App& cli) {
+    auto s = std::make_shared<TypedOptions<PickOptions>>();
+    PickOptions& pick = s->options;
+    auto* pk = cli.add_subcommand("pick", "Cast one ray into a demo scene or a glTF model and print the hits");
+    pk->add_option("scene", pick.scene, "A demo scene (vergence demo --list)");
+    pk->add_option("--model", pick.model, "A glTF 2.0 model instead of a scene");
+    pk->add_option("--clip", pick.clip, "The model's animation (default: its first)");
+    s->numbers.number(*pk, "--time", pick.time_s, kTimeRange, "Seconds into the scene or clip");
+    pk->add_option("--ray", pick.ray, "OX,OY,OZ,DX,DY,DZ in world coordinates")->required();
+    pk->add_flag("--all", pick.all, "Every hit, nearest first (default: the nearest)");
+    pk->add_flag("--both-sides", pick.both_sides, "Hit single-sided faces from behind too");
+    pk->add_flag("--json", pick.json, "Print {\"hits\": [{\"node\", \"distance\", \"point\", \"normal\", \"triangle\"}]}");
+    return {pk, run_after_numbers(s, run_pick)};
 }
 
 }  // namespace vergence::app

@@ -4,14 +4,28 @@
 #include <cstdio>
 #include <numbers>
 
+#include <CLI/CLI.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_flags.h"
+#include "app/commands.h"
 #include "app/options.h"
 #include "stereo/rig.h"
 
 namespace vergence::app {
 namespace {
+
+struct RigOptions {
+    bool json = false;
+    double ipd_mm = 63.0;
+    std::optional<std::array<double, 3>> screen;
+    std::optional<std::array<double, 3>> head;
+    std::optional<double> convergence_m;
+    double near_m = 0.05, far_m = 100.0;
+    bool hmd = false;
+    std::optional<std::array<double, 4>> fov_deg;  // L, R, U, D
+};
 
 nlohmann::json matrix_json(const glm::dmat4& m) {
     nlohmann::json a = nlohmann::json::array();
@@ -46,9 +60,7 @@ void print_eye(const stereo::Eye& e) {
 
 double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
-}  // namespace
-
-// Each number's own range is checked where the flags are read (main.cpp, parse_number);
+// Each number's own range is checked where the flags are read (add_rig_command, parse_number);
 // here, how they must relate.
 int run_rig(const RigOptions& o) {
     if (!(o.far_m > o.near_m)) return fail("--far must be greater than --near");
@@ -82,6 +94,52 @@ int run_rig(const RigOptions& o) {
         print_eye(eyes.right);
     }
     return 0;
+}
+
+}  // namespace
+
+Command add_rig_command(CLI::App& cli) {
+    struct State {
+        RigOptions rig;
+        std::string screen, head, fov;
+        NumericFlags numbers;
+    };
+    auto s = std::make_shared<State>();
+    RigOptions& rig = s->rig;
+    auto* r = cli.add_subcommand("rig", "Print the stereo rig's eyes for one head position");
+    r->add_flag("--json", rig.json, "Print JSON");
+    s->numbers.number(*r, "--ipd", rig.ipd_mm, kIpdRange, "Interpupillary distance, mm");
+    auto* rs = r->add_option("--screen", s->screen, "Screen W,H,D (default 0.6,0.3375,0.65)");
+    r->add_option("--head", s->head, "Head position X,Y,Z in metres (default 0,0,D)");
+    s->numbers.number(*r, "--convergence", rig.convergence_m, kConvergenceRange, "Zero-parallax distance from the eyes, m");
+    s->numbers.number(*r, "--near", rig.near_m, {0.001, 1000, "m"}, "Near clip distance, m");
+    s->numbers.number(*r, "--far", rig.far_m, {0.001, 1e6, "m"}, "Far clip distance, m (beyond --near)");
+    auto* rh = r->add_flag("--hmd", rig.hmd, "A head-mounted display instead of a screen");
+    auto* rf = r->add_option("--fov", s->fov, "HMD field of view L,R,U,D in degrees (left, down negative)");
+    rh->excludes(rs);
+    rf->needs(rh);
+    return {r, [s] {
+                if (auto st = s->numbers.check(); !st) return fail(st.error().message);
+                if (!s->screen.empty()) {
+                    auto v = parse_numbers<3>("--screen", s->screen, kScreenComponents);
+                    if (!v) return fail(v.error().message);
+                    s->rig.screen = *v;
+                }
+                if (!s->head.empty()) {
+                    constexpr NumberRange kPlace{-1000, 1000, "m"};
+                    auto v = parse_numbers<3>("--head", s->head, {{{"X", kPlace}, {"Y", kPlace}, {"Z", kPlace}}});
+                    if (!v) return fail(v.error().message);
+                    s->rig.head = *v;
+                }
+                if (!s->fov.empty()) {
+                    constexpr NumberRange kAngle{-90, 90, "degrees"};
+                    auto v = parse_numbers<4>("--fov", s->fov,
+                                              {{{"L", kAngle}, {"R", kAngle}, {"U", kAngle}, {"D", kAngle}}});
+                    if (!v) return fail(v.error().message);
+                    s->rig.fov_deg = *v;
+                }
+                return run_rig(s->rig);
+            }};
 }
 
 }  // namespace vergence::app

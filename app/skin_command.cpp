@@ -2,13 +2,24 @@
 // CPU-skinned mesh of a glTF model at time T, in world coordinates, each skinned primitive's
 // vertices in glTF order. A user checks a rig with it; tests compare it with a reference.
 #include <cstdio>
+#include <memory>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "app/cli_flags.h"
+#include "app/commands.h"
 #include "app/options.h"
 #include "runtime/gltf/gltf_model.h"
 
 namespace vergence::app {
+namespace {
+
+struct SkinOptions {
+    std::string model, clip, method = "lbs";
+    double time_s = 0;
+    bool json = false;
+};
 
 int run_skin(const SkinOptions& o) {
     if (Status s = runtime::check_pose_time("--time", o.time_s); !s) return fail(s.error().message);
@@ -58,6 +69,22 @@ int run_skin(const SkinOptions& o) {
         }
     }
     return 0;
+}
+
+}  // namespace
+
+Command add_skin_command(CLI::App& cli) {
+    auto s = std::make_shared<TypedOptions<SkinOptions>>();
+    SkinOptions& skin = s->options;
+    auto* sk = cli.add_subcommand("skin", "Print a glTF model's CPU-skinned meshes at a time");
+    sk->add_option("--model", skin.model, "A glTF 2.0 file (.gltf or .glb)")->required();
+    sk->add_option("--clip", skin.clip, "The animation (default: the model's first)");
+    s->numbers.number(*sk, "--time", skin.time_s, kTimeRange, "Seconds into the clip")->required();
+    sk->add_option("--method", skin.method, "lbs (linear blend) or dqs (dual quaternion)")
+        ->check(CLI::IsMember({"lbs", "dqs"}))
+        ->capture_default_str();
+    sk->add_flag("--json", skin.json, "Print {\"meshes\": [{\"name\", \"positions\", \"normals\"}]}");
+    return {sk, run_after_numbers(s, run_skin)};
 }
 
 }  // namespace vergence::app
