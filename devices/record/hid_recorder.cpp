@@ -1,6 +1,7 @@
 #include "devices/record/hid_recorder.h"
 #include "base/input_file.h"
 
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -25,6 +26,36 @@ Result<std::vector<std::uint8_t>> counted_bytes(const std::vector<std::string_vi
         if (!parse_hex_byte(w[first + 1 + k], out[k]))
             return Error{at + "'" + std::string(w[first + 1 + k]) + "' is not a hex byte"};
     return out;
+}
+
+// An "I:" line's words: bus, vendor and product in hex, each 0..ffff (`l`: the line, for the message).
+Result<std::array<std::uint16_t, 3>> id_line(const std::vector<std::string_view>& w, std::string_view l,
+                                             const std::string& at) {
+    std::uint32_t bus = 0, vid = 0, pid = 0;
+    if (w.size() != 3 || !parse_hex(w[0], bus) || !parse_hex(w[1], vid) || !parse_hex(w[2], pid) || bus > 0xFFFF ||
+        vid > 0xFFFF || pid > 0xFFFF)
+        return Error{at + "expected 'I: <bus> <vendor> <product>' in hex, each 0..ffff, got '" + std::string(l) + "'"};
+    return std::array<std::uint16_t, 3>{static_cast<std::uint16_t>(bus), static_cast<std::uint16_t>(vid),
+                                        static_cast<std::uint16_t>(pid)};
+}
+
+// An "E:" line's words: the time (seconds, a dot, six digits of microseconds), no earlier than
+// `last_t`, then the counted bytes.
+Result<HidEvent> event_line(const std::vector<std::string_view>& w, const std::string& at, Duration last_t) {
+    if (w.empty()) return Error{at + "expected 'E: <seconds>.<microseconds> <count> <bytes>'"};
+    const auto dot = w[0].find('.');
+    std::int64_t sec = 0, usec = 0;
+    if (dot == std::string_view::npos || !parse_whole(w[0].substr(0, dot), sec) || w[0].size() - dot - 1 != 6 ||
+        !parse_whole(w[0].substr(dot + 1), usec))
+        return Error{at + "the time '" + std::string(w[0]) + "' is not <seconds>.<6 digits>"};
+    if (sec > kMaxEventSeconds)
+        return Error{at + "the time '" + std::string(w[0]) + "' is past " + std::to_string(kMaxEventSeconds) +
+                     " seconds"};
+    const Duration t = sec * kNanosPerSecond + usec * 1000;
+    if (t < last_t) return Error{at + "time " + std::string(w[0]) + " is earlier than the event before it"};
+    auto bytes = counted_bytes(w, 1, at);
+    if (!bytes) return bytes.error();
+    return HidEvent{t, std::move(*bytes)};
 }
 
 }  // namespace
@@ -88,34 +119,19 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
             case 'N': device(current).info.name = std::string(body); break;
             case 'P': device(current).info.phys = std::string(body); break;
             case 'I': {
-                std::uint32_t bus = 0, vid = 0, pid = 0;
-                if (w.size() != 3 || !parse_hex(w[0], bus) || !parse_hex(w[1], vid) || !parse_hex(w[2], pid) ||
-                    bus > 0xFFFF || vid > 0xFFFF || pid > 0xFFFF)
-                    return fail(Error{at + "expected 'I: <bus> <vendor> <product>' in hex, each 0..ffff, got '" +
-                                      std::string(l) + "'"});
+                auto ids = id_line(w, l, at);  // checked before the device is made
+                if (!ids) return fail(ids.error());
                 HidDeviceInfo& info = device(current).info;
-                info.bus = static_cast<std::uint16_t>(bus);
-                info.vendor = static_cast<std::uint16_t>(vid);
-                info.product = static_cast<std::uint16_t>(pid);
+                info.bus = (*ids)[0];
+                info.vendor = (*ids)[1];
+                info.product = (*ids)[2];
                 break;
             }
             case 'E': {
-                if (w.empty()) return fail(Error{at + "expected 'E: <seconds>.<microseconds> <count> <bytes>'"});
-                const auto dot = w[0].find('.');
-                std::int64_t sec = 0, usec = 0;
-                if (dot == std::string_view::npos || !parse_whole(w[0].substr(0, dot), sec) ||
-                    w[0].size() - dot - 1 != 6 || !parse_whole(w[0].substr(dot + 1), usec))
-                    return fail(Error{at + "the time '" + std::string(w[0]) + "' is not <seconds>.<6 digits>"});
-                if (sec > kMaxEventSeconds)
-                    return fail(Error{at + "the time '" + std::string(w[0]) + "' is past " +
-                                      std::to_string(kMaxEventSeconds) + " seconds"});
-                const Duration t = sec * kNanosPerSecond + usec * 1000;
-                if (t < last_t)
-                    return fail(Error{at + "time " + std::string(w[0]) + " is earlier than the event before it"});
-                auto bytes = counted_bytes(w, 1, at);
-                if (!bytes) return fail(bytes.error());
-                last_t = t;
-                device(current).events.push_back({t, std::move(*bytes)});
+                auto event = event_line(w, at, last_t);
+                if (!event) return fail(event.error());
+                last_t = event->t;
+                device(current).events.push_back(std::move(*event));
                 break;
             }
             default:

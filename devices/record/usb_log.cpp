@@ -40,6 +40,79 @@ bool read_counted(const std::vector<std::string_view>& w, std::size_t i, bool wi
     return true;
 }
 
+// A "D:" line's words: vendor, product, class, subclass and protocol in hex, then the name
+// (everything after the fifth word, `body` being the line after its tag).
+Status device_line(const std::vector<std::string_view>& w, std::string_view body, UsbDeviceInfo& info) {
+    std::uint32_t v = 0, p = 0, c = 0, sc = 0, pr = 0;
+    if (w.size() < 5 || !parse_hex(w[0], v) || !parse_hex(w[1], p) || !parse_hex(w[2], c) ||
+        !parse_hex(w[3], sc) || !parse_hex(w[4], pr))
+        return Error{"expected 'D: <vendor> <product> <class> <subclass> <protocol> <name>'"};
+    // USB descriptors' idVendor and idProduct are 16 bits, the interface's class, subclass and
+    // protocol 8 (USB 2.0, 9.6.1 and 9.6.5).
+    if (v > 0xFFFF || p > 0xFFFF || c > 0xFF || sc > 0xFF || pr > 0xFF)
+        return Error{"'D: " + std::string(w[0]) + " " + std::string(w[1]) + " " + std::string(w[2]) + " " +
+                     std::string(w[3]) + " " + std::string(w[4]) +
+                     "': the vendor and product are 0..ffff, the class, subclass and protocol 0..ff (hex)"};
+    info.vendor = static_cast<std::uint16_t>(v);
+    info.product = static_cast<std::uint16_t>(p);
+    info.interface_class = static_cast<std::uint8_t>(c);
+    info.interface_subclass = static_cast<std::uint8_t>(sc);
+    info.interface_protocol = static_cast<std::uint8_t>(pr);
+    const std::size_t name_at = static_cast<std::size_t>(w[4].data() + w[4].size() - body.data());
+    std::string_view name = body.substr(name_at);
+    while (!name.empty() && name.front() == ' ') name.remove_prefix(1);
+    info.name = std::string(name);
+    return {};
+}
+
+// An "S:" line's words from the third (the time and the transfer id come first): the type,
+// the endpoint, a control transfer's setup, then the length and an OUT transfer's bytes.
+Status submitted_transfer(const std::vector<std::string_view>& w, UsbTransfer& t) {
+    const std::string_view type = w[2];
+    std::uint32_t ep = 0;
+    if (w.size() < 4 || !parse_hex(w[3], ep) || ep > 0xFF) return Error{"expected a transfer type and endpoint"};
+    t.endpoint = static_cast<std::uint8_t>(ep);
+    std::size_t next = 4;
+    bool in = t.in();
+    if (type == "control") {
+        t.type = UsbTransferType::control;
+        std::uint32_t rt = 0, rq = 0, val = 0, idx = 0;
+        if (w.size() < 9 || !parse_hex(w[4], rt) || !parse_hex(w[5], rq) || !parse_hex(w[6], val) ||
+            !parse_hex(w[7], idx) || rt > 0xFF || rq > 0xFF || val > 0xFFFF || idx > 0xFFFF)
+            return Error{"a control transfer needs bmRequestType bRequest wValue wIndex"};
+        t.setup = {static_cast<std::uint8_t>(rt), static_cast<std::uint8_t>(rq), static_cast<std::uint16_t>(val),
+                   static_cast<std::uint16_t>(idx), 0};
+        in = rt & 0x80;
+        next = 8;
+    } else if (type == "interrupt") {
+        t.type = UsbTransferType::interrupt;
+    } else if (type == "bulk") {
+        t.type = UsbTransferType::bulk;
+    } else {
+        return Error{"unknown transfer type '" + std::string(type) + "'"};
+    }
+    std::uint16_t len = 0;
+    if (!read_counted(w, next, !in, len, t.data)) return Error{"the length and bytes do not agree"};
+    t.length = len;
+    if (t.type == UsbTransferType::control) t.setup.length = len;
+    return {};
+}
+
+// A "C:" line's words from the third: the status, then the length and the bytes.
+Status completion(const std::vector<std::string_view>& w, UsbStatus& status, std::vector<std::uint8_t>& data) {
+    bool known = false;
+    for (UsbStatus s : {UsbStatus::completed, UsbStatus::timed_out, UsbStatus::stalled, UsbStatus::no_device,
+                        UsbStatus::overflow, UsbStatus::error, UsbStatus::cancelled})
+        if (w[2] == usb_status_name(s)) {
+            status = s;
+            known = true;
+        }
+    if (!known) return Error{"unknown status '" + std::string(w[2]) + "'"};
+    std::uint16_t len = 0;
+    if (!read_counted(w, 3, true, len, data)) return Error{"the length and bytes do not agree"};
+    return {};
+}
+
 }  // namespace
 
 std::string format_usb_transfer(const UsbTransfer& t) {
@@ -84,27 +157,7 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
         const auto w = split_words(line.text.substr(2), " ");  // spaces only: a tab is part of a word
         const char tag = line.text[0];
         if (tag == 'D') {
-            std::uint32_t v = 0, p = 0, c = 0, sc = 0, pr = 0;
-            if (w.size() < 5 || !parse_hex(w[0], v) || !parse_hex(w[1], p) || !parse_hex(w[2], c) ||
-                !parse_hex(w[3], sc) || !parse_hex(w[4], pr))
-                return fail("expected 'D: <vendor> <product> <class> <subclass> <protocol> <name>'");
-            // USB descriptors' idVendor and idProduct are 16 bits, the interface's class,
-            // subclass and protocol 8 (USB 2.0, 9.6.1 and 9.6.5).
-            if (v > 0xFFFF || p > 0xFFFF || c > 0xFF || sc > 0xFF || pr > 0xFF)
-                return fail("'D: " + std::string(w[0]) + " " + std::string(w[1]) + " " + std::string(w[2]) + " " +
-                            std::string(w[3]) + " " + std::string(w[4]) +
-                            "': the vendor and product are 0..ffff, the class, subclass and protocol 0..ff (hex)");
-            log.info.vendor = static_cast<std::uint16_t>(v);
-            log.info.product = static_cast<std::uint16_t>(p);
-            log.info.interface_class = static_cast<std::uint8_t>(c);
-            log.info.interface_subclass = static_cast<std::uint8_t>(sc);
-            log.info.interface_protocol = static_cast<std::uint8_t>(pr);
-            // The name is everything after the fifth field.
-            const std::string_view body = line.text.substr(2);
-            const std::size_t name_at = static_cast<std::size_t>(w[4].data() + w[4].size() - body.data());
-            std::string_view name = body.substr(name_at);
-            while (!name.empty() && name.front() == ' ') name.remove_prefix(1);
-            log.info.name = std::string(name);
+            if (Status d = device_line(w, line.text.substr(2), log.info); !d) return fail(d.error().message);
             if (cut) log.warnings.push_back(cut->warning);
             continue;
         }
@@ -115,46 +168,11 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
         if (t < last) return fail("time goes backwards");
         if (tag == 'S') {
             UsbSubmitEntry e{t, id, {}, line.number};
-            const std::string_view type = w[2];
-            std::uint32_t ep = 0;
-            if (w.size() < 4 || !parse_hex(w[3], ep) || ep > 0xFF) return fail("expected a transfer type and endpoint");
-            e.transfer.endpoint = static_cast<std::uint8_t>(ep);
-            std::size_t next = 4;
-            bool in = e.transfer.in();
-            if (type == "control") {
-                e.transfer.type = UsbTransferType::control;
-                std::uint32_t rt = 0, rq = 0, val = 0, idx = 0;
-                if (w.size() < 9 || !parse_hex(w[4], rt) || !parse_hex(w[5], rq) || !parse_hex(w[6], val) ||
-                    !parse_hex(w[7], idx) || rt > 0xFF || rq > 0xFF || val > 0xFFFF || idx > 0xFFFF)
-                    return fail("a control transfer needs bmRequestType bRequest wValue wIndex");
-                e.transfer.setup = {static_cast<std::uint8_t>(rt), static_cast<std::uint8_t>(rq),
-                                    static_cast<std::uint16_t>(val), static_cast<std::uint16_t>(idx), 0};
-                in = rt & 0x80;
-                next = 8;
-            } else if (type == "interrupt") {
-                e.transfer.type = UsbTransferType::interrupt;
-            } else if (type == "bulk") {
-                e.transfer.type = UsbTransferType::bulk;
-            } else {
-                return fail("unknown transfer type '" + std::string(type) + "'");
-            }
-            std::uint16_t len = 0;
-            if (!read_counted(w, next, !in, len, e.transfer.data)) return fail("the length and bytes do not agree");
-            e.transfer.length = len;
-            if (e.transfer.type == UsbTransferType::control) e.transfer.setup.length = len;
+            if (Status sub = submitted_transfer(w, e.transfer); !sub) return fail(sub.error().message);
             log.entries.emplace_back(std::move(e));
         } else if (tag == 'C') {
             UsbCompleteEntry e{t, id, UsbStatus::completed, {}, line.number};
-            bool known = false;
-            for (UsbStatus s : {UsbStatus::completed, UsbStatus::timed_out, UsbStatus::stalled, UsbStatus::no_device,
-                                UsbStatus::overflow, UsbStatus::error, UsbStatus::cancelled})
-                if (w[2] == usb_status_name(s)) {
-                    e.status = s;
-                    known = true;
-                }
-            if (!known) return fail("unknown status '" + std::string(w[2]) + "'");
-            std::uint16_t len = 0;
-            if (!read_counted(w, 3, true, len, e.data)) return fail("the length and bytes do not agree");
+            if (Status c = completion(w, e.status, e.data); !c) return fail(c.error().message);
             log.entries.emplace_back(std::move(e));
         } else {
             return fail("unknown line type '" + std::string(1, tag) + ":'");
