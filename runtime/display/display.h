@@ -1,0 +1,84 @@
+// A display path: where the frames go. The frame loop's client drives one the same way for
+// every output: it begins a frame with the frame's predicted display time, asks for the views
+// to render (each an eye's pose and projection with the target to render it into), renders
+// them, and submits: compose, finish, read back what is kept, present. Implementations here:
+// headless (an EGL surfaceless context, frames read back to images;
+// headless_display.h) and a window (GLFW; window_display.h). The coming paths fit as new
+// files beside them:
+// - OpenXR (issue 16): begin_frame is xrWaitFrame and xrBeginFrame (its predicted display
+//   time is the one the loop latches at, converted to CLOCK_MONOTONIC); views() are
+//   xrLocateViews' poses and asymmetric FOVs at that time, their targets the acquired
+//   swapchain images; compose releases them and present is xrEndFrame with one projection
+//   layer (shouldRender false: no views, an empty submission).
+// - Multi-screen (issue 18): views() makes each screen's eyes from the one head pose with a
+//   rig per screen (Kooima's frustum from its corners), its targets per screen; compose and
+//   present do each screen's output mode and window or image folder.
+// A view carries a pose, never a device: runtime/ knows no devices/.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "base/clock.h"
+#include "runtime/render/gl_context.h"
+#include "runtime/render/image.h"
+#include "runtime/render/render_target.h"
+#include "stereo/output_mode.h"
+#include "stereo/rig.h"
+
+namespace vergence::runtime {
+
+// One view to render this frame: where the eye is and how it sees (the stereo rig's matrices,
+// or a runtime's), and the framebuffer to render it into.
+struct View {
+    stereo::Eye eye;                 // position (tracking metres), view, projection, frustum
+    RenderTarget* target = nullptr;  // owned by the display, valid until the next views()
+};
+
+// What a frame's views are made from: the head pose latched at the frame's display time
+// (tracking space, metres) and the eyes the application's stereo rig made of it (its screen).
+struct ViewRequest {
+    glm::dvec3 head_position{0.0};
+    glm::dquat head_orientation{1, 0, 0, 0};
+    const stereo::EyeViews& eyes;
+};
+
+class Display {
+public:
+    virtual ~Display() = default;
+
+    // What draws: "EGL surfaceless: llvmpipe ..." or "GLFW window: ..." (stats.json's context).
+    virtual std::string description() const = 0;
+    // The frame to be seen at display_time begins (a window takes its input events here).
+    virtual void begin_frame(Time display_time) = 0;
+    // The stereo output mode of the frames from now on (stereo/output_mode.h): which eyes are
+    // rendered and how they are composed.
+    virtual void set_output_mode(stereo::OutputMode mode) = 0;
+    // The views to render this frame, in the order to render them.
+    virtual std::span<const View> views(const ViewRequest& request) = 0;
+    // After the views are rendered: composes them into the output and hands it to the GPU.
+    virtual void compose() = 0;
+    // Waits until the GPU has finished the frame (glFinish): the end of the frame's GPU time.
+    virtual void finish() = 0;
+    // The composed frame read back (RGBA8, sRGB bytes, top row first), or nullptr where the
+    // frame is not read (a window without capture). Reused from frame to frame.
+    virtual const Image* frame_image() = 0;
+    // View i of this frame as an image (RGBA8 sRGB, the eye's size). Reused.
+    virtual const Image& view_image(std::size_t i) = 0;
+    // Shows the frame: a window swaps its buffers.
+    virtual void present() = 0;
+
+    // The output's size in pixels: a window's framebuffer, or the composed frame.
+    virtual stereo::Extent output_extent() const = 0;
+    // A window's: whether there is one, its mouse as of begin_frame, and whether it was asked
+    // to close.
+    virtual bool has_window() const { return false; }
+    virtual MouseState mouse() const { return {}; }
+    virtual bool close_requested() const { return false; }
+};
+
+}  // namespace vergence::runtime
