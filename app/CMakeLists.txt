@@ -2,7 +2,7 @@
 # the library vergence_app, one file each (commands.h); main.cpp only dispatches.
 vergence_module(app
   SOURCES options.cpp cli_flags.cpp output_dir.cpp stats_report.cpp expected.cpp
-          demo_command.cpp demo.cpp demo_devices.cpp
+          demo_command.cpp demo_run.cpp demo_client.cpp demo_controls.cpp demo_pointers.cpp demo_audio.cpp demo_devices.cpp
           record_command.cpp replay_command.cpp rig_command.cpp devices_command.cpp
           hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
   MODULES base stereo devices runtime interaction sims/devices sims/scenes

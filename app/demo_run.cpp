@@ -1,0 +1,439 @@
+// `vergence demo` run (and `record` and `replay`, which are demo runs): the options checked
+// against each other and every file the run touches checked before anything runs; the clocks,
+// the devices, the display and the renderer; the frame loop over a DemoClient; then what the
+// run writes at its end (stats.json, the audio, the expected outputs, the summary, a replay's
+// check).
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/demo_client.h"
+#include "app/demo_devices.h"
+#include "app/demo_options.h"
+#include "app/expected.h"
+#include "app/options.h"
+#include "app/output_dir.h"
+#include "app/signal_block.h"
+#include "app/stats_report.h"
+#include "base/clock.h"
+#include "base/stop_request.h"
+#include "runtime/display/headless_display.h"
+#include "runtime/display/window_display.h"
+#include "runtime/frame_loop.h"
+#include "runtime/render/renderer.h"
+#include "sims/scenes/demo_scenes.h"
+#include "stereo/rig.h"
+
+namespace vergence::app {
+namespace {
+
+using stereo::OutputMode;
+
+constexpr std::int64_t kDefaultHeadlessFrames = 180;
+
+// How many frames a replay runs: those whose display time is at or before the session's end
+// at the replay's rate (frame n is shown at slot n + 1, runtime/frame_loop.h), at most
+// `frames` when that is not 0 (replay --frames). A finished session ends at its duration_s,
+// its last frame's display time: at the recorded rate, exactly the frames it ran, at another
+// rate the same length of time. A session cut short (SIGKILL, a crash) never wrote its end:
+// its streams say where it ended, and the replay says so once instead of freezing the head
+// for the rest of the command. A session written before sessions kept their frame count
+// (`frames` 0 with a duration) runs `frames`, its command's.
+Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, std::int64_t frames, double rate_hz,
+                                   const std::string& dir) {
+    const devices::record::Session& s = replay.session();
+    if (s.finished() && s.frames == 0) return frames;
+    const Time end = s.finished() ? from_seconds(s.duration_s) : replay.duration();
+    const std::int64_t covered = grid_ticks_until(0, end, rate_hz) - 1;
+    const std::string ends = devices::record::format_seconds(end) + " s";
+    if (covered == 0 && !s.finished())
+        return Error{replay.last_stream() + " ends at " + ends +
+                     ": the session was cut short before its first frame was shown; there is nothing to replay"};
+    if (covered == 0) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "ends at %s, before the first frame at --rate %g is shown (at %.9g s); "
+                      "nothing to replay at this rate: give a higher --rate", ends.c_str(), rate_hz, 1 / rate_hz);
+        return Error{dir + "/session.json: the session " + buf};
+    }
+    if (frames != 0 && frames <= covered) return frames;
+    if (covered > kMaxFrames) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, " at %g Hz: %lld frames to the session's end at %s; a run has 1 to %lld frames: "
+                      "give --frames or a lower --rate", rate_hz, static_cast<long long>(covered), ends.c_str(),
+                      static_cast<long long>(kMaxFrames));
+        return Error{"replay " + dir + buf};
+    }
+    if (!s.finished()) {
+        char when[32];
+        std::snprintf(when, sizeof when, "%.3f", to_seconds(end));
+        std::fprintf(stderr, "vergence: warning: %s ends at %s s; the session was cut short: replaying %lld frames\n",
+                     replay.last_stream().c_str(), when, static_cast<long long>(covered));
+    }
+    return covered;
+}
+
+// What the options say of the scene, checked before anything opens; the error to print.
+std::optional<std::string> scene_problem(const DemoOptions& o, const sims::DemoInfo* info) {
+    if (!info && o.scene != "gltf") {
+        std::string names;
+        for (const auto& d : sims::demo_scenes()) names += (names.empty() ? "" : ", ") + std::string(d.name);
+        return "unknown scene '" + o.scene + "'; choose one of: " + names + ", gltf (vergence demo --list)";
+    }
+    if (o.scene == "gltf" && o.model.empty()) return "demo gltf needs --model FILE (a .gltf or .glb)";
+    if (o.scene != "gltf" && (!o.model.empty() || !o.clip.empty())) return "--model and --clip are for demo gltf";
+    if (o.particles && o.scene != "sparkler") return "--particles is for demo sparkler";
+    if (o.particles > 10'000'000) return "--particles " + std::to_string(o.particles) + ": at most 10000000";
+    return std::nullopt;
+}
+
+// The physical set-up: a screen W x H at distance D; by default 0.6 m wide with the eye
+// images' aspect, 0.65 m away.
+std::array<double, 3> demo_screen(const DemoOptions& o) {
+    std::array<double, 3> screen = o.screen.value_or(std::array<double, 3>{
+        kDefaultScreen[0], kDefaultScreen[0] * o.size.height / o.size.width, kDefaultScreen[2]});
+    if (o.screen && std::abs(screen[0] / screen[1] - double(o.size.width) / o.size.height) > 0.01 * screen[0] / screen[1])
+        std::fprintf(stderr, "vergence: warning: --size %dx%d does not have the screen's aspect "
+                             "(%.3f x %.3f m): pixels will not be square\n",
+                     o.size.width, o.size.height, screen[0], screen[1]);
+    return screen;
+}
+
+stereo::StereoRig demo_rig(const DemoOptions& o, const std::array<double, 3>& screen) {
+    auto rig = stereo::StereoRig::for_screen(stereo::centred_screen(screen[0], screen[1]));
+    rig.set_ipd(o.ipd_mm / 1000.0);
+    rig.set_convergence(o.convergence_m);
+    rig.set_clip(0.02, 200.0);
+    return rig;
+}
+
+// Every file and folder the run reads or writes, checked before anything runs, so a bad one
+// fails at once and not after the whole run; nothing in them changes until start(). A failure
+// before the first frame takes back the folders the run made and leaves what was in them
+// before as it was.
+struct RunFiles {
+    std::vector<FrameOutput> expected;  // --check
+    std::optional<SessionFolder> session;
+    std::vector<SessionFolder::File> session_files;
+    std::optional<OutputDir> out;
+
+    // The error, once the folders are taken back; the exit status.
+    int fail_before_run(const std::string& message) const {
+        if (out) out->abandon();
+        if (session) session->abandon();
+        return fail(message);
+    }
+};
+
+Status check_run_files(const DemoOptions& o, RunFiles& f) {
+    if (!o.check_expected.empty()) {
+        auto e = read_expected(o.check_expected);
+        if (!e) return Error{"--check: " + e.error().message};
+        f.expected = std::move(*e);
+    }
+    if (!o.write_expected.empty())
+        if (auto s = check_expected_output(o.write_expected); !s) return Error{"--write-expected: " + s.error().message};
+    if (!o.audio.empty())
+        if (auto s = check_output_file(o.audio); !s) return Error{"--audio: " + s.error().message};
+    // A recording's folder: an earlier session there stays whole until the recording starts.
+    if (!o.record_dir.empty()) {
+        auto session = SessionFolder::check(o.record_dir);
+        if (!session) return session.error();
+        f.session = std::move(*session);
+        if (!o.can_device.empty()) {
+            auto files = session_can_files(o.can_device);
+            if (!files) return files.error();
+            f.session_files = std::move(*files);
+        }
+    }
+    return {};
+}
+
+// The run's timeline: replays run on a virtual clock, paced to --speed (0: as fast as the
+// machine allows); headless runs on a virtual one; windows and real devices (hid), which live
+// in real time, on the steady clock. The stopwatch times each frame's work.
+struct RunClocks {
+    RunClocks(const DemoOptions& o, bool on_virtual_time)
+        : virtual_time(on_virtual_time), paced(0, o.replay_speed > 0 ? o.replay_speed : 1.0),
+          timeline(!o.replay_dir.empty() && o.replay_speed > 0 ? static_cast<Clock&>(paced)
+                   : on_virtual_time                            ? static_cast<Clock&>(virtual_clock)
+                                                                : steady) {}
+    bool virtual_time;
+    SteadyClock stopwatch;
+    VirtualClock virtual_clock{0};
+    PacedClock paced;
+    SteadyClock steady;
+    Clock& timeline;
+};
+
+// The run's devices (the hub, its sources, the proxies the demo reads); a replay's warnings
+// said, and its frame count made the session's length at this rate (`frames`).
+Result<DemoDevices> open_devices(const DemoOptions& o, RunClocks& clocks, Time epoch, double screen_distance_m,
+                                 bool window, std::int64_t& frames) {
+    auto devices = [&] {
+        const StopSignalsBlocked blocked;  // sources may start threads (libusb's events)
+        return make_demo_devices(o, clocks.timeline, clocks.virtual_time, epoch, screen_distance_m);
+    }();
+    if (!devices || !devices->replay) return devices;
+    for (const std::string& w : devices->replay->warnings()) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
+    if (!o.replay_dir.empty()) {
+        auto n = replay_frames(*devices->replay, frames, o.rate_hz, o.replay_dir);
+        if (!n) return n.error();
+        frames = *n;
+        if (!window && frames == 0) return Error{"--frames 0 (until closed) needs a window"};
+    }
+    return devices;
+}
+
+// The scene the options ask for (a glTF model's was built and checked before anything opened).
+sims::DemoScene build_scene(const DemoOptions& o, const sims::DemoInfo* info, std::optional<sims::DemoScene>& gltf) {
+    sims::DemoScene demo = gltf ? std::move(*gltf) : o.particles ? sims::build_sparkler_with(o.particles) : info->build();
+    if (!o.fog.empty()) {
+        for (int m = 0; m < 4; ++m)
+            if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog) demo.scene->fog.mode = static_cast<runtime::FogMode>(m);
+    }
+    return demo;
+}
+
+// The display path (a window or headless) and the renderer, the scene's meshes and programs
+// prepared. `on_key` receives a window's keys.
+struct Drawing {
+    std::unique_ptr<runtime::Display> display;
+    std::unique_ptr<runtime::Renderer> renderer;
+};
+Result<Drawing> open_display(const DemoOptions& o, bool window, bool capture, runtime::Scene& scene,
+                             std::function<void(runtime::Key)> on_key) {
+    Drawing d;
+    if (window) {
+        runtime::WindowDisplayOptions wo;
+        wo.window.size = stereo::composed_extent(o.mode, o.size);
+        wo.window.title = "Vergence: " + o.scene;
+        wo.window.on_key = std::move(on_key);
+        wo.eye_size = o.size;
+        wo.mode = o.mode;
+        wo.capture = capture;
+        auto w = runtime::WindowDisplay::create(wo);
+        if (!w) return w.error();
+        d.display = std::move(*w);
+    } else {
+        auto h = runtime::HeadlessDisplay::create(o.size, o.mode);
+        if (!h) return h.error();
+        d.display = std::move(*h);
+    }
+    auto r = runtime::Renderer::create();
+    if (!r) return r.error();
+    std::vector<runtime::DrawItem> items;
+    scene.collect(items);
+    if (Status prepared = (*r)->prepare(scene, items); !prepared) return prepared.error();
+    d.renderer = std::move(*r);
+    return d;
+}
+
+// A window or headless: --window, --headless, or a window where a display server is reachable;
+// none with --no-render. The error to print when the flags do not fit.
+Result<bool> choose_window(const DemoOptions& o) {
+    bool window = o.display == DisplayKind::window;
+    if (o.display == DisplayKind::automatic) window = runtime::display_available();
+    if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
+    if (!o.render) window = false;
+    if (o.mode == OutputMode::quad_buffer && !window)
+        return Error{"quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "
+                     "has none; use one of: " + stereo::output_mode_list(false)};
+    return window;
+}
+
+// Everything before the first frame has passed: the run starts. An earlier run's frames go,
+// and the recording begins, an earlier session in its folder giving way to it. (A stop asked
+// for already ends the run before its first frame: nothing is recorded then, and an earlier
+// session stays.)
+Status start_outputs(const DemoOptions& o, RunFiles& files, DemoDevices& devices, Clock& timeline, Time epoch) {
+    if (files.session && stop_requested()) {
+        files.session->abandon();
+        files.session.reset();
+    }
+    if (files.session) {
+        const Status started = files.session->start(files.session_files, [&]() -> Status {
+            auto rec = devices::record::SessionRecorder::create(files.session->path(), timeline, epoch, o.command);
+            if (!rec) return rec.error();
+            devices.recorder = std::move(*rec);
+            return {};
+        });
+        if (!started) return started;
+        devices.hub->set_tap(devices.recorder.get());
+    }
+    if (files.out) files.out->start();
+    return {};
+}
+
+// The devices close first: their reader threads end and the streams they were recording are
+// complete before the session says how long it was.
+Status close_devices(DemoDevices& devices, const runtime::FrameLoop& loop) {
+    devices.hub.reset();
+    if (!devices.recorder) return {};
+    const Status finished = devices.recorder->finish(loop.last_display_time(), loop.frames());
+    for (const std::string& m : devices.recorder->take_messages()) std::fprintf(stderr, "vergence: warning: %s\n", m.c_str());
+    if (!finished) return Error{finished.error().message + " (the streams are complete; the session replays as one cut short)"};
+    return {};
+}
+
+// After the loop: what the run writes and prints, and a replay's check; the exit status. From
+// here on a failure takes back the output folder; a recording is complete and stays.
+int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient& client, const RunClocks& clocks,
+               const runtime::Display* display, const std::optional<OutputDir>& out, std::vector<FrameOutput> expected,
+               int stop_signal) {
+    auto fail_after_run = [&](const std::string& message) {
+        if (out) out->abandon();
+        return fail(message);
+    };
+    if (client.error()) return fail_after_run(client.error()->message);
+    RunInfo ri;
+    ri.scene = o.scene;
+    ri.mode = std::string(stereo::mode_name(o.mode));
+    ri.tracker = o.tracker;
+    ri.clock = clocks.virtual_time ? "virtual" : "steady";
+    ri.context = display ? display->description() : "none (--no-render)";
+    ri.output_dir = out ? out->path() : "";
+    ri.eye_width = o.size.width;
+    ri.eye_height = o.size.height;
+    // A window's framebuffer as it is; otherwise the frame of the mode the run started in.
+    const stereo::Extent fs = display && display->has_window() ? display->output_extent()
+                                                               : stereo::composed_extent(o.mode, o.size);
+    ri.frame_width = fs.width;
+    ri.frame_height = fs.height;
+    ri.display_rate_hz = o.rate_hz;
+    ri.update_rate_hz = o.update_rate_hz;
+    ri.ipd_mm = o.ipd_mm;
+    ri.auto_parallax = o.auto_parallax;
+    ri.fixed_steps = loop.fixed_steps();
+    ri.dropped_steps = loop.dropped_steps();
+    ri.late_frames = loop.late_frames();
+    ri.dropped_slots = loop.dropped_slots();
+    ri.frames_written = client.frames_written();
+    ri.pick_events = client.pick_events();
+    ri.moved = client.moved();
+    if (stop_signal) ri.stopped_by = stop_signal_name(stop_signal);
+    if (out)
+        if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s) return fail_after_run(s.error().message);
+    if (!o.audio.empty())
+        if (auto s = client.finish_audio(); !s) return fail_after_run(s.error().message);
+    if (!o.write_expected.empty())
+        if (auto s = write_expected(o.write_expected, client.outputs()); !s) return fail_after_run(s.error().message);
+    print_summary(ri, client.summary());
+    if (!o.audio.empty())
+        std::printf("  audio:  %s (%llu sample frames at 48000 Hz, stereo)\n", o.audio.c_str(),
+                    static_cast<unsigned long long>(client.audio_frames()));
+    if (!o.check_expected.empty()) {
+        // A stopped replay is checked as far as it ran.
+        const std::vector<FrameOutput>& actual = client.outputs();
+        if (stop_signal && expected.size() > actual.size()) expected.resize(actual.size());
+        if (auto diff = first_difference(expected, actual)) {
+            std::fprintf(stderr, "vergence: replay check failed against %s: %s\n", o.check_expected.c_str(), diff->c_str());
+            return 1;
+        }
+        std::printf("  check: all %zu frames equal %s%s\n", actual.size(), o.check_expected.c_str(),
+                    stop_signal ? " (as far as the stopped run went)" : "");
+    }
+    return 0;
+}
+
+}  // namespace
+
+void list_demos() {
+    for (const auto& d : sims::demo_scenes())
+        std::printf("%-12s %s\n", std::string(d.name).c_str(), std::string(d.description).c_str());
+    std::printf("%-12s %s\n", "gltf", "any glTF 2.0 model (--model FILE [--clip NAME]), animated");
+}
+
+// The steps of a run in the order that keeps a failure from costing the user anything: each
+// check before what it guards, the user's earlier outputs replaced only once the run starts.
+// Long, because it is that order, written out once.
+int run_demo(const DemoOptions& o) {
+    // From here a first SIGINT or SIGTERM only asks the run to end (a second ends it at once).
+    install_stop_handlers();
+    const sims::DemoInfo* info = sims::find_demo(o.scene);
+    if (auto problem = scene_problem(o, info)) return fail(*problem);
+    // The model first: a bad file fails before any window opens.
+    std::optional<sims::DemoScene> gltf_scene;
+    if (o.scene == "gltf") {
+        auto s = sims::build_gltf(o.model, o.clip, o.skinning == "dqs");
+        if (!s) return fail(s.error().message);
+        gltf_scene = std::move(*s);
+    }
+    Result<bool> in_window = choose_window(o);
+    if (!in_window) return fail(in_window.error().message);
+    const bool window = *in_window;
+    const std::array<double, 3> screen = demo_screen(o);
+    stereo::StereoRig rig = demo_rig(o, screen);
+    std::int64_t frames = o.frames >= 0 ? o.frames : (window ? 0 : kDefaultHeadlessFrames);
+    if (!window && frames == 0 && o.replay_dir.empty()) return fail("--frames 0 (until closed) needs a window");
+
+    RunFiles files;
+    if (Status s = check_run_files(o, files); !s) return files.fail_before_run(s.error().message);
+    const bool real_devices = uses_real_devices(o);
+    if (real_devices && o.clock == ClockKind::virtual_clock)
+        return files.fail_before_run("--clock virtual cannot read real devices (--controller/--tracker hid...): use --clock steady");
+    RunClocks clocks(o, !o.replay_dir.empty() || o.clock == ClockKind::virtual_clock ||
+                            (o.clock == ClockKind::automatic && !window && !real_devices));
+    Clock& timeline = clocks.timeline;
+    const Time epoch = timeline.now();  // the run's start: the loop's origin, time 0 of the streams
+    auto devices = open_devices(o, clocks, epoch, screen[2], window, frames);
+    if (!devices) return files.fail_before_run(devices.error().message);
+    runtime::FrameLoopConfig cfg;
+    cfg.display_rate_hz = o.rate_hz;
+    cfg.update_rate_hz = o.update_rate_hz;
+    cfg.frame_count = frames;
+    runtime::FrameLoop loop(timeline, cfg, epoch);
+
+    // Output folder: always headless, only with --out in a window.
+    if (!window || !o.out_dir.empty()) {
+        auto dir = OutputDir::prepare(o.out_dir.empty() ? "vergence-out/" + o.scene : o.out_dir);
+        if (!dir) return files.fail_before_run(dir.error().message);
+        files.out = std::move(*dir);
+    }
+
+    DemoClient* client_ptr = nullptr;
+    sims::DemoScene demo = build_scene(o, info, gltf_scene);
+    Drawing drawing;
+    if (o.render) {
+        auto d = open_display(o, window, files.out.has_value(), *demo.scene, [&client_ptr](runtime::Key k) {
+            if (client_ptr) client_ptr->on_key(k);
+        });
+        if (!d) return files.fail_before_run(d.error().message);
+        drawing = std::move(*d);
+    }
+    std::unique_ptr<DemoAudio> audio;
+    if (!o.audio.empty()) {
+        auto a = DemoAudio::create(o.audio, *demo.scene, o.rate_hz);
+        if (!a) return files.fail_before_run(a.error().message);
+        audio = std::move(*a);
+    }
+    DemoClient client({o, std::move(demo), *devices, std::move(rig), drawing.display.get(), std::move(drawing.renderer),
+                       files.out, clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio)});
+    client_ptr = &client;
+
+    // Everything before the first frame has passed: the run starts.
+    if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s) return files.fail_before_run(s.error().message);
+
+    // SIGINT or SIGTERM ends the run before its next frame, and it closes as at its end.
+    const runtime::LoopEnd end = loop.run(client, [] { return stop_requested() != 0; });
+    client_ptr = nullptr;
+    const int stop_signal = end == runtime::LoopEnd::stopped ? stop_requested() : 0;
+    if (stop_signal) {
+        client.stopped(loop.frames());
+        const std::string of = frames > 0 ? " of " + std::to_string(frames) : "";
+        std::fprintf(stderr, "vergence: stopped by %s at frame %lld%s; the %lld frames run are written and closed as at a normal end\n",
+                     stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
+                     static_cast<long long>(loop.frames()));
+    }
+    if (Status s = close_devices(*devices, loop); !s) {
+        if (files.out) files.out->abandon();
+        return fail(s.error().message);
+    }
+    return finish_run(o, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected), stop_signal);
+}
+
+}  // namespace vergence::app
