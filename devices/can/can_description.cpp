@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -110,146 +111,141 @@ struct ChannelNames {
     }
 };
 
-// Axes: a signal mapped linearly from its range (the DBC's [min|max] unless given) onto "to".
-Status parse_axes(const ConfigReader& r, const json& axes, ChannelNames& channel, CanDeviceConfig& c) {
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-        const json& e = axes[i];
-        const std::string where = "axes[" + std::to_string(i) + "]";
-        AxisMapping a;
-        auto ch = channel(e, where);
-        if (!ch) return ch.error();
-        a.channel = *ch;
-        auto ms = r.resolve(c.dbc, e, where);
-        if (!ms) return ms.error();
-        a.source = {ms->first->name, ms->second->name};
-        if (e.contains("range")) {
-            auto p = r.pair(e, "range", where);
-            if (!p) return p.error();
-            std::tie(a.from_min, a.from_max) = *p;
-        } else if (ms->second->has_range()) {
-            a.from_min = ms->second->min;
-            a.from_max = ms->second->max;
-        } else {
-            return r.error(where, "signal " + a.source.signal + " has no [min|max] in the DBC: give \"range\"");
-        }
-        if (e.contains("to")) {
-            auto p = r.pair(e, "to", where);
-            if (!p) return p.error();
-            std::tie(a.to_min, a.to_max) = *p;
-        }
-        c.axes.push_back(a);
-    }
+// Parses each entry of a list with parse(entry, "key[i]"), stopping at the first error.
+template <class F>
+Status each_entry(const json& list, const char* key, F&& parse) {
+    for (std::size_t i = 0; i < list.size(); ++i)
+        if (Status s = parse(list[i], std::string(key) + "[" + std::to_string(i) + "]"); !s) return s;
     return {};
 }
 
-// Buttons: pressed at or above a threshold, or at a raw value (a number or one of the signal's labels).
-Status parse_buttons(const ConfigReader& r, const json& buttons, ChannelNames& channel, CanDeviceConfig& c) {
-    for (std::size_t i = 0; i < buttons.size(); ++i) {
-        const json& e = buttons[i];
-        const std::string where = "buttons[" + std::to_string(i) + "]";
-        ButtonMapping b;
-        auto ch = channel(e, where);
-        if (!ch) return ch.error();
-        b.channel = *ch;
-        auto ms = r.resolve(c.dbc, e, where);
-        if (!ms) return ms.error();
-        b.source = {ms->first->name, ms->second->name};
-        if (e.contains("threshold") == e.contains("value"))
-            return r.error(where, "give either \"threshold\" (pressed at or above it) or \"value\" (pressed at it)");
-        if (e.contains("threshold")) {
-            if (!e["threshold"].is_number()) return r.error(where + ".threshold", "expected a number");
-            b.threshold = e["threshold"].get<double>();
-        } else if (e["value"].is_number() && ms->second->type != ValueType::integer) {
-            // A float signal's raw value is its float: pressed when the frame decodes to the
-            // value this float holds (0.1 as a 32-bit float is 0.100000001490116...).
-            auto bits = encode_raw(*ms->second, e["value"].get<double>());
+// An axis: a signal mapped linearly from its range (the DBC's [min|max] unless given) onto "to".
+Status parse_axis(const ConfigReader& r, const json& e, const std::string& where, ChannelNames& channel,
+                  CanDeviceConfig& c) {
+    AxisMapping a;
+    auto ch = channel(e, where);
+    if (!ch) return ch.error();
+    a.channel = *ch;
+    auto ms = r.resolve(c.dbc, e, where);
+    if (!ms) return ms.error();
+    a.source = {ms->first->name, ms->second->name};
+    if (e.contains("range")) {
+        auto p = r.pair(e, "range", where);
+        if (!p) return p.error();
+        std::tie(a.from_min, a.from_max) = *p;
+    } else if (ms->second->has_range()) {
+        a.from_min = ms->second->min;
+        a.from_max = ms->second->max;
+    } else {
+        return r.error(where, "signal " + a.source.signal + " has no [min|max] in the DBC: give \"range\"");
+    }
+    if (e.contains("to")) {
+        auto p = r.pair(e, "to", where);
+        if (!p) return p.error();
+        std::tie(a.to_min, a.to_max) = *p;
+    }
+    c.axes.push_back(a);
+    return {};
+}
+
+// A button: pressed at or above a threshold, or at a raw value (a number or one of the signal's labels).
+Status parse_button(const ConfigReader& r, const json& e, const std::string& where, ChannelNames& channel,
+                    CanDeviceConfig& c) {
+    ButtonMapping b;
+    auto ch = channel(e, where);
+    if (!ch) return ch.error();
+    b.channel = *ch;
+    auto ms = r.resolve(c.dbc, e, where);
+    if (!ms) return ms.error();
+    b.source = {ms->first->name, ms->second->name};
+    if (e.contains("threshold") == e.contains("value"))
+        return r.error(where, "give either \"threshold\" (pressed at or above it) or \"value\" (pressed at it)");
+    if (e.contains("threshold")) {
+        if (!e["threshold"].is_number()) return r.error(where + ".threshold", "expected a number");
+        b.threshold = e["threshold"].get<double>();
+    } else if (e["value"].is_number() && ms->second->type != ValueType::integer) {
+        // A float signal's raw value is its float: pressed when the frame decodes to the
+        // value this float holds (0.1 as a 32-bit float is 0.100000001490116...).
+        auto bits = encode_raw(*ms->second, e["value"].get<double>());
+        if (!bits) return r.error(where + ".value", bits.error().message);
+        b.float_value = physical_value(*ms->second, *bits);
+    } else if (e["value"].is_number()) {
+        auto raw = r.raw_value(e["value"], *ms->second, where + ".value");
+        if (!raw) return raw.error();
+        b.value = *raw;
+    } else if (e["value"].is_string()) {
+        const std::string label = e["value"].get<std::string>();
+        for (const ValueLabel& l : ms->second->labels)
+            if (l.label == label) b.value = l.value;
+        if (!b.value) return r.error(where + ".value", "signal " + b.source.signal + " has no value labelled " + label);
+        // A float signal's label names the integer its float equals (cantools' choices).
+        if (ms->second->type != ValueType::integer) {
+            auto bits = encode_raw(*ms->second, static_cast<double>(*b.value));
             if (!bits) return r.error(where + ".value", bits.error().message);
             b.float_value = physical_value(*ms->second, *bits);
-        } else if (e["value"].is_number()) {
-            auto raw = r.raw_value(e["value"], *ms->second, where + ".value");
-            if (!raw) return raw.error();
-            b.value = *raw;
-        } else if (e["value"].is_string()) {
-            const std::string label = e["value"].get<std::string>();
-            for (const ValueLabel& l : ms->second->labels)
-                if (l.label == label) b.value = l.value;
-            if (!b.value) return r.error(where + ".value", "signal " + b.source.signal + " has no value labelled " + label);
-            // A float signal's label names the integer its float equals (cantools' choices).
-            if (ms->second->type != ValueType::integer) {
-                auto bits = encode_raw(*ms->second, static_cast<double>(*b.value));
-                if (!bits) return r.error(where + ".value", bits.error().message);
-                b.float_value = physical_value(*ms->second, *bits);
-                b.value.reset();
-            }
-        } else {
-            return r.error(where + ".value", "expected a raw value or one of the signal's labels");
+            b.value.reset();
         }
-        c.buttons.push_back(b);
+    } else {
+        return r.error(where + ".value", "expected a raw value or one of the signal's labels");
     }
+    c.buttons.push_back(b);
     return {};
 }
 
-// Poses: a message's position and orientation signals (PoseMapping).
-Status parse_poses(const ConfigReader& r, const json& poses, ChannelNames& channel, CanDeviceConfig& c) {
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-        const json& e = poses[i];
-        const std::string where = "poses[" + std::to_string(i) + "]";
-        PoseMapping p;
-        auto ch = channel(e, where);
-        if (!ch) return ch.error();
-        p.channel = *ch;
-        auto msg = r.string(e, "message", where);
-        if (!msg) return msg.error();
-        const Message* m = c.dbc.message(*msg);
-        if (!m) return r.error(where + ".message", "the DBC has no message " + *msg);
-        p.message = *msg;
-        bool any = false;
-        for (auto [key, into] : {std::pair{"position", &p.position}, {"orientation", &p.orientation}}) {
-            if (!e.contains(key)) continue;
-            const json& v = e[key];
-            if (!v.is_array() || v.size() != 3)
-                return r.error(where + "." + key, std::string("expected three signal names (") +
-                                                      (into == &p.position ? "x, y, z" : "yaw, pitch, roll") +
-                                                      "; \"\" for none)");
-            for (std::size_t k = 0; k < 3; ++k) {
-                if (!v[k].is_string()) return r.error(where + "." + key, "expected signal names");
-                const std::string s = v[k].get<std::string>();
-                if (!s.empty() && !m->signal(s)) return r.error(where + "." + key, "message " + *msg + " has no signal " + s);
-                if (!s.empty())
-                    if (Status one = r.single(*m, s, where + "." + key); !one) return one.error();
-                (*into)[k] = s;
-                any |= !s.empty();
-            }
+// A pose: a message's position and orientation signals (PoseMapping).
+Status parse_pose(const ConfigReader& r, const json& e, const std::string& where, ChannelNames& channel,
+                  CanDeviceConfig& c) {
+    PoseMapping p;
+    auto ch = channel(e, where);
+    if (!ch) return ch.error();
+    p.channel = *ch;
+    auto msg = r.string(e, "message", where);
+    if (!msg) return msg.error();
+    const Message* m = c.dbc.message(*msg);
+    if (!m) return r.error(where + ".message", "the DBC has no message " + *msg);
+    p.message = *msg;
+    bool any = false;
+    for (auto [key, into] : {std::pair{"position", &p.position}, {"orientation", &p.orientation}}) {
+        if (!e.contains(key)) continue;
+        const json& v = e[key];
+        if (!v.is_array() || v.size() != 3)
+            return r.error(where + "." + key, std::string("expected three signal names (") +
+                                                  (into == &p.position ? "x, y, z" : "yaw, pitch, roll") +
+                                                  "; \"\" for none)");
+        for (std::size_t k = 0; k < 3; ++k) {
+            if (!v[k].is_string()) return r.error(where + "." + key, "expected signal names");
+            const std::string s = v[k].get<std::string>();
+            if (!s.empty() && !m->signal(s)) return r.error(where + "." + key, "message " + *msg + " has no signal " + s);
+            if (!s.empty())
+                if (Status one = r.single(*m, s, where + "." + key); !one) return one.error();
+            (*into)[k] = s;
+            any |= !s.empty();
         }
-        if (!any) return r.error(where, "needs \"position\" or \"orientation\" signals");
-        c.poses.push_back(p);
     }
+    if (!any) return r.error(where, "needs \"position\" or \"orientation\" signals");
+    c.poses.push_back(p);
     return {};
 }
 
-// Outputs: a signal the runtime sets, each message sent with its other signals at their start values.
-Status parse_outputs(const ConfigReader& r, const json& outputs, CanDeviceConfig& c) {
-    for (std::size_t i = 0; i < outputs.size(); ++i) {
-        const json& e = outputs[i];
-        const std::string where = "outputs[" + std::to_string(i) + "]";
-        OutputMapping o;
-        auto name = r.string(e, "name", where);
-        if (!name) return name.error();
-        o.name = *name;
-        for (const auto& prev : c.outputs)
-            if (prev.name == o.name) return r.error(where + ".name", "\"" + o.name + "\" is used twice");
-        auto ms = r.resolve(c.dbc, e, where);
-        if (!ms) return ms.error();
-        if (ms->second->multiplexed) return r.error(where, "multiplexed signals cannot be outputs");
-        // The message goes out with every signal at its start value until set.
-        for (const Signal& s : ms->first->signals)
-            if (auto bits = start_bits(s); !bits) return r.error(where, "message " + ms->first->name + ": " + bits.error().message);
-        o.target = {ms->first->name, ms->second->name};
-        auto from = r.string(e, "from", where, false);
-        if (!from) return from.error();
-        o.from = *from;
-        c.outputs.push_back(o);
-    }
+// An output: a signal the runtime sets, its message sent with its other signals at their start values.
+Status parse_output(const ConfigReader& r, const json& e, const std::string& where, CanDeviceConfig& c) {
+    OutputMapping o;
+    auto name = r.string(e, "name", where);
+    if (!name) return name.error();
+    o.name = *name;
+    for (const auto& prev : c.outputs)
+        if (prev.name == o.name) return r.error(where + ".name", "\"" + o.name + "\" is used twice");
+    auto ms = r.resolve(c.dbc, e, where);
+    if (!ms) return ms.error();
+    if (ms->second->multiplexed) return r.error(where, "multiplexed signals cannot be outputs");
+    // The message goes out with every signal at its start value until set.
+    for (const Signal& s : ms->first->signals)
+        if (auto bits = start_bits(s); !bits) return r.error(where, "message " + ms->first->name + ": " + bits.error().message);
+    o.target = {ms->first->name, ms->second->name};
+    auto from = r.string(e, "from", where, false);
+    if (!from) return from.error();
+    o.from = *from;
+    c.outputs.push_back(o);
     return {};
 }
 
@@ -343,19 +339,20 @@ Result<CanDeviceConfig> parse_can_device(std::string_view text, const std::strin
         if (!j[key].is_array()) return r.error(key, "expected a list");
         return j[key];
     };
+    // The lists in this order, each entry checked as it is read.
     ChannelNames channel{r, {}};
-    auto axes = list("axes");
-    if (!axes) return axes.error();
-    if (Status s = parse_axes(r, *axes, channel, c); !s) return s.error();
-    auto buttons = list("buttons");
-    if (!buttons) return buttons.error();
-    if (Status s = parse_buttons(r, *buttons, channel, c); !s) return s.error();
-    auto poses = list("poses");
-    if (!poses) return poses.error();
-    if (Status s = parse_poses(r, *poses, channel, c); !s) return s.error();
-    auto outputs = list("outputs");
-    if (!outputs) return outputs.error();
-    if (Status s = parse_outputs(r, *outputs, c); !s) return s.error();
+    using EntryParser = std::function<Status(const json&, const std::string&)>;
+    const std::pair<const char*, EntryParser> lists[] = {
+        {"axes", [&](const json& e, const std::string& w) { return parse_axis(r, e, w, channel, c); }},
+        {"buttons", [&](const json& e, const std::string& w) { return parse_button(r, e, w, channel, c); }},
+        {"poses", [&](const json& e, const std::string& w) { return parse_pose(r, e, w, channel, c); }},
+        {"outputs", [&](const json& e, const std::string& w) { return parse_output(r, e, w, c); }},
+    };
+    for (const auto& [key, parse] : lists) {
+        auto entries = list(key);
+        if (!entries) return entries.error();
+        if (Status s = each_entry(*entries, key, parse); !s) return s.error();
+    }
     if (c.axes.empty() && c.buttons.empty() && c.poses.empty() && c.outputs.empty())
         return r.error("", "maps no signals: give axes, buttons, poses or outputs");
     return c;
