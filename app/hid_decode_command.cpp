@@ -201,6 +201,77 @@ nlohmann::json event_json(const hid::ReportDecoder& decoder, std::span<const std
     return e;
 }
 
+// The descriptor's report layouts as JSON, and a recording's events with --events; one line
+// when reports follow it from a node (`stream`).
+void print_json(const Input& in, const hid::Descriptor& desc, const hid::ReportDecoder& decoder, bool events,
+                bool stream) {
+    std::vector<std::int64_t> values(decoder.max_values());
+    nlohmann::json j = layout_json(desc);
+    if (events && in.recording) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& ev : in.events) {
+            nlohmann::json e = event_json(decoder, ev.data, values);
+            e["time"] = static_cast<double>(ev.t) * 1e-9;
+            list.push_back(std::move(e));
+        }
+        j["events"] = list;
+    }
+    std::printf("%s\n", stream ? j.dump().c_str() : j.dump(2).c_str());
+}
+
+// The items, the R: line and the layouts, and a recording's events each with its decoding.
+void print_text(const Input& in, const hid::Descriptor& desc, const hid::ReportDecoder& decoder, bool events) {
+    if (!in.name.empty()) std::printf("# %s\n", in.name.c_str());
+    std::printf("%s", hid::dump_items(desc).c_str());
+    std::string r = "R: " + std::to_string(in.descriptor.size());
+    for (std::uint8_t b : in.descriptor) {
+        r += ' ';
+        append_hex_byte(r, b);
+    }
+    std::printf("%s\n%s", r.c_str(), hid::dump_layout(desc).c_str());
+    if (events && in.recording) {
+        for (const auto& ev : in.events) {
+            std::printf("# %s\nE: %s\n", hid::describe_report(decoder, ev.data).c_str(),
+                        record::format_hid_event(ev.t, ev.data).c_str());
+        }
+    }
+}
+
+// A hidraw node with --events: decode reports as they come, until interrupted or gone; the
+// exit status.
+int stream_reports(int fd, const hid::ReportDecoder& decoder, const HidDecodeOptions& o) {
+    std::vector<std::int64_t> values(decoder.max_values());
+    install_stop_handlers();
+    std::vector<std::uint8_t> buf(16384);
+    int status = 0;
+    while (!stop_requested()) {
+        pollfd p{fd, POLLIN, 0};
+        const int n = ::poll(&p, 1, 200);
+        if (n < 0 && errno == EINTR) continue;
+        if (n == 0) continue;
+        const ssize_t got = ::read(fd, buf.data(), buf.size());
+        if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+        if (got <= 0) {
+            std::fprintf(stderr, "vergence: hid-decode: %s: %s\n", o.source.c_str(),
+                         got == 0 ? "end of input" : "the device is gone");
+            status = got == 0 ? 0 : 1;
+            break;
+        }
+        const std::span<const std::uint8_t> data(buf.data(), static_cast<std::size_t>(got));
+        if (o.json) std::printf("%s\n", event_json(decoder, data, values).dump().c_str());
+        else {
+            std::string hex;
+            for (std::uint8_t b : data) {
+                hex += ' ';
+                append_hex_byte(hex, b);
+            }
+            std::printf("# %s\n%zd%s\n", hid::describe_report(decoder, data).c_str(), got, hex.c_str());
+        }
+        std::fflush(stdout);
+    }
+    return status;
+}
+
 int run_hid_decode(const HidDecodeOptions& o) {
     if (o.device && *o.device < 0)
         return fail("hid-decode: --device " + std::to_string(*o.device) +
@@ -233,70 +304,15 @@ int run_hid_decode(const HidDecodeOptions& o) {
     }
     for (const std::string& w : desc->warnings) std::fprintf(stderr, "vergence: hid-decode: warning: %s\n", w.c_str());
     const hid::ReportDecoder decoder(*desc, hid::ReportType::input);
-    std::vector<std::int64_t> values(decoder.max_values());
 
-    if (o.json) {
-        nlohmann::json j = layout_json(*desc);
-        if (o.events && in->recording) {
-            nlohmann::json events = nlohmann::json::array();
-            for (const auto& ev : in->events) {
-                nlohmann::json e = event_json(decoder, ev.data, values);
-                e["time"] = static_cast<double>(ev.t) * 1e-9;
-                events.push_back(std::move(e));
-            }
-            j["events"] = events;
-        }
-        std::printf("%s\n", stream ? j.dump().c_str() : j.dump(2).c_str());
-    } else {
-        if (!in->name.empty()) std::printf("# %s\n", in->name.c_str());
-        std::printf("%s", hid::dump_items(*desc).c_str());
-        std::string r = "R: " + std::to_string(in->descriptor.size());
-        for (std::uint8_t b : in->descriptor) {
-            r += ' ';
-            append_hex_byte(r, b);
-        }
-        std::printf("%s\n%s", r.c_str(), hid::dump_layout(*desc).c_str());
-        if (o.events && in->recording) {
-            for (const auto& ev : in->events) {
-                std::printf("# %s\nE: %s\n", hid::describe_report(decoder, ev.data).c_str(),
-                            record::format_hid_event(ev.t, ev.data).c_str());
-            }
-        }
-    }
+    if (o.json) print_json(*in, *desc, decoder, o.events, stream);
+    else print_text(*in, *desc, decoder, o.events);
     std::fflush(stdout);
     if (!stream) {
         if (in->hidraw_fd >= 0) ::close(in->hidraw_fd);
         return 0;
     }
-    // A hidraw node with --events: decode reports as they come, until interrupted or gone.
-    install_stop_handlers();
-    std::vector<std::uint8_t> buf(16384);
-    int status = 0;
-    while (!stop_requested()) {
-        pollfd p{in->hidraw_fd, POLLIN, 0};
-        const int n = ::poll(&p, 1, 200);
-        if (n < 0 && errno == EINTR) continue;
-        if (n == 0) continue;
-        const ssize_t got = ::read(in->hidraw_fd, buf.data(), buf.size());
-        if (got < 0 && (errno == EINTR || errno == EAGAIN)) continue;
-        if (got <= 0) {
-            std::fprintf(stderr, "vergence: hid-decode: %s: %s\n", o.source.c_str(),
-                         got == 0 ? "end of input" : "the device is gone");
-            status = got == 0 ? 0 : 1;
-            break;
-        }
-        const std::span<const std::uint8_t> data(buf.data(), static_cast<std::size_t>(got));
-        if (o.json) std::printf("%s\n", event_json(decoder, data, values).dump().c_str());
-        else {
-            std::string hex;
-            for (std::uint8_t b : data) {
-                hex += ' ';
-                append_hex_byte(hex, b);
-            }
-            std::printf("# %s\n%zd%s\n", hid::describe_report(decoder, data).c_str(), got, hex.c_str());
-        }
-        std::fflush(stdout);
-    }
+    const int status = stream_reports(in->hidraw_fd, decoder, o);
     ::close(in->hidraw_fd);
     return status;
 }
