@@ -16,6 +16,12 @@ bool wait_for(Clock& clock, Time due, Duration timeout) {
     return due <= clock.now();
 }
 
+// A stream whose recording is over reads as a quiet device does: nothing, after the whole
+// `timeout`.
+void wait_out(Clock& clock, Duration timeout) {
+    if (timeout > 0) clock.sleep_until(clock.now() + timeout);
+}
+
 class ReplayHid final : public HidTransport {
 public:
     ReplayHid(HidDeviceInfo info, record::HidRecordedDevice rec, Clock& clock, Time start)
@@ -24,7 +30,7 @@ public:
     Result<std::vector<std::uint8_t>> report_descriptor() override { return rec_.descriptor; }
     Result<std::optional<HidReport>> read(Duration timeout) override {
         if (next_ >= rec_.events.size()) {
-            if (timeout > 0) clock_.sleep_until(clock_.now() + timeout);
+            wait_out(clock_, timeout);
             return std::optional<HidReport>();
         }
         const Time due = start_ + rec_.events[next_].t;
@@ -59,7 +65,7 @@ public:
     const std::string& name() const override { return name_; }
     Result<std::optional<PoseReading>> read(Duration timeout) override {
         if (next_ >= tr_.poses.size()) {
-            if (timeout > 0) clock_.sleep_until(clock_.now() + timeout);
+            wait_out(clock_, timeout);
             return std::optional<PoseReading>();
         }
         PoseSample s = tr_.poses[next_];
@@ -93,7 +99,7 @@ public:
             f.arrival = due;
             if (filters_pass(filters_, f)) return std::optional<CanFrame>(f);
         }
-        if (timeout > 0) clock_.sleep_until(clock_.now() + timeout);
+        wait_out(clock_, timeout);
         return std::optional<CanFrame>();
     }
     Status write(const CanFrame&) override { return {}; }
@@ -144,7 +150,7 @@ public:
     }
     Result<std::optional<UsbCompletion>> next_completion(Duration timeout) override {
         if (pending_.empty()) {
-            if (timeout > 0) clock_.sleep_until(clock_.now() + timeout);
+            wait_out(clock_, timeout);
             return std::optional<UsbCompletion>();
         }
         // The earliest recorded completion among those submitted.
