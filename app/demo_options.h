@@ -12,6 +12,10 @@
 #include "base/result.h"
 #include "stereo/output_mode.h"
 
+namespace vergence::devices::replay {
+class ReplaySource;
+}  // namespace vergence::devices::replay
+
 namespace vergence::app {
 
 enum class DisplayKind { automatic, headless, window };
@@ -62,6 +66,18 @@ inline constexpr const char* kSessionCanDevice = "can-device.json";
 // replay's come after the recorded ones).
 Result<DemoOptions> parse_demo_command(std::vector<std::string> words, const std::string& context,
                                        const std::vector<std::string>& typed);
+
+// How many frames a replay runs: those whose display time is at or before the session's end
+// at the replay's rate (frame n is shown at slot n + 1, runtime/frame_loop.h), at most
+// `frames` when that is not 0 (replay --frames). A finished session ends at its duration_s,
+// its last frame's display time: at the recorded rate, exactly the frames it ran, at another
+// rate the same length of time. A session cut short (SIGKILL, a crash) never wrote its end:
+// its streams say where it ended, and the replay says so once instead of freezing the head
+// for the rest of the command. A session written before sessions kept their frame count
+// (`frames` 0 with a duration) runs `frames`, its command's.
+// Defined in replay_command.cpp; run_demo asks it once the replay source is open.
+Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, std::int64_t frames, double rate_hz,
+                                   const std::string& dir);
 
 // Runs a demo (a recording with record_dir, a replay with replay_dir); the exit status.
 int run_demo(const DemoOptions& options);

@@ -36,47 +36,6 @@ using stereo::OutputMode;
 
 constexpr std::int64_t kDefaultHeadlessFrames = 180;
 
-// How many frames a replay runs: those whose display time is at or before the session's end
-// at the replay's rate (frame n is shown at slot n + 1, runtime/frame_loop.h), at most
-// `frames` when that is not 0 (replay --frames). A finished session ends at its duration_s,
-// its last frame's display time: at the recorded rate, exactly the frames it ran, at another
-// rate the same length of time. A session cut short (SIGKILL, a crash) never wrote its end:
-// its streams say where it ended, and the replay says so once instead of freezing the head
-// for the rest of the command. A session written before sessions kept their frame count
-// (`frames` 0 with a duration) runs `frames`, its command's.
-Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, std::int64_t frames, double rate_hz,
-                                   const std::string& dir) {
-    const devices::record::Session& s = replay.session();
-    if (s.finished() && s.frames == 0) return frames;
-    const Time end = s.finished() ? from_seconds(s.duration_s) : replay.duration();
-    const std::int64_t covered = grid_ticks_until(0, end, rate_hz) - 1;
-    const std::string ends = devices::record::format_seconds(end) + " s";
-    if (covered == 0 && !s.finished())
-        return Error{replay.last_stream() + " ends at " + ends +
-                     ": the session was cut short before its first frame was shown; there is nothing to replay"};
-    if (covered == 0) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "ends at %s, before the first frame at --rate %g is shown (at %.9g s); "
-                      "nothing to replay at this rate: give a higher --rate", ends.c_str(), rate_hz, 1 / rate_hz);
-        return Error{dir + "/session.json: the session " + buf};
-    }
-    if (frames != 0 && frames <= covered) return frames;
-    if (covered > kMaxFrames) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, " at %g Hz: %lld frames to the session's end at %s; a run has 1 to %lld frames: "
-                      "give --frames or a lower --rate", rate_hz, static_cast<long long>(covered), ends.c_str(),
-                      static_cast<long long>(kMaxFrames));
-        return Error{"replay " + dir + buf};
-    }
-    if (!s.finished()) {
-        char when[32];
-        std::snprintf(when, sizeof when, "%.3f", to_seconds(end));
-        std::fprintf(stderr, "vergence: warning: %s ends at %s s; the session was cut short: replaying %lld frames\n",
-                     replay.last_stream().c_str(), when, static_cast<long long>(covered));
-    }
-    return covered;
-}
-
 // What the options say of the scene, checked before anything opens; the error to print.
 std::optional<std::string> scene_problem(const DemoOptions& o, const sims::DemoInfo* info) {
     if (!info && o.scene != "gltf") {

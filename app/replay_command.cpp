@@ -1,6 +1,6 @@
 // `vergence replay DIR [--speed X | --max-speed] [--check FILE] [--write-expected FILE]
 // [demo flags]`: a recorded session's demo command run again with every device replayed
-// from its streams (the run itself is the demo's, demo_run.cpp).
+// from its streams (the run itself is the demo's, demo_run.cpp), to the session's end.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -12,7 +12,9 @@
 #include "app/commands.h"
 #include "app/demo_devices.h"
 #include "app/demo_options.h"
+#include "base/clock.h"
 #include "devices/record/session.h"
+#include "devices/replay/replay_source.h"
 
 namespace vergence::app {
 namespace {
@@ -59,6 +61,39 @@ int run_replay(const ReplayFlags& f, const std::vector<std::string>& typed) {
 }
 
 }  // namespace
+
+Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, std::int64_t frames, double rate_hz,
+                                   const std::string& dir) {
+    const devices::record::Session& s = replay.session();
+    if (s.finished() && s.frames == 0) return frames;
+    const Time end = s.finished() ? from_seconds(s.duration_s) : replay.duration();
+    const std::int64_t covered = grid_ticks_until(0, end, rate_hz) - 1;
+    const std::string ends = devices::record::format_seconds(end) + " s";
+    if (covered == 0 && !s.finished())
+        return Error{replay.last_stream() + " ends at " + ends +
+                     ": the session was cut short before its first frame was shown; there is nothing to replay"};
+    if (covered == 0) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "ends at %s, before the first frame at --rate %g is shown (at %.9g s); "
+                      "nothing to replay at this rate: give a higher --rate", ends.c_str(), rate_hz, 1 / rate_hz);
+        return Error{dir + "/session.json: the session " + buf};
+    }
+    if (frames != 0 && frames <= covered) return frames;
+    if (covered > kMaxFrames) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, " at %g Hz: %lld frames to the session's end at %s; a run has 1 to %lld frames: "
+                      "give --frames or a lower --rate", rate_hz, static_cast<long long>(covered), ends.c_str(),
+                      static_cast<long long>(kMaxFrames));
+        return Error{"replay " + dir + buf};
+    }
+    if (!s.finished()) {
+        char when[32];
+        std::snprintf(when, sizeof when, "%.3f", to_seconds(end));
+        std::fprintf(stderr, "vergence: warning: %s ends at %s s; the session was cut short: replaying %lld frames\n",
+                     replay.last_stream().c_str(), when, static_cast<long long>(covered));
+    }
+    return covered;
+}
 
 Command add_replay_command(CLI::App& cli) {
     auto f = std::make_shared<ReplayFlags>();
