@@ -2,17 +2,18 @@
 // every output: it begins a frame with the frame's predicted display time, asks for the views
 // to render (each an eye's pose and projection with the target to render it into), renders
 // them, and submits: compose, finish, read back what is kept, present. Implementations here:
-// headless (an EGL surfaceless context, frames read back to images;
-// headless_display.h) and a window (GLFW; window_display.h). The coming paths fit as new
-// files beside them:
-// - OpenXR (issue 16): begin_frame is xrWaitFrame and xrBeginFrame (its predicted display
-//   time is the one the loop latches at, converted to CLOCK_MONOTONIC); views() are
-//   xrLocateViews' poses and asymmetric FOVs at that time, their targets the acquired
-//   swapchain images; compose releases them and present is xrEndFrame with one projection
-//   layer (shouldRender false: no views, an empty submission).
+// headless (an EGL surfaceless context, frames read back to images; headless_display.h) and
+// a window (GLFW; window_display.h). The coming paths fit as new files beside them:
+// - OpenXR (issue 16): xrWaitFrame's predicted display time (converted to CLOCK_MONOTONIC)
+//   becomes the loop's T, so that display paces the loop and hands it T (a FrameLoop change
+//   that path brings); begin_frame is xrBeginFrame; views() are xrLocateViews' poses and
+//   asymmetric FOVs at T, their targets the acquired swapchain images; compose releases them
+//   and present is xrEndFrame with one projection layer (shouldRender false: no views, an
+//   empty submission); set_output_mode has nothing to set.
 // - Multi-screen (issue 18): views() makes each screen's eyes from the one head pose with a
-//   rig per screen (Kooima's frustum from its corners), its targets per screen; compose and
-//   present do each screen's output mode and window or image folder.
+//   rig per screen (Kooima's frustum from its corners), each with its targets; compose and
+//   present do each screen's output mode into its window or image folder, and the read-back
+//   names its screen.
 // A view carries a pose, never a device: runtime/ knows no devices/.
 #pragma once
 
