@@ -1,6 +1,8 @@
 #include "app/demo_controls.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <utility>
 
 #include <glm/gtc/quaternion.hpp>
@@ -8,43 +10,46 @@
 namespace vergence::app {
 
 ControllerPresses ControllerMapping::presses(const devices::DeviceProxy& c) {
-    // Generic gamepads number their buttons; Sony's and Xbox pads have names.
-    const bool b1 = c.button("button 1") || c.button("cross") || c.button("a"),
-               b2 = c.button("button 2") || c.button("square") || c.button("x"),
-               b3 = c.button("button 3") || c.button("triangle") || c.button("y");
-    const ControllerPresses p{b1 && !buttons_[0], b2 && !buttons_[1], b3 && !buttons_[2]};
-    buttons_ = {b1, b2, b3};
+    using devices::GamepadButton;
+    const bool a = c.pressed(GamepadButton::a), x = c.pressed(GamepadButton::x), y = c.pressed(GamepadButton::y);
+    const ControllerPresses p{a && !buttons_[0], x && !buttons_[1], y && !buttons_[2]};
+    buttons_ = {a, x, y};
     return p;
 }
 
+// A trigger holds its manipulation past half way (a generic pad's trigger button is 0 or 1).
 HeldManipulation ControllerMapping::held(const devices::DeviceProxy& c) {
+    using devices::GamepadAxis;
+    using devices::GamepadButton;
     using interaction::Manipulation;
-    static constexpr std::array<std::pair<const char*, Manipulation>, 10> kHandButtons{{
-        {"button 5", Manipulation::grab},      {"l1", Manipulation::grab},      {"lb", Manipulation::grab},
-        {"button 6", Manipulation::translate}, {"r1", Manipulation::translate}, {"rb", Manipulation::translate},
-        {"button 7", Manipulation::rotate},    {"l2 button", Manipulation::rotate},
-        {"button 8", Manipulation::zoom},      {"r2 button", Manipulation::zoom}}};
+    const std::pair<std::optional<devices::Sample>, bool> controls[] = {
+        {c.last(GamepadButton::leftshoulder), c.pressed(GamepadButton::leftshoulder)},
+        {c.last(GamepadButton::rightshoulder), c.pressed(GamepadButton::rightshoulder)},
+        {c.last(GamepadAxis::lefttrigger), c.value(GamepadAxis::lefttrigger) > 0.5},
+        {c.last(GamepadAxis::righttrigger), c.value(GamepadAxis::righttrigger) > 0.5}};
+    constexpr Manipulation kHeld[] = {Manipulation::grab, Manipulation::translate, Manipulation::rotate,
+                                      Manipulation::zoom};
     HeldManipulation h;
-    for (const auto& [name, m] : kHandButtons) {
-        const auto s = c.last(name);
-        if (!s || s->kind != devices::ChannelKind::button) continue;
-        h.since = std::max(h.since, s->arrival);
-        if (s->value != 0 && h.held == Manipulation::none) h.held = m;
+    for (std::size_t i = 0; i < std::size(controls); ++i) {
+        const auto& [last, held] = controls[i];
+        if (!last) continue;
+        h.since = std::max(h.since, last->arrival);
+        if (held && h.held == Manipulation::none) h.held = kHeld[i];
     }
     return h;
 }
 
-// Controller axes fly the viewer: x strafes, y moves forward (stick up is negative), rz (a
-// Sony pad's right stick) turns; a wheel and pedals drive instead, and a 3D mouse's
-// navigation twist moves and turns directly.
+// The left stick flies the viewer (x strafes, y moves forward: stick up is negative), the
+// right stick's x turns; a wheel and pedals drive instead, and a 3D mouse's navigation twist
+// moves and turns directly.
 std::optional<FlyCommand> ControllerMapping::fly(const devices::DeviceProxy& c) {
     if (!c.connected()) return std::nullopt;
-    auto axis = [&](const char* a, const char* b) { return c.axis(a).value_or(c.axis(b).value_or(0)); };
     // A device whose messages stopped (a CAN bus gone quiet) steers nothing.
     if (c.status().rfind("stale", 0) == 0) return std::nullopt;
     FlyCommand f;
-    f.move = {axis("x", "left x"), 0, axis("y", "left y")};
-    f.yaw_rate = -axis("rz", "right x");
+    using devices::GamepadAxis;
+    f.move = {c.value(GamepadAxis::leftx), 0, c.value(GamepadAxis::lefty)};
+    f.yaw_rate = -c.value(GamepadAxis::rightx);
     if (const auto steering = c.axis("steering")) {
         // A wheel and pedals: the wheel turns the view (right is clockwise from above),
         // the throttle drives forward and the brake backs off.

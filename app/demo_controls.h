@@ -1,7 +1,10 @@
-// The demo's controls: what a controller asks of the demo (its buttons switch the stereo and
-// the IPD, hold a manipulation for the tracked hand, its axes fly the viewer; a wheel and
-// pedals drive, a 3D mouse moves and turns), and what the demo sends back to a device's
-// outputs (a CAN description's "from": the head pose, a wheel's centring torque).
+// The demo's controls: what a controller asks of the demo, bound in the standard gamepad
+// vocabulary (devices/gamepad.h) whatever pad it is: a switches the stereo output mode, x and
+// y take the IPD down and up a millimetre, the left and right shoulders hold grab and
+// translate and the left and right triggers rotate and zoom for the tracked hand, the left
+// stick flies and the right stick's x turns the viewer; a wheel and pedals drive, a 3D
+// mouse's navigation moves and turns. And what the demo sends back to a device's outputs (a
+// CAN description's "from": the head pose, a wheel's centring torque).
 #pragma once
 
 #include <array>
@@ -42,7 +45,8 @@ class ControllerMapping {
 public:
     // The buttons pressed since the last call (a held button counts once).
     ControllerPresses presses(const devices::DeviceProxy& c);
-    // The first held of grab, translate, rotate and zoom.
+    // The first held of grab (left shoulder), translate (right shoulder), rotate (left trigger)
+    // and zoom (right trigger).
     static HeldManipulation held(const devices::DeviceProxy& c);
     // The fly command now; none when the controller is away or stale (a CAN bus gone quiet).
     static std::optional<FlyCommand> fly(const devices::DeviceProxy& c);
