@@ -1,6 +1,7 @@
 #include "devices/gamepad.h"
 
 #include <algorithm>
+#include <iterator>
 #include <string>
 
 namespace vergence::devices {
@@ -37,6 +38,33 @@ std::vector<ChannelInfo> gamepad_channels(std::string_view left_trigger, std::st
     c.push_back({ChannelKind::axis, "hat x", "", -1, 1});
     c.push_back({ChannelKind::axis, "hat y", "", -1, 1});
     return c;
+}
+
+namespace {
+
+constexpr GamepadBinding kNumbered[] = {
+    {"a", "button 1"},           {"x", "button 2"},           {"y", "button 3"},
+    {"b", "button 4"},           {"leftshoulder", "button 5"}, {"rightshoulder", "button 6"},
+    {"lefttrigger", "button 7"}, {"righttrigger", "button 8"}, {"back", "button 9"},
+    {"start", "button 10"},      {"leftstick", "button 11"},   {"rightstick", "button 12"},
+    {"dpup", "hat y", -1},       {"dpdown", "hat y", 1},       {"dpleft", "hat x", -1},
+    {"dpright", "hat x", 1},     {"leftx", "x"},               {"lefty", "y"},
+    {"rightx", "rz"},            {"righty", "z"},
+};
+
+}  // namespace
+
+std::span<const GamepadBinding> numbered_gamepad_table() { return kNumbered; }
+std::span<const GamepadBinding> described_gamepad_table() {
+    // Each control under its own name first (the first binding whose channel exists wins).
+    static const std::vector<GamepadBinding> table = [] {
+        std::vector<GamepadBinding> t;
+        for (std::string_view n : kButtonNames) t.push_back({n, n});
+        for (std::string_view n : kAxisNames) t.push_back({n, n});
+        t.insert(t.end(), std::begin(kNumbered), std::end(kNumbered));
+        return t;
+    }();
+    return table;
 }
 
 GamepadLayout::GamepadLayout(std::span<const GamepadBinding> table, const std::vector<ChannelInfo>& channels) {

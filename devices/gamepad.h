@@ -45,6 +45,17 @@ struct GamepadBinding {
     int sign = 0;
 };
 
+// The table of a pad whose channels are numbered as the HID Button page and named as the
+// Generic Desktop axes (the generic HID driver's channels; the layout of Vergence's simulated
+// gamepad): buttons 1 to 4 are a, x, y, b, 5 and 6 the shoulders, 7 and 8 the triggers (as
+// 0 or 1), 9 and 10 back and start, 11 and 12 the sticks' clicks; x and y the left stick, rz
+// and z the right one; the hat the dpad.
+std::span<const GamepadBinding> numbered_gamepad_table();
+// The table of a device whose channels its user named (a CAN device's description): a
+// channel named after a control ("a", "leftx", "dpup") is that control, and otherwise the
+// numbered names above apply ("button 1" is a).
+std::span<const GamepadBinding> described_gamepad_table();
+
 // A driver's table resolved against its channels: for each control, the channel it reads.
 class GamepadLayout {
 public:

@@ -56,6 +56,9 @@ CanDevice::CanDevice(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceC
     : Device(d, "can-dbc", channels_of(*config), 4096), config_(std::move(config)), transport_(std::move(t)),
       clock_(clock) {
     const CanDeviceConfig& c = *config_;
+    // Channels the description names after gamepad controls, or numbered as a generic pad's,
+    // are those controls (devices/gamepad.h): the example wheel's paddles are buttons 1 and 3.
+    set_gamepad(described_gamepad_table());
     raw_channel_ = channel_index("frame");
     const Time now = clock_.now();
     for (const Message* m : c.input_messages()) {

@@ -113,23 +113,6 @@ Plan plan(const Descriptor& desc, bool multi_axis) {
     return p;
 }
 
-// The standard gamepad controls (devices/gamepad.h) of a generic pad, read from the Button
-// page by number and the Generic Desktop axes (the layout of Vergence's simulated gamepad and
-// of most DirectInput-style pads): buttons 1 to 4 are a, x, y, b (bottom, left, top, right),
-// 5 and 6 the shoulders, 7 and 8 the triggers (as buttons), 9 and 10 back and start, 11 and
-// 12 the sticks' clicks; X and Y the left stick, Rz and Z the right one. A multi-axis
-// controller (a SpaceMouse) publishes the same table: its axes are its navigation pose, and
-// its buttons count from 1.
-constexpr GamepadBinding kGenericGamepad[] = {
-    {"a", "button 1"},           {"x", "button 2"},           {"y", "button 3"},
-    {"b", "button 4"},           {"leftshoulder", "button 5"}, {"rightshoulder", "button 6"},
-    {"lefttrigger", "button 7"}, {"righttrigger", "button 8"}, {"back", "button 9"},
-    {"start", "button 10"},      {"leftstick", "button 11"},   {"rightstick", "button 12"},
-    {"dpup", "hat y", -1},       {"dpdown", "hat y", 1},       {"dpleft", "hat x", -1},
-    {"dpright", "hat x", 1},     {"leftx", "x"},               {"lefty", "y"},
-    {"rightx", "rz"},            {"righty", "z"},
-};
-
 class GenericDevice final : public HidDevice {
 public:
     GenericDevice(const DeviceDescriptor& d, std::string driver, std::unique_ptr<HidTransport> t,
@@ -141,7 +124,10 @@ public:
             m.value = r->fields[m.field].first + m.element;
             by_report_[m.report_id].push_back(m);
         }
-        set_gamepad(kGenericGamepad);
+        // The standard gamepad controls by button number and axis name (devices/gamepad.h). A
+        // multi-axis controller (a 3D mouse) publishes the same table: its axes are its
+        // navigation pose too, and its buttons count from 1.
+        set_gamepad(numbered_gamepad_table());
     }
 
 private:

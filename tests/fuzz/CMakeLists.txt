@@ -76,7 +76,7 @@ vergence_fuzz(fuzz_candump
 vergence_fuzz(fuzz_can_device
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_can_device.cpp ${PROJECT_SOURCE_DIR}/devices/can/can_description.cpp
           ${PROJECT_SOURCE_DIR}/devices/can/can_device.cpp
-          ${PROJECT_SOURCE_DIR}/devices/device.cpp ${PROJECT_SOURCE_DIR}/devices/can/socketcan.cpp
+          ${PROJECT_SOURCE_DIR}/devices/device.cpp ${PROJECT_SOURCE_DIR}/devices/gamepad.cpp ${PROJECT_SOURCE_DIR}/devices/can/socketcan.cpp
           ${PROJECT_SOURCE_DIR}/devices/can/dbc.cpp ${PROJECT_SOURCE_DIR}/devices/can/dbc_codec.cpp
           ${PROJECT_SOURCE_DIR}/devices/can_transport.cpp ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
           ${PROJECT_SOURCE_DIR}/base/input_file.cpp ${PROJECT_SOURCE_DIR}/base/json_nesting.cpp ${PROJECT_SOURCE_DIR}/base/clock.cpp

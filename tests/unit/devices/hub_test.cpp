@@ -158,6 +158,20 @@ TEST(Gamepad, AHalfAxisPressesPastHalfWayAndATableSkipsMissingChannels) {
     EXPECT_TRUE(GamepadLayout({}, channels).empty());
 }
 
+// A described device (a CAN description names its channels): a channel named after a control
+// is that control, before the numbered names; a numbered channel still counts.
+TEST(Gamepad, ADescribedDeviceTakesControlNamesThenNumberedOnes) {
+    const std::vector<ChannelInfo> channels = {{ChannelKind::button, "button 1", "", 0, 1},
+                                               {ChannelKind::button, "a", "", 0, 1},
+                                               {ChannelKind::button, "button 3", "", 0, 1},
+                                               {ChannelKind::axis, "steering", "", -1, 1}};
+    const GamepadLayout g(described_gamepad_table(), channels);
+    EXPECT_EQ(g.button(GamepadButton::a).channel, 1);
+    EXPECT_EQ(g.button(GamepadButton::y).channel, 2);  // button 3 is y
+    EXPECT_EQ(g.button(GamepadButton::x).channel, -1);
+    EXPECT_EQ(g.axis(GamepadAxis::leftx).channel, -1);  // a wheel's steering is no stick
+}
+
 // A driver that makes devices which only say who made them, and one that bursts samples.
 struct TagDriver final : Driver {
     std::string tag;
