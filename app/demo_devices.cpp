@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "devices/can/socketcan.h"
+#include "devices/device_identity.h"
 #include "devices/hid/hid_drivers.h"
 #include "devices/hid/hidraw_node.h"
 #include "devices/hid/hidraw_source.h"
@@ -92,7 +93,7 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         };
         ho.role_of = [=](const devices::DeviceDescriptor& d) {
             if (hid_tracker && !tracker_path.empty()) return std::string(d.path == tracker_path ? "head" : "controller");
-            return std::string(d.vendor == devices::hid::kOculusVendor ? "head" : "controller");
+            return devices::default_role(d);
         };
         // A node named is needed now (the reason it cannot be opened, the udev rule for
         // permissions); a device picked by kind may come later, by hotplug.
@@ -190,15 +191,8 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         sims::SimulatedHidConfig cfg = sims::controller_config(std::move(*script));
         auto probe = sims::SimulatedHidTransport::create(cfg, clock, epoch);
         if (!probe) return probe.error();
-        devices::DeviceDescriptor d;
-        d.path = cfg.info.path;
-        d.name = cfg.info.name;
-        d.serial = cfg.info.serial;
+        devices::DeviceDescriptor d = devices::hid_descriptor(cfg.info);
         d.role = "controller";
-        d.transport = devices::TransportKind::hid;
-        d.bus = cfg.info.bus;
-        d.vendor = cfg.info.vendor;
-        d.product = cfg.info.product;
         d.usage_page = 0x01;
         d.usage = 0x05;
         sim->add(d, [cfg, &clock, epoch]() -> Result<devices::Transport> {

@@ -12,6 +12,7 @@
 #include "base/input_file.h"
 #include "base/json_nesting.h"
 #include "devices/can/can_device.h"
+#include "devices/device_identity.h"
 #include "devices/hid/hid_drivers.h"
 #include "base/text_lines.h"
 #include "devices/hid/hidraw_source.h"
@@ -104,20 +105,16 @@ int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
                                     {"unit", c.unit},
                                     {"min", c.min},
                                     {"max", c.max}});
-            j["devices"].push_back({{"path", d.descriptor.path},
-                                    {"name", d.descriptor.name},
-                                    {"transport", std::string(devices::transport_kind_name(d.descriptor.transport))},
-                                    {"bus", d.descriptor.bus},
-                                    {"vendor", d.descriptor.vendor},
-                                    {"product", d.descriptor.product},
-                                    {"serial", d.descriptor.serial},
-                                    {"role", d.descriptor.role},
-                                    {"source", d.descriptor.source},
-                                    {"driver", d.driver},
-                                    {"state", "connected"},
-                                    {"channels", channels},
-                                    {"samples", d.samples},
-                                    {"overflows", d.overflows}});
+            nlohmann::json entry;
+            devices::for_each_identity_field(d.descriptor, "transport",
+                                             [&](std::string_view k, const auto& v) { entry[std::string(k)] = v; });
+            entry["source"] = d.descriptor.source;
+            entry["driver"] = d.driver;
+            entry["state"] = "connected";
+            entry["channels"] = channels;
+            entry["samples"] = d.samples;
+            entry["overflows"] = d.overflows;
+            j["devices"].push_back(std::move(entry));
         }
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
