@@ -22,11 +22,11 @@
 #include "base/clock.h"
 #include "base/input_file.h"
 #include "base/stop_request.h"
+#include "base/text_lines.h"
 #include "devices/can/dbc.h"
 #include "devices/can/dbc_codec.h"
 #include "devices/can/socketcan.h"
 #include "devices/record/candump.h"
-#include "base/text_lines.h"
 
 namespace vergence::app {
 namespace {
@@ -34,13 +34,12 @@ namespace {
 // The paths and interface as typed (absent when not given), checked by run_can_decode: an
 // empty one is an error.
 struct CanDecodeOptions {
-    std::optional<std::string> dbc;    // optional: without it, the frames only
-    std::optional<std::string> log;    // a candump -l log, "-" for standard input (the default)
+    std::optional<std::string> dbc;  // optional: without it, the frames only
+    std::optional<std::string> log;  // a candump -l log, "-" for standard input (the default)
     std::optional<std::string> iface;  // or a live SocketCAN interface
     bool json = false;
     long long count = -1;  // stop after this many frames (-1: the whole log; live, until interrupted)
 };
-
 
 namespace can = devices::can;
 using devices::CanFrame;
@@ -98,7 +97,8 @@ std::string json_line(const can::DecodedMessage* d, std::int64_t t_ns, const std
     return line + ",\"signals\":{" + signals + "},\"labels\":{" + labels + "}}";
 }
 
-void print_frame(const can::Database* db, std::int64_t t_ns, const std::string& iface, const CanFrame& f, bool as_json) {
+void print_frame(const can::Database* db, std::int64_t t_ns, const std::string& iface, const CanFrame& f,
+                 bool as_json) {
     std::optional<can::DecodedMessage> d;
     if (db) d = can::decode_frame(*db, f);
     if (as_json) {
@@ -129,7 +129,8 @@ void print_frame(const can::Database* db, std::int64_t t_ns, const std::string& 
 Result<std::string> read_standard_input() {
     struct stat st {};
     if (::fstat(0, &st) == 0 && S_ISDIR(st.st_mode))
-        return Error{"can-decode: standard input is a directory: give a candump -l log with --log FILE or on standard input"};
+        return Error{
+            "can-decode: standard input is a directory: give a candump -l log with --log FILE or on standard input"};
     std::string text(std::istreambuf_iterator<char>(std::cin), {});
     if (std::cin.bad()) return Error{"can-decode: standard input could not be read to its end"};
     return text;
@@ -177,7 +178,8 @@ int run_can_decode(const CanDecodeOptions& o) {
     if (o.iface && !can::valid_interface_name(*o.iface))
         return fail("can-decode: --iface '" + *o.iface + "' is not an interface name (" + can::kInterfaceNameRule +
                     "; `ip link show` lists them)");
-    if (o.count < -1) return fail("can-decode: --count " + std::to_string(o.count) + ": expected a number of frames, 0 or more");
+    if (o.count < -1)
+        return fail("can-decode: --count " + std::to_string(o.count) + ": expected a number of frames, 0 or more");
     const std::uint64_t count = o.count < 0 ? ~0ull : static_cast<std::uint64_t>(o.count);
     std::optional<can::Database> db;
     if (o.dbc) {
@@ -195,8 +197,10 @@ int run_can_decode(const CanDecodeOptions& o) {
 Command add_can_decode_command(CLI::App& cli) {
     auto s = std::make_shared<TypedOptions<CanDecodeOptions>>();
     CanDecodeOptions& can_decode = s->options;
-    auto* cd = cli.add_subcommand("can-decode", "Decode CAN frames from a candump log or a live interface through a DBC");
-    cd->add_option("--dbc", can_decode.dbc, "The DBC file that says what the frames mean (without it: the frames only)");
+    auto* cd =
+        cli.add_subcommand("can-decode", "Decode CAN frames from a candump log or a live interface through a DBC");
+    cd->add_option("--dbc", can_decode.dbc,
+                   "The DBC file that says what the frames mean (without it: the frames only)");
     auto* cd_log = cd->add_option("--log", can_decode.log, "A candump -l log (- for standard input; the default)");
     cd->add_option("--iface", can_decode.iface, "A live SocketCAN interface (vcan0, can0)")->excludes(cd_log);
     cd->add_flag("--json", can_decode.json, "One JSON object per frame (docs/FORMATS.md)");

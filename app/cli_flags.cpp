@@ -17,12 +17,13 @@ std::string format(double v) {
 
 CLI::Option* NumericFlags::number(CLI::App& app, const std::string& flag, double& target, NumberRange range,
                                   const std::string& help) {
-    return add(app, flag, help, "NUMBER", format(target), [&target, range](const std::string& f, const std::string& t) -> Status {
-        auto v = parse_number(f, t, range);
-        if (!v) return v.error();
-        target = *v;
-        return {};
-    });
+    return add(app, flag, help, "NUMBER", format(target),
+               [&target, range](const std::string& f, const std::string& t) -> Status {
+                   auto v = parse_number(f, t, range);
+                   if (!v) return v.error();
+                   target = *v;
+                   return {};
+               });
 }
 
 CLI::Option* NumericFlags::number(CLI::App& app, const std::string& flag, std::optional<double>& target,
@@ -49,7 +50,8 @@ CLI::Option* NumericFlags::add(CLI::App& app, const std::string& flag, const std
     e.store = std::move(store);
     // A flag given twice takes the last value, so that replay can override what a
     // session recorded.
-    e.option = app.add_option(flag, e.text, help)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)->type_name(type);
+    e.option =
+        app.add_option(flag, e.text, help)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)->type_name(type);
     if (!shown.empty()) e.option->default_str(shown);
     return e.option;
 }

@@ -33,12 +33,13 @@ public:
     template <class Int>
     CLI::Option* whole(CLI::App& app, const std::string& flag, Int& target, std::int64_t min, std::int64_t max,
                        const std::string& help) {
-        return add(app, flag, help, "INT", "", [&target, min, max](const std::string& f, const std::string& t) -> Status {
-            auto v = parse_whole_number(f, t, min, max);
-            if (!v) return v.error();
-            target = static_cast<Int>(*v);
-            return {};
-        });
+        return add(app, flag, help, "INT", "",
+                   [&target, min, max](const std::string& f, const std::string& t) -> Status {
+                       auto v = parse_whole_number(f, t, min, max);
+                       if (!v) return v.error();
+                       target = static_cast<Int>(*v);
+                       return {};
+                   });
     }
     // Converts every flag that was given; the first error.
     Status check() const;

@@ -13,17 +13,17 @@ namespace vergence::app {
 
 struct Command {
     CLI::App* app = nullptr;  // the subcommand: true when it was given
-    std::function<int()> run; // checks what the parse left (numbers, files) and runs; the exit status
+    std::function<int()> run;  // checks what the parse left (numbers, files) and runs; the exit status
 };
 
-Command add_demo_command(CLI::App& cli);        // demo_command.cpp
-Command add_rig_command(CLI::App& cli);         // rig_command.cpp
-Command add_record_command(CLI::App& cli);      // record_command.cpp
-Command add_replay_command(CLI::App& cli);      // replay_command.cpp
-Command add_devices_command(CLI::App& cli);     // devices_command.cpp
+Command add_demo_command(CLI::App& cli);  // demo_command.cpp
+Command add_rig_command(CLI::App& cli);  // rig_command.cpp
+Command add_record_command(CLI::App& cli);  // record_command.cpp
+Command add_replay_command(CLI::App& cli);  // replay_command.cpp
+Command add_devices_command(CLI::App& cli);  // devices_command.cpp
 Command add_hid_decode_command(CLI::App& cli);  // hid_decode_command.cpp
 Command add_can_decode_command(CLI::App& cli);  // can_decode_command.cpp
-Command add_skin_command(CLI::App& cli);        // skin_command.cpp
-Command add_pick_command(CLI::App& cli);        // pick_command.cpp
+Command add_skin_command(CLI::App& cli);  // skin_command.cpp
+Command add_pick_command(CLI::App& cli);  // pick_command.cpp
 
 }  // namespace vergence::app

@@ -22,7 +22,8 @@ Status DemoAudio::mix(std::int64_t index, const runtime::Scene& scene) {
         const glm::dmat4 m = s.at ? runtime::world_matrix(*s.at) : glm::dmat4(1.0);
         audio_->sound(i).position = glm::dvec3(m * glm::dvec4(s.sound.position, 1.0));
     }
-    const auto until = static_cast<std::uint64_t>(std::llround(static_cast<double>(index + 1) * audio_->rate() / display_rate_hz_));
+    const auto until =
+        static_cast<std::uint64_t>(std::llround(static_cast<double>(index + 1) * audio_->rate() / display_rate_hz_));
     if (until <= mixed_) return {};
     samples_.clear();
     audio_->render(static_cast<std::size_t>(until - mixed_), samples_);

@@ -33,7 +33,8 @@ DemoClient::DemoClient(DemoSetup setup)
     : o_(setup.options), epoch_(setup.epoch), demo_(std::move(setup.demo)), devices_(setup.devices),
       rig_(std::move(setup.rig)), display_(setup.display), renderer_(std::move(setup.renderer)),
       out_(std::move(setup.out)), stopwatch_(setup.stopwatch), mode_(o_.mode), auto_parallax_(o_.auto_parallax),
-      rest_distance_m_(setup.screen_distance_m), keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
+      rest_distance_m_(setup.screen_distance_m),
+      keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
       summary_(out_ ? FrameSummary::kUnbounded : FrameSummary::kDefaultCapacity), audio_(std::move(setup.audio)),
       progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {}
 
@@ -60,7 +61,8 @@ void DemoClient::fixed_update(std::int64_t step, Time t, double dt) {
     } else {
         pointers_.update(step, t, demo_, *devices_.hand, nullptr);
     }
-    demo_.scene->update(t - epoch_);  // then the scene animates (and tests collisions); its time counts from the run's start
+    demo_.scene->update(
+        t - epoch_);  // then the scene animates (and tests collisions); its time counts from the run's start
     fly(dt);
     update_ns_ += thread_cpu_time() - t0;
 }
@@ -175,7 +177,8 @@ stereo::ParallaxViewing DemoClient::check_parallax(const devices::PoseSample& he
     screen_distance_m_ = viewing.screen_distance_m;
     viewing.screen_width_m = rig_.screen().width_m();
     viewing.screen_width_px = o_.size.width;
-    const auto range = runtime::visible_depth_range(items_, eyes.centre.view * tracking_from_world, eyes.centre.frustum);
+    const auto range =
+        runtime::visible_depth_range(items_, eyes.centre.view * tracking_from_world, eyes.centre.frustum);
     if (auto_parallax_ && range) {
         const double e = stereo::fit_eye_separation(viewing, range->near_m, range->far_m, budget_);
         rig_.set_separation_scale(rig_.ipd() > 0 ? std::clamp(e / rig_.ipd(), 1e-3, 1.0) : 1.0);
@@ -210,8 +213,7 @@ void DemoClient::render(const devices::PoseSample& head, const stereo::EyeViews&
                         runtime::FrameRecord& rec, FrameClock& clock) {
     display_->set_output_mode(mode_);
     const glm::dmat4 tracking_from_world = demo_.platform.tracking_from_world();
-    const std::span<const runtime::View> views =
-        display_->views({head.pose.position, head.pose.orientation, eyes});
+    const std::span<const runtime::View> views = display_->views({head.pose.position, head.pose.orientation, eyes});
     for (const runtime::View& v : views) {
         runtime::EyeCamera cam;
         cam.view_from_world = v.eye.view * tracking_from_world;

@@ -48,14 +48,14 @@ struct DemoSetup {
     sims::DemoScene demo;
     DemoDevices& devices;
     stereo::StereoRig rig;
-    runtime::Display* display = nullptr;          // null: --no-render
+    runtime::Display* display = nullptr;  // null: --no-render
     std::unique_ptr<runtime::Renderer> renderer;  // with a display
-    std::optional<OutputDir> out;                 // frames and stats.json go here
-    Clock& stopwatch;                             // the frame's wall-clock times
-    std::int64_t frame_count = 0;                 // for the progress bar
-    Time epoch = 0;                               // the run's start: scene time 0
-    double screen_distance_m = 0;                 // where the head rests before a tracker speaks
-    std::unique_ptr<DemoAudio> audio;             // --audio
+    std::optional<OutputDir> out;  // frames and stats.json go here
+    Clock& stopwatch;  // the frame's wall-clock times
+    std::int64_t frame_count = 0;  // for the progress bar
+    Time epoch = 0;  // the run's start: scene time 0
+    double screen_distance_m = 0;  // where the head rests before a tracker speaks
+    std::unique_ptr<DemoAudio> audio;  // --audio
 };
 
 class DemoClient final : public runtime::FrameClient {
@@ -121,7 +121,7 @@ private:
     DeviceOutputs device_outputs_;
     DemoPointers pointers_;
     std::unique_ptr<DemoAudio> audio_;
-    glm::dvec3 centre_eye_{0.0};       // tracking space, at the last frame
+    glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
     double pixels_per_radian_ = 1000;  // of an eye image at the centre eye, at the last frame
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;

@@ -39,18 +39,29 @@ void add_demo_options(CLI::App& d, DemoOptions& demo, DemoFlags& f) {
     f.numbers.number(d, "--convergence", demo.convergence_m, kConvergenceRange,
                      "Zero-parallax distance from the eyes, m (default: the screen)");
     last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
-    last(d.add_option("--tracker", demo.tracker, "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
+    last(d.add_option(
+              "--tracker", demo.tracker,
+              "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
              ->capture_default_str());
-    last(d.add_option("--controller", demo.controller, "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
-    last(d.add_option("--hand", demo.hand, "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, seconds from the start); it points, and the controller's buttons 5-8 grab, translate, rotate and zoom what it points at"));
-    last(d.add_option("--can", demo.can_device, "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
-    last(d.add_option("--can-log", demo.can_log, "With --can: play this candump log on the device's interface instead of the live bus"));
+    last(d.add_option("--controller", demo.controller,
+                      "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
+                      "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
+    last(d.add_option(
+        "--hand", demo.hand,
+        "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, seconds from the start); "
+        "it points, and the controller's buttons 5-8 grab, translate, rotate and zoom what it points at"));
+    last(d.add_option("--can", demo.can_device,
+                      "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
+    last(d.add_option("--can-log", demo.can_log,
+                      "With --can: play this candump log on the device's interface instead of the live bus"));
     last(d.add_option("--model", demo.model, "demo gltf: a glTF 2.0 model (.gltf or .glb)"));
     last(d.add_option("--clip", demo.clip, "demo gltf: the animation to play (default: the model's first)"));
-    last(d.add_option("--skinning", demo.skinning, "demo gltf: lbs (linear blend, on the GPU) or dqs (dual quaternion, on the CPU)")
+    last(d.add_option("--skinning", demo.skinning,
+                      "demo gltf: lbs (linear blend, on the GPU) or dqs (dual quaternion, on the CPU)")
              ->check(CLI::IsMember({"lbs", "dqs"})));
     last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
-    f.numbers.whole(d, "--frames", demo.frames, 0, kMaxFrames, "Frames to run (headless default 180; window: until closed)");
+    f.numbers.whole(d, "--frames", demo.frames, 0, kMaxFrames,
+                    "Frames to run (headless default 180; window: until closed)");
     f.numbers.number(d, "--rate", demo.rate_hz, kRateRange, "Display rate, Hz");
     f.update_rate = f.numbers.number(d, "--update-rate", demo.update_rate_hz, kUpdateRateRange,
                                      "Fixed update rate, Hz (given: at most 12 times --rate)");
@@ -58,10 +69,13 @@ void add_demo_options(CLI::App& d, DemoOptions& demo, DemoFlags& f) {
     auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
     hl->excludes(wn);
     last(d.add_option("--out", demo.out_dir, "Output folder (default vergence-out/<scene>)"));
-    f.numbers.whole(d, "--particles", demo.particles, 1, 10'000'000, "demo sparkler: about N sparks alive (default 2000)");
+    f.numbers.whole(d, "--particles", demo.particles, 1, 10'000'000,
+                    "demo sparkler: about N sparks alive (default 2000)");
     last(d.add_option("--fog", demo.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
              ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));
-    last(d.add_option("--audio", demo.audio, "Render the scene's sounds (spatial, heard from the centre eye) into this WAV file, in step with the frames"));
+    last(d.add_option(
+        "--audio", demo.audio,
+        "Render the scene's sounds (spatial, heard from the centre eye) into this WAV file, in step with the frames"));
     d.add_flag("--collide", demo.collide, "The viewer (a capsule) stops at what it flies into and slides along it");
     d.add_flag("--auto-parallax", demo.auto_parallax, "Scale the eye separation to fit the parallax budget");
     d.add_flag("--save-eyes", demo.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
@@ -100,7 +114,8 @@ Status finish_demo_options(DemoOptions& demo, const DemoFlags& f, bool update_ra
                       kMaxStepsPerFrame * demo.rate_hz, demo.update_rate_hz / kMaxStepsPerFrame, kMaxStepsPerFrame);
         return Error{buf};
     }
-    if (!demo.can_log.empty() && demo.can_device.empty()) return Error{"--can-log needs --can (the device the log is for)"};
+    if (!demo.can_log.empty() && demo.can_device.empty())
+        return Error{"--can-log needs --can (the device the log is for)"};
     demo.write_frames = !f.no_frames && !f.no_render;
     demo.render = !f.no_render;
     demo.display = f.headless ? DisplayKind::headless : (f.window ? DisplayKind::window : DisplayKind::automatic);
@@ -113,8 +128,9 @@ Status finish_demo_options(DemoOptions& demo, const DemoFlags& f, bool update_ra
 }  // namespace
 
 Result<DemoOptions> parse_demo_command(std::vector<std::string> words, const std::string& context,
-                                            const std::vector<std::string>& typed) {
-    if (words.empty() || words.front() != "demo") return Error{context + ": expected a demo command ('demo <scene> ...')"};
+                                       const std::vector<std::string>& typed) {
+    if (words.empty() || words.front() != "demo")
+        return Error{context + ": expected a demo command ('demo <scene> ...')"};
     DemoOptions demo;
     DemoFlags f;
     CLI::App d{"demo"};
@@ -131,7 +147,6 @@ Result<DemoOptions> parse_demo_command(std::vector<std::string> words, const std
         return Error{context + ": " + s.error().message};
     return demo;
 }
-
 
 Command add_demo_command(CLI::App& cli) {
     struct State {

@@ -12,8 +12,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "base/clock.h"
 #include "app/demo_devices.h"
+#include "base/clock.h"
 #include "devices/hub.h"
 #include "devices/pose.h"
 #include "interaction/pick_behaviors.h"
@@ -23,8 +23,8 @@ namespace vergence::app {
 // What the controller's buttons asked for this frame: each on its press, once.
 struct ControllerPresses {
     bool next_mode = false;  // the next stereo output mode
-    bool ipd_down = false;   // IPD -1 mm
-    bool ipd_up = false;     // IPD +1 mm
+    bool ipd_down = false;  // IPD -1 mm
+    bool ipd_up = false;  // IPD +1 mm
 };
 
 // The manipulation the hand holds on the controller, and from when (the latest arrival among

@@ -5,15 +5,15 @@
 
 #include "devices/can/socketcan.h"
 #include "devices/device_identity.h"
+#include "devices/hid/dk2_driver.h"
 #include "devices/hid/hid_drivers.h"
 #include "devices/hid/hidraw_node.h"
 #include "devices/hid/hidraw_source.h"
-#include "devices/hid/dk2_driver.h"
 #include "devices/pose_driver.h"
-#include "devices/usb/libusb_source.h"
-#include "devices/usb/xbox360_driver.h"
 #include "devices/record/candump.h"
 #include "devices/record/tum.h"
+#include "devices/usb/libusb_source.h"
+#include "devices/usb/xbox360_driver.h"
 #include "sims/devices/simulated_controller.h"
 #include "sims/devices/tracker_stream.h"
 
@@ -85,19 +85,22 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         devices::hid::HidrawSourceOptions ho;
         devices::DeviceHub* hub = dd.hub.get();
         const std::string tracker_path = hid_tracker.value_or(""), controller_path = hid_controller.value_or("");
-        const bool any_tracker = hid_tracker && tracker_path.empty(), any_controller = hid_controller && controller_path.empty();
+        const bool any_tracker = hid_tracker && tracker_path.empty(),
+                   any_controller = hid_controller && controller_path.empty();
         ho.wanted = [=](const devices::DeviceDescriptor& d) {
             if (!hub->has_driver(d)) return false;
             if (d.role == "head") return hid_tracker && (any_tracker || d.path == tracker_path);
             return hid_controller && (any_controller || d.path == controller_path);
         };
         ho.role_of = [=](const devices::DeviceDescriptor& d) {
-            if (hid_tracker && !tracker_path.empty()) return std::string(d.path == tracker_path ? "head" : "controller");
+            if (hid_tracker && !tracker_path.empty())
+                return std::string(d.path == tracker_path ? "head" : "controller");
             return devices::default_role(d);
         };
         // A node named is needed now (the reason it cannot be opened, the udev rule for
         // permissions); a device picked by kind may come later, by hotplug.
-        for (const auto& [flag, path] : {std::pair{"--tracker ", tracker_path}, std::pair{"--controller ", controller_path}})
+        for (const auto& [flag, path] :
+             {std::pair{"--tracker ", tracker_path}, std::pair{"--controller ", controller_path}})
             if (!path.empty())
                 if (auto s = devices::hid::check_hidraw_node(path); !s) return Error{flag + s.error().message};
         bool tracker_seen = false, controller_seen = false;
@@ -108,11 +111,13 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             (d.role == "head" ? tracker_seen : controller_seen) = true;
         }
         if (any_tracker && !tracker_seen)
-            std::fprintf(stderr, "vergence: waiting for a HID head tracker (--tracker hid): none is plugged in yet; "
-                                 "it is taken when it comes\n");
+            std::fprintf(stderr,
+                         "vergence: waiting for a HID head tracker (--tracker hid): none is plugged in yet; "
+                         "it is taken when it comes\n");
         if (any_controller && !controller_seen)
-            std::fprintf(stderr, "vergence: waiting for a HID game controller (--controller hid): none is plugged in "
-                                 "yet; it is taken when it comes\n");
+            std::fprintf(stderr,
+                         "vergence: waiting for a HID game controller (--controller hid): none is plugged in "
+                         "yet; it is taken when it comes\n");
         auto src = devices::hid::HidrawSource::create(clock, std::move(ho));
         if (!src) return src.error();
         dd.hub->add_source(std::move(*src));
@@ -150,7 +155,8 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         // controller): a TUM trajectory in tracking metres, times from the run's start,
         // played as keyframes.
         if (o.hand.rfind("sim:", 0) != 0)
-            return Error{"--hand " + o.hand + ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line)"};
+            return Error{"--hand " + o.hand +
+                         ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line)"};
         auto tum = devices::record::read_tum(o.hand.substr(4), std::nullopt);
         if (!tum) return tum.error();
         for (const std::string& w : tum->warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
@@ -176,8 +182,9 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
         uo.wanted = [hub](const devices::DeviceDescriptor& d) { return hub->has_driver(d); };
         const auto present = devices::usb::enumerate_usb();
         if (std::none_of(present.begin(), present.end(), uo.wanted))
-            std::fprintf(stderr, "vergence: waiting for a USB pad (--controller usb: the wired Xbox 360 protocol): none "
-                                 "is plugged in yet; it is taken when it comes\n");
+            std::fprintf(stderr,
+                         "vergence: waiting for a USB pad (--controller usb: the wired Xbox 360 protocol): none "
+                         "is plugged in yet; it is taken when it comes\n");
         auto src = devices::usb::LibusbSource::create(clock, std::move(uo));
         if (!src) return src.error();
         dd.hub->add_source(std::move(*src));
@@ -230,7 +237,8 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
             // Say now why the device may not come (no CAN in the kernel, no such interface,
             // down); the source binds it whenever the interface is there and up.
             if (auto probe = devices::can::SocketCanTransport::open(d.path, clock); !probe)
-                std::fprintf(stderr, "vergence: warning: %s; the demo runs and waits for it\n", probe.error().message.c_str());
+                std::fprintf(stderr, "vergence: warning: %s; the demo runs and waits for it\n",
+                             probe.error().message.c_str());
             dd.hub->add_source(std::make_unique<devices::can::SocketCanSource>(std::vector{d}, clock));
         }
     }

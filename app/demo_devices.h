@@ -7,25 +7,25 @@
 #include <optional>
 #include <string>
 
+#include "app/demo_options.h"
+#include "app/output_dir.h"
 #include "base/clock.h"
 #include "devices/can/can_device.h"
 #include "devices/hub.h"
 #include "devices/record/recorder.h"
 #include "devices/replay/replay_source.h"
-#include "app/demo_options.h"
-#include "app/output_dir.h"
 #include "sims/devices/simulated_source.h"
 
 namespace vergence::app {
 
 struct DemoDevices {
     std::unique_ptr<devices::DeviceHub> hub;
-    sims::SimulatedSource* sims = nullptr;            // owned by the hub
+    sims::SimulatedSource* sims = nullptr;  // owned by the hub
     devices::replay::ReplaySource* replay = nullptr;  // owned by the hub
     std::unique_ptr<devices::record::SessionRecorder> recorder;  // made when a recording starts
-    devices::DeviceProxy* head = nullptr;             // role "head"
-    devices::DeviceProxy* controller = nullptr;       // role "controller"
-    devices::DeviceProxy* hand = nullptr;             // role "hand": a tracked controller's pose
+    devices::DeviceProxy* head = nullptr;  // role "head"
+    devices::DeviceProxy* controller = nullptr;  // role "controller"
+    devices::DeviceProxy* hand = nullptr;  // role "hand": a tracked controller's pose
     // --can: what the description says the runtime feeds its outputs with ("from").
     std::vector<devices::can::OutputMapping> can_outputs;
     std::string can_role;

@@ -29,7 +29,7 @@ struct DemoOptions {
     std::optional<std::array<double, 3>> screen;  // W, H, D metres
     std::string tracker = "sim:orbit";
     stereo::Extent size{960, 540};  // each eye
-    std::int64_t frames = -1;       // -1: default (headless 180, window until closed)
+    std::int64_t frames = -1;  // -1: default (headless 180, window until closed)
     double rate_hz = 90.0;
     double update_rate_hz = 120.0;
     DisplayKind display = DisplayKind::automatic;
@@ -38,24 +38,24 @@ struct DemoOptions {
     bool auto_parallax = false;
     bool save_eyes = false;
     bool write_frames = true;
-    bool render = true;           // false: no OpenGL; the loop, devices and rig still run
-    std::string controller;       // sim:SCRIPT, hid, hid:/dev/hidrawN
-    std::string hand;             // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
-    std::string can_device;       // a CAN device description (JSON, docs/DEVICES.md)
-    std::string can_log;          // play this candump log on the CAN device's interface instead of the bus
-    std::string model, clip;      // demo gltf: the glTF file and its animation
-    std::string skinning = "lbs"; // demo gltf: lbs (on the GPU) or dqs (on the CPU)
-    bool collide = false;         // the viewer collides with the scene and slides along it
-    std::size_t particles = 0;    // demo sparkler: about this many sparks alive (0: the scene's default)
-    std::string fog;              // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
-    std::string audio;            // render the scene's sounds into this WAV file
+    bool render = true;  // false: no OpenGL; the loop, devices and rig still run
+    std::string controller;  // sim:SCRIPT, hid, hid:/dev/hidrawN
+    std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
+    std::string can_device;  // a CAN device description (JSON, docs/DEVICES.md)
+    std::string can_log;  // play this candump log on the CAN device's interface instead of the bus
+    std::string model, clip;  // demo gltf: the glTF file and its animation
+    std::string skinning = "lbs";  // demo gltf: lbs (on the GPU) or dqs (on the CPU)
+    bool collide = false;  // the viewer collides with the scene and slides along it
+    std::size_t particles = 0;  // demo sparkler: about this many sparks alive (0: the scene's default)
+    std::string fog;  // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
+    std::string audio;  // render the scene's sounds into this WAV file
     // vergence record / replay
-    std::string record_dir;       // record every device's stream into this session folder
+    std::string record_dir;  // record every device's stream into this session folder
     std::vector<std::string> command;  // the demo command line, kept in session.json
-    std::string replay_dir;       // replay every device of this session
-    double replay_speed = 1.0;    // 0: as fast as possible
-    std::string check_expected;   // compare per-frame outputs with this file
-    std::string write_expected;   // write per-frame outputs to this file
+    std::string replay_dir;  // replay every device of this session
+    double replay_speed = 1.0;  // 0: as fast as possible
+    std::string check_expected;  // compare per-frame outputs with this file
+    std::string write_expected;  // write per-frame outputs to this file
 };
 
 // The name a recorded session gives its copy of the CAN description (`record -- demo --can`).

@@ -52,14 +52,17 @@ void DemoPointers::update_mouse(std::int64_t step, sims::DemoScene& demo, const 
     const stereo::Screen& sc = mouse.screen;
     interaction::Pointer ptr;
     ptr.cursor = glm::dvec2(m.x, m.y);
-    ptr.ray = interaction::mouse_ray(sc, mouse.centre_eye, interaction::screen_point(mouse.mode, m.window, *ptr.cursor), p);
+    ptr.ray =
+        interaction::mouse_ray(sc, mouse.centre_eye, interaction::screen_point(mouse.mode, m.window, *ptr.cursor), p);
     ptr.position = ptr.ray.origin;
     ptr.orientation = p.orientation;
     ptr.screen_right = p.orientation * glm::normalize(sc.lower_right - sc.lower_left);
     ptr.screen_up = p.orientation * glm::normalize(sc.upper_left - sc.lower_left);
     using interaction::Manipulation;
-    ptr.held = m.left ? Manipulation::rotate : m.right ? Manipulation::translate : m.middle ? Manipulation::zoom
-                                                                                          : Manipulation::none;
+    ptr.held = m.left     ? Manipulation::rotate
+               : m.right  ? Manipulation::translate
+               : m.middle ? Manipulation::zoom
+                          : Manipulation::none;
     // Java 3D's PickCanvas tolerance: two pixels of the eye image around the cursor.
     mouse_behaviors_.set_tolerance(2 / mouse.pixels_per_radian);
     report("mouse", mouse_behaviors_.update(*demo.scene, ptr, step), mouse_behaviors_.target());
@@ -72,7 +75,8 @@ void DemoPointers::show_pointer(sims::DemoScene& demo, const interaction::Pointe
         const double scale = demo.platform.world_units_per_metre, length = 0.5 * scale;
         pointer_ = demo.scene->root().add(std::make_unique<runtime::Transform>("hand pointer"));
         auto* along = pointer_->add(std::make_unique<runtime::Transform>(
-            "hand ray", glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -length / 2)), -M_PI / 2, glm::dvec3(1, 0, 0))));
+            "hand ray", glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -length / 2)), -M_PI / 2,
+                                    glm::dvec3(1, 0, 0))));
         runtime::Material m;
         m.unlit = true;
         m.diffuse = {0.2f, 0.9f, 1.0f};
@@ -87,8 +91,8 @@ void DemoPointers::report(const char* pointer, const std::vector<interaction::Ma
     for (const auto& e : events) {
         const char* kind = e.kind == interaction::ManipulationEvent::Kind::pick ? "pick" : "drop";
         std::printf("%s %s: %s (%s) by the %s at step %lld, [%.4f, %.4f, %.4f]\n", kind,
-                    std::string(interaction::manipulation_name(e.manipulation)).c_str(), e.node.c_str(), e.shape.c_str(),
-                    pointer, static_cast<long long>(e.step), e.point.x, e.point.y, e.point.z);
+                    std::string(interaction::manipulation_name(e.manipulation)).c_str(), e.node.c_str(),
+                    e.shape.c_str(), pointer, static_cast<long long>(e.step), e.point.x, e.point.y, e.point.z);
         pick_events_.push_back({pointer, e});
     }
     if (target && std::find(moved_.begin(), moved_.end(), target) == moved_.end()) moved_.push_back(target);

@@ -53,11 +53,13 @@ std::optional<std::string> scene_problem(const DemoOptions& o, const sims::DemoI
 // The physical set-up: a screen W x H at distance D; by default 0.6 m wide with the eye
 // images' aspect, 0.65 m away.
 std::array<double, 3> demo_screen(const DemoOptions& o) {
-    std::array<double, 3> screen = o.screen.value_or(std::array<double, 3>{
-        kDefaultScreen[0], kDefaultScreen[0] * o.size.height / o.size.width, kDefaultScreen[2]});
-    if (o.screen && std::abs(screen[0] / screen[1] - double(o.size.width) / o.size.height) > 0.01 * screen[0] / screen[1])
-        std::fprintf(stderr, "vergence: warning: --size %dx%d does not have the screen's aspect "
-                             "(%.3f x %.3f m): pixels will not be square\n",
+    std::array<double, 3> screen = o.screen.value_or(
+        std::array<double, 3>{kDefaultScreen[0], kDefaultScreen[0] * o.size.height / o.size.width, kDefaultScreen[2]});
+    if (o.screen &&
+        std::abs(screen[0] / screen[1] - double(o.size.width) / o.size.height) > 0.01 * screen[0] / screen[1])
+        std::fprintf(stderr,
+                     "vergence: warning: --size %dx%d does not have the screen's aspect "
+                     "(%.3f x %.3f m): pixels will not be square\n",
                      o.size.width, o.size.height, screen[0], screen[1]);
     return screen;
 }
@@ -95,7 +97,8 @@ Status check_run_files(const DemoOptions& o, RunFiles& f) {
         f.expected = std::move(*e);
     }
     if (!o.write_expected.empty())
-        if (auto s = check_expected_output(o.write_expected); !s) return Error{"--write-expected: " + s.error().message};
+        if (auto s = check_expected_output(o.write_expected); !s)
+            return Error{"--write-expected: " + s.error().message};
     if (!o.audio.empty())
         if (auto s = check_output_file(o.audio); !s) return Error{"--audio: " + s.error().message};
     // A recording's folder: an earlier session there stays whole until the recording starts.
@@ -119,8 +122,8 @@ struct RunClocks {
     RunClocks(const DemoOptions& o, bool on_virtual_time)
         : virtual_time(on_virtual_time), paced(0, o.replay_speed > 0 ? o.replay_speed : 1.0),
           timeline(!o.replay_dir.empty() && o.replay_speed > 0 ? static_cast<Clock&>(paced)
-                   : on_virtual_time                            ? static_cast<Clock&>(virtual_clock)
-                                                                : steady) {}
+                   : on_virtual_time                           ? static_cast<Clock&>(virtual_clock)
+                                                               : steady) {}
     bool virtual_time;
     SteadyClock stopwatch;
     VirtualClock virtual_clock{0};
@@ -150,10 +153,13 @@ Result<DemoDevices> open_devices(const DemoOptions& o, RunClocks& clocks, Time e
 
 // The scene the options ask for (a glTF model's was built and checked before anything opened).
 sims::DemoScene build_scene(const DemoOptions& o, const sims::DemoInfo* info, std::optional<sims::DemoScene>& gltf) {
-    sims::DemoScene demo = gltf ? std::move(*gltf) : o.particles ? sims::build_sparkler_with(o.particles) : info->build();
+    sims::DemoScene demo = gltf          ? std::move(*gltf)
+                           : o.particles ? sims::build_sparkler_with(o.particles)
+                                         : info->build();
     if (!o.fog.empty()) {
         for (int m = 0; m < 4; ++m)
-            if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog) demo.scene->fog.mode = static_cast<runtime::FogMode>(m);
+            if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog)
+                demo.scene->fog.mode = static_cast<runtime::FogMode>(m);
     }
     return demo;
 }
@@ -200,8 +206,10 @@ Result<bool> choose_window(const DemoOptions& o) {
     if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
     if (!o.render) window = false;
     if (o.mode == OutputMode::quad_buffer && !window)
-        return Error{"quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "
-                     "has none; use one of: " + stereo::output_mode_list(false)};
+        return Error{
+            "quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "
+            "has none; use one of: " +
+            stereo::output_mode_list(false)};
     return window;
 }
 
@@ -234,8 +242,10 @@ Status close_devices(DemoDevices& devices, const runtime::FrameLoop& loop) {
     devices.hub.reset();
     if (!devices.recorder) return {};
     const Status finished = devices.recorder->finish(loop.last_display_time(), loop.frames());
-    for (const std::string& m : devices.recorder->take_messages()) std::fprintf(stderr, "vergence: warning: %s\n", m.c_str());
-    if (!finished) return Error{finished.error().message + " (the streams are complete; the session replays as one cut short)"};
+    for (const std::string& m : devices.recorder->take_messages())
+        std::fprintf(stderr, "vergence: warning: %s\n", m.c_str());
+    if (!finished)
+        return Error{finished.error().message + " (the streams are complete; the session replays as one cut short)"};
     return {};
 }
 
@@ -259,8 +269,8 @@ int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient&
     ri.eye_width = o.size.width;
     ri.eye_height = o.size.height;
     // A window's framebuffer as it is; otherwise the frame of the mode the run started in.
-    const stereo::Extent fs = display && display->has_window() ? display->output_extent()
-                                                               : stereo::composed_extent(o.mode, o.size);
+    const stereo::Extent fs =
+        display && display->has_window() ? display->output_extent() : stereo::composed_extent(o.mode, o.size);
     ri.frame_width = fs.width;
     ri.frame_height = fs.height;
     ri.display_rate_hz = o.rate_hz;
@@ -276,7 +286,8 @@ int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient&
     ri.moved = client.moved();
     if (stop_signal) ri.stopped_by = stop_signal_name(stop_signal);
     if (out)
-        if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s) return fail_after_run(s.error().message);
+        if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s)
+            return fail_after_run(s.error().message);
     if (!o.audio.empty())
         if (auto s = client.finish_audio(); !s) return fail_after_run(s.error().message);
     if (!o.write_expected.empty())
@@ -290,7 +301,8 @@ int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient&
         const std::vector<FrameOutput>& actual = client.outputs();
         if (stop_signal && expected.size() > actual.size()) expected.resize(actual.size());
         if (auto diff = first_difference(expected, actual)) {
-            std::fprintf(stderr, "vergence: replay check failed against %s: %s\n", o.check_expected.c_str(), diff->c_str());
+            std::fprintf(stderr, "vergence: replay check failed against %s: %s\n", o.check_expected.c_str(),
+                         diff->c_str());
             return 1;
         }
         std::printf("  check: all %zu frames equal %s%s\n", actual.size(), o.check_expected.c_str(),
@@ -334,7 +346,8 @@ int run_demo(const DemoOptions& o) {
     if (Status s = check_run_files(o, files); !s) return files.fail_before_run(s.error().message);
     const bool real_devices = uses_real_devices(o);
     if (real_devices && o.clock == ClockKind::virtual_clock)
-        return files.fail_before_run("--clock virtual cannot read real devices (--controller/--tracker hid...): use --clock steady");
+        return files.fail_before_run(
+            "--clock virtual cannot read real devices (--controller/--tracker hid...): use --clock steady");
     RunClocks clocks(o, !o.replay_dir.empty() || o.clock == ClockKind::virtual_clock ||
                             (o.clock == ClockKind::automatic && !window && !real_devices));
     Clock& timeline = clocks.timeline;
@@ -375,7 +388,8 @@ int run_demo(const DemoOptions& o) {
     client_ptr = &client;
 
     // Everything before the first frame has passed: the run starts.
-    if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s) return files.fail_before_run(s.error().message);
+    if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s)
+        return files.fail_before_run(s.error().message);
 
     // SIGINT or SIGTERM ends the run before its next frame, and it closes as at its end.
     const runtime::LoopEnd end = loop.run(client, [] { return stop_requested() != 0; });
@@ -384,15 +398,18 @@ int run_demo(const DemoOptions& o) {
     if (stop_signal) {
         client.stopped(loop.frames());
         const std::string of = frames > 0 ? " of " + std::to_string(frames) : "";
-        std::fprintf(stderr, "vergence: stopped by %s at frame %lld%s; the %lld frames run are written and closed as at a normal end\n",
-                     stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
-                     static_cast<long long>(loop.frames()));
+        std::fprintf(
+            stderr,
+            "vergence: stopped by %s at frame %lld%s; the %lld frames run are written and closed as at a normal end\n",
+            stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
+            static_cast<long long>(loop.frames()));
     }
     if (Status s = close_devices(*devices, loop); !s) {
         if (files.out) files.out->abandon();
         return fail(s.error().message);
     }
-    return finish_run(o, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected), stop_signal);
+    return finish_run(o, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected),
+                      stop_signal);
 }
 
 }  // namespace vergence::app

@@ -9,18 +9,18 @@
 
 #include <unistd.h>
 
-#include "base/input_file.h"
-#include "base/json_nesting.h"
-#include "devices/can/can_device.h"
-#include "devices/device_identity.h"
-#include "devices/hid/hid_drivers.h"
-#include "base/text_lines.h"
-#include "devices/hid/hidraw_source.h"
-#include "devices/usb/libusb_source.h"
-#include "devices/usb/xbox360_driver.h"
 #include "app/commands.h"
 #include "app/demo_devices.h"
 #include "app/options.h"
+#include "base/input_file.h"
+#include "base/json_nesting.h"
+#include "base/text_lines.h"
+#include "devices/can/can_device.h"
+#include "devices/device_identity.h"
+#include "devices/hid/hid_drivers.h"
+#include "devices/hid/hidraw_source.h"
+#include "devices/usb/libusb_source.h"
+#include "devices/usb/xbox360_driver.h"
 
 namespace vergence::app {
 
@@ -42,9 +42,16 @@ int list_hid(bool json) {
         const std::string driver = hub.driver_name(d);
         const bool accessible = ::access(d.path.c_str(), R_OK | W_OK) == 0;
         if (json) {
-            j["hid"].push_back({{"path", d.path}, {"name", d.name}, {"bus", d.bus}, {"vendor", d.vendor},
-                                {"product", d.product}, {"serial", d.serial}, {"usage_page", d.usage_page},
-                                {"usage", d.usage}, {"driver", driver}, {"accessible", accessible}});
+            j["hid"].push_back({{"path", d.path},
+                                {"name", d.name},
+                                {"bus", d.bus},
+                                {"vendor", d.vendor},
+                                {"product", d.product},
+                                {"serial", d.serial},
+                                {"usage_page", d.usage_page},
+                                {"usage", d.usage},
+                                {"driver", driver},
+                                {"accessible", accessible}});
             continue;
         }
         std::printf("%s  %s  [hid %04x:%04x, usage %04x:%04x]  driver %s%s\n", d.path.c_str(), d.name.c_str(), d.vendor,
@@ -66,10 +73,16 @@ int list_usb(bool json) {
     for (const auto& d : entries) {
         const std::string driver = hub.driver_name(d);
         if (json) {
-            j["usb"].push_back({{"path", d.path}, {"name", d.name}, {"vendor", d.vendor}, {"product", d.product},
-                                {"serial", d.serial}, {"interface", d.interface_number},
-                                {"class", d.interface_class}, {"subclass", d.interface_subclass},
-                                {"protocol", d.interface_protocol}, {"driver", driver}});
+            j["usb"].push_back({{"path", d.path},
+                                {"name", d.name},
+                                {"vendor", d.vendor},
+                                {"product", d.product},
+                                {"serial", d.serial},
+                                {"interface", d.interface_number},
+                                {"class", d.interface_class},
+                                {"subclass", d.interface_subclass},
+                                {"protocol", d.interface_protocol},
+                                {"driver", driver}});
             continue;
         }
         std::printf("%s  %s  [usb %04x:%04x, interface %u class %02x/%02x/%02x]  driver %s\n", d.path.c_str(),
@@ -122,12 +135,14 @@ int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
     if (list.empty()) std::printf("no devices\n");
     for (const auto& d : list) {
         std::printf("%s  %s  [%s %04x:%04x%s%s]  driver %s, connected\n", d.descriptor.path.c_str(),
-                    d.descriptor.name.c_str(), std::string(devices::transport_kind_name(d.descriptor.transport)).c_str(),
-                    d.descriptor.vendor, d.descriptor.product, d.descriptor.serial.empty() ? "" : " serial ",
-                    d.descriptor.serial.c_str(), d.driver.c_str());
+                    d.descriptor.name.c_str(),
+                    std::string(devices::transport_kind_name(d.descriptor.transport)).c_str(), d.descriptor.vendor,
+                    d.descriptor.product, d.descriptor.serial.empty() ? "" : " serial ", d.descriptor.serial.c_str(),
+                    d.driver.c_str());
         std::string ch;
         for (const auto& c : d.channels) ch += (ch.empty() ? "" : ", ") + c.name;
-        std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(), ch.c_str());
+        std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(),
+                    ch.c_str());
     }
     return 0;
 }

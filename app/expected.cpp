@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/output_dir.h"
 #include "base/input_file.h"
 #include "devices/record/json_fields.h"
-#include "app/output_dir.h"
 #include "runtime/frame_stats.h"
 
 namespace vergence::app {
@@ -22,14 +22,16 @@ Status write_expected(const std::string& path, const std::vector<FrameOutput>& f
     j["version"] = 1;
     j["frames"] = json::array();
     for (const FrameOutput& f : frames)
-        j["frames"].push_back({{"index", f.index},
-                               {"display_time_ns", f.display_time},
-                               {"head", {{"position", {f.head_position.x, f.head_position.y, f.head_position.z}},
-                                         {"orientation", {f.head_orientation.w, f.head_orientation.x,
-                                                          f.head_orientation.y, f.head_orientation.z}},
-                                         {"origin", f.head_origin}}},
-                               {"channels", f.channels},
-                               {"hash", runtime::hash_hex(f.hash)}});
+        j["frames"].push_back(
+            {{"index", f.index},
+             {"display_time_ns", f.display_time},
+             {"head",
+              {{"position", {f.head_position.x, f.head_position.y, f.head_position.z}},
+               {"orientation",
+                {f.head_orientation.w, f.head_orientation.x, f.head_orientation.y, f.head_orientation.z}},
+               {"origin", f.head_origin}}},
+             {"channels", f.channels},
+             {"hash", runtime::hash_hex(f.hash)}});
     const std::string tmp = path + ".part";
     bool written = false;
     {
@@ -117,7 +119,8 @@ std::optional<std::string> first_difference(const std::vector<FrameOutput>& expe
         const FrameOutput &e = expected[i], &a = actual[i];
         const std::string at = "frame " + std::to_string(e.index) + ": ";
         if (e.display_time != a.display_time)
-            return at + "display time " + std::to_string(a.display_time) + " ns, expected " + std::to_string(e.display_time);
+            return at + "display time " + std::to_string(a.display_time) + " ns, expected " +
+                   std::to_string(e.display_time);
         for (int k = 0; k < 3; ++k)
             if (e.head_position[k] != a.head_position[k])
                 return at + "head position[" + std::to_string(k) + "] is " + num(a.head_position[k]) + ", expected " +

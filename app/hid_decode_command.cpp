@@ -22,15 +22,15 @@
 #include "app/cli_flags.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "base/stop_request.h"
 #include "base/input_file.h"
+#include "base/stop_request.h"
+#include "base/text_lines.h"
 #include "devices/hid/descriptor_file.h"
 #include "devices/hid/descriptor_text.h"
 #include "devices/hid/hidraw_node.h"
 #include "devices/hid/report_decoder.h"
 #include "devices/hid/report_fields.h"
 #include "devices/record/hid_recorder.h"
-#include "base/text_lines.h"
 
 namespace vergence::app {
 namespace {
@@ -38,20 +38,19 @@ namespace {
 struct HidDecodeOptions {
     std::string source;  // a file (binary, hex or hid-recorder), "-" for stdin, or /dev/hidrawN
     bool json = false;
-    bool events = false; // decode the recording's E: lines too (or a hidraw node's reports as they come)
+    bool events = false;  // decode the recording's E: lines too (or a hidraw node's reports as they come)
     std::optional<int> device;  // which D: device of a recording with several (only for recordings)
 };
-
 
 namespace hid = devices::hid;
 namespace record = devices::record;
 
 struct Input {
     std::vector<std::uint8_t> descriptor;
-    std::string name;                         // the device's, when the source says
-    std::vector<record::HidEvent> events;     // hid-recorder E: lines
+    std::string name;  // the device's, when the source says
+    std::vector<record::HidEvent> events;  // hid-recorder E: lines
     bool recording = false;
-    int hidraw_fd = -1;                       // a hidraw node, kept open for --events
+    int hidraw_fd = -1;  // a hidraw node, kept open for --events
 };
 
 bool has_recorder_line(std::string_view text) {
@@ -99,25 +98,28 @@ Result<Input> from_bytes(std::string bytes, const std::string& origin, std::opti
 Result<Input> open_source(const std::string& source, std::optional<int> device) {
     if (source == "-") {
         // A directory on standard input reads as nothing; say what it is instead.
-        struct stat in{};
+        struct stat in {};
         if (::fstat(STDIN_FILENO, &in) == 0 && S_ISDIR(in.st_mode))
             return Error{"standard input is a directory; give hid-decode a descriptor file or pipe one in"};
         std::string bytes{std::istreambuf_iterator<char>(std::cin), {}};
         return from_bytes(std::move(bytes), "standard input", device);
     }
-    struct stat st{};
+    struct stat st {};
     if (::stat(source.c_str(), &st) == 0 && S_ISCHR(st.st_mode)) {
         // Only a hidraw node is opened, read-only and without blocking (hidraw_node.h): a
         // serial port, a tty or /dev/watchdog named by mistake is refused unopened.
         auto opened = hid::open_hidraw(source, hid::HidrawAccess::read);
-        if (!opened) return Error{opened.error().message + "; hid-decode reads a descriptor file, a hid-recorder file, - or "
-                                                           "a /dev/hidrawN node"};
+        if (!opened)
+            return Error{opened.error().message +
+                         "; hid-decode reads a descriptor file, a hid-recorder file, - or "
+                         "a /dev/hidrawN node"};
         const int fd = *opened;
         auto node = hid::query_hidraw_fd(fd, source);
         if (!node) {
             ::close(fd);
-            return Error{node.error().message + "; hid-decode reads a descriptor file, a hid-recorder file, - or "
-                                                "a /dev/hidrawN node"};
+            return Error{node.error().message +
+                         "; hid-decode reads a descriptor file, a hid-recorder file, - or "
+                         "a /dev/hidrawN node"};
         }
         Input in;
         in.descriptor = std::move(node->descriptor);
@@ -189,7 +191,7 @@ nlohmann::json event_json(const hid::ReportDecoder& decoder, std::span<const std
         const hid::Field& f = *slot.field;
         if (f.variable() || f.constant()) {
             fields.push_back({{"values", std::vector<std::int64_t>(values.begin() + slot.first,
-                                                                    values.begin() + slot.first + f.count)}});
+                                                                   values.begin() + slot.first + f.count)}});
         } else {
             std::vector<std::uint32_t> active;
             for (std::uint32_t i = 0; i < f.count; ++i)
@@ -322,10 +324,11 @@ int run_hid_decode(const HidDecodeOptions& o) {
 Command add_hid_decode_command(CLI::App& cli) {
     auto s = std::make_shared<TypedOptions<HidDecodeOptions>>();
     HidDecodeOptions& hid_decode = s->options;
-    auto* hd = cli.add_subcommand("hid-decode",
-                                  "Print a HID report descriptor item by item and its report layouts: hid-decode SOURCE");
-    hd->add_option("source", hid_decode.source,
-                   "A descriptor file (binary or hex bytes), a hid-recorder file, - for standard input, or /dev/hidrawN")
+    auto* hd = cli.add_subcommand(
+        "hid-decode", "Print a HID report descriptor item by item and its report layouts: hid-decode SOURCE");
+    hd->add_option(
+          "source", hid_decode.source,
+          "A descriptor file (binary or hex bytes), a hid-recorder file, - for standard input, or /dev/hidrawN")
         ->required();
     hd->add_flag("--json", hid_decode.json, "Print the report layouts as JSON (docs/FORMATS.md)");
     hd->add_flag("--events", hid_decode.events,

@@ -33,9 +33,9 @@ int main(int argc, char** argv) {
     cli.require_subcommand(0, 1);
     // In this order in --help.
     const std::vector<app::Command> commands = {
-        app::add_demo_command(cli),       app::add_rig_command(cli),        app::add_record_command(cli),
-        app::add_replay_command(cli),     app::add_devices_command(cli),    app::add_hid_decode_command(cli),
-        app::add_can_decode_command(cli), app::add_skin_command(cli),       app::add_pick_command(cli)};
+        app::add_demo_command(cli),       app::add_rig_command(cli),     app::add_record_command(cli),
+        app::add_replay_command(cli),     app::add_devices_command(cli), app::add_hid_decode_command(cli),
+        app::add_can_decode_command(cli), app::add_skin_command(cli),    app::add_pick_command(cli)};
 
     try {
         cli.parse(argc, argv);
@@ -45,5 +45,7 @@ int main(int argc, char** argv) {
     }
     for (const app::Command& c : commands)
         if (*c.app) return c.run();
-    return app::fail("a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode, skin or pick (see vergence --help)");
+    return app::fail(
+        "a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode, skin or pick (see vergence "
+        "--help)");
 }

@@ -72,7 +72,8 @@ Result<std::int64_t> parse_whole_number(const std::string& flag, const std::stri
     auto [p, ec] = std::from_chars(typed.data(), end, v);
     if (typed.empty() || p != end || (ec != std::errc() && ec != std::errc::result_out_of_range))
         return Error{flag + " " + typed + ": not a whole number" + expected};
-    if (ec == std::errc::result_out_of_range || v < min || v > max) return Error{flag + " " + typed + ": out of range" + expected};
+    if (ec == std::errc::result_out_of_range || v < min || v > max)
+        return Error{flag + " " + typed + ": out of range" + expected};
     return v;
 }
 
@@ -106,9 +107,9 @@ Result<std::array<double, N>> parse_numbers(const std::string& flag, const std::
     return parse_numbers<N>(flag, text, components);
 }
 
-#define VERGENCE_PARSE_NUMBERS(N)                                                                                 \
-    template Result<std::array<double, N>> parse_numbers<N>(const std::string&, const std::string&,             \
-                                                            const std::array<NumberComponent, N>&);             \
+#define VERGENCE_PARSE_NUMBERS(N)                                                                   \
+    template Result<std::array<double, N>> parse_numbers<N>(const std::string&, const std::string&, \
+                                                            const std::array<NumberComponent, N>&); \
     template Result<std::array<double, N>> parse_numbers<N>(const std::string&, const std::string&);
 VERGENCE_PARSE_NUMBERS(3)
 VERGENCE_PARSE_NUMBERS(4)
@@ -129,7 +130,8 @@ Result<std::int64_t> frames_for_duration(const std::string& what, double duratio
 Result<stereo::Extent> parse_size(const std::string& flag, const std::string& text) {
     const auto x = text.find('x');
     auto bad = [&](const char* problem) {
-        return Error{flag + " " + text + ": " + problem + "; expected WIDTHxHEIGHT in pixels, each side 16 to 8192, e.g. 960x540"};
+        return Error{flag + " " + text + ": " + problem +
+                     "; expected WIDTHxHEIGHT in pixels, each side 16 to 8192, e.g. 960x540"};
     };
     if (x == std::string::npos) return bad("not a size");
     std::int64_t side[2] = {0, 0};

@@ -25,7 +25,7 @@ inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
 // `above_min`.
 struct NumberRange {
     double min = 0, max = 0;
-    const char* unit = "";   // said after the range: "Hz", "mm", "m", "s"
+    const char* unit = "";  // said after the range: "Hz", "mm", "m", "s"
     bool above_min = false;  // (min, max] instead of [min, max]
 };
 

@@ -109,7 +109,8 @@ void remove_files(const std::string& path, const std::regex& ours, const std::se
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(path, ec)) {
         const std::string name = entry.path().filename().string();
-        if (entry.is_regular_file() && std::regex_match(name, ours) && !keep.contains(name)) fs::remove(entry.path(), ec);
+        if (entry.is_regular_file() && std::regex_match(name, ours) && !keep.contains(name))
+            fs::remove(entry.path(), ec);
     }
 }
 
@@ -122,11 +123,13 @@ Status check_output_file(const std::string& path, const std::string& via) {
     const std::string& opened = via.empty() ? path : via;
     const bool exists = ::stat(opened.c_str(), &st) == 0;
     if (exists && !S_ISREG(st.st_mode))
-        return Error{"cannot write " + path + ": " + opened + " is " + describe_file_type(st.st_mode) + " in the way; remove it"};
+        return Error{"cannot write " + path + ": " + opened + " is " + describe_file_type(st.st_mode) +
+                     " in the way; remove it"};
     // A file there is opened as it is (no O_TRUNC: its bytes stay until the run writes it); a
     // new one is made and removed again. O_NONBLOCK: a FIFO put there since the stat fails
     // (ENXIO) instead of waiting for a reader.
-    const int fd = ::open(opened.c_str(), O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC | (exists ? 0 : O_CREAT | O_EXCL), 0644);
+    const int fd =
+        ::open(opened.c_str(), O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC | (exists ? 0 : O_CREAT | O_EXCL), 0644);
     if (fd < 0) {
         const int e = errno;
         const std::string folder = fs::path(path).parent_path().string();

@@ -50,11 +50,12 @@ int run_pick(const PickOptions& o) {
         scene = std::make_unique<runtime::Scene>();
         runtime::GltfSceneOptions so;
         so.clip = loaded->clip;
-        auto* animator =
-            runtime::GltfAnimator::add(*scene, scene->root(), std::make_shared<const runtime::GltfModel>(std::move(loaded->model)), so);
+        auto* animator = runtime::GltfAnimator::add(
+            *scene, scene->root(), std::make_shared<const runtime::GltfModel>(std::move(loaded->model)), so);
         animator->pose_at(o.time_s);
         for (const auto& part : animator->skinned())
-            if (Status s = runtime::check_finite(part.deformed, o.model + ": node " + std::to_string(part.node)); !s) return fail(s.error().message);
+            if (Status s = runtime::check_finite(part.deformed, o.model + ": node " + std::to_string(part.node)); !s)
+                return fail(s.error().message);
     } else {
         if (!o.clip.empty()) return fail("--clip is for --model");
         const sims::DemoInfo* info = sims::find_demo(o.scene);
@@ -85,9 +86,9 @@ int run_pick(const PickOptions& o) {
     }
     if (hits.empty()) std::printf("no hit\n");
     for (const auto& h : hits)
-        std::printf("%s: distance %.6f at (%.6f, %.6f, %.6f), normal (%.4f, %.4f, %.4f), triangle %d%s\n", h.node.c_str(),
-                    h.distance, h.point.x, h.point.y, h.point.z, h.normal.x, h.normal.y, h.normal.z, h.triangle,
-                    h.back_face ? " (back face)" : "");
+        std::printf("%s: distance %.6f at (%.6f, %.6f, %.6f), normal (%.4f, %.4f, %.4f), triangle %d%s\n",
+                    h.node.c_str(), h.distance, h.point.x, h.point.y, h.point.z, h.normal.x, h.normal.y, h.normal.z,
+                    h.triangle, h.back_face ? " (back face)" : "");
     return 0;
 }
 
@@ -104,7 +105,8 @@ Command add_pick_command(CLI::App& cli) {
     pk->add_option("--ray", pick.ray, "OX,OY,OZ,DX,DY,DZ in world coordinates")->required();
     pk->add_flag("--all", pick.all, "Every hit, nearest first (default: the nearest)");
     pk->add_flag("--both-sides", pick.both_sides, "Hit single-sided faces from behind too");
-    pk->add_flag("--json", pick.json, "Print {\"hits\": [{\"node\", \"distance\", \"point\", \"normal\", \"triangle\"}]}");
+    pk->add_flag("--json", pick.json,
+                 "Print {\"hits\": [{\"node\", \"distance\", \"point\", \"normal\", \"triangle\"}]}");
     return {pk, run_after_numbers(s, run_pick)};
 }
 

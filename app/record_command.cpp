@@ -22,7 +22,8 @@ Command add_record_command(CLI::App& cli) {
         CLI::Option* duration_option = nullptr;
     };
     auto s = std::make_shared<State>();
-    auto* rec = cli.add_subcommand("record", "Record every device's stream while a demo runs: record --out DIR -- demo ...");
+    auto* rec =
+        cli.add_subcommand("record", "Record every device's stream while a demo runs: record --out DIR -- demo ...");
     rec->add_option("--out", s->out, "Session folder to write")->required();
     s->duration_option = s->numbers.number(*rec, "--duration", s->duration, {0, 1e9, "s", true},
                                            "Seconds to record, rounded up to whole frames (sets the demo's --frames)");
@@ -48,7 +49,8 @@ Command add_record_command(CLI::App& cli) {
                     // replays wherever it goes; the recorded command names the copy.
                     for (std::size_t i = 0; i < command.size(); ++i) {
                         if (command[i] == "--can" && i + 1 < command.size()) command[i + 1] = kSessionCanDevice;
-                        else if (command[i].rfind("--can=", 0) == 0) command[i] = std::string("--can=") + kSessionCanDevice;
+                        else if (command[i].rfind("--can=", 0) == 0)
+                            command[i] = std::string("--can=") + kSessionCanDevice;
                     }
                 }
                 parsed->command = command;

@@ -52,8 +52,8 @@ int run_replay(const ReplayFlags& f, const std::vector<std::string>& typed) {
     } else if (parsed->frames < 0 && session->duration_s > 0) {
         char duration[32];
         std::snprintf(duration, sizeof duration, "%g", session->duration_s);
-        auto frames = frames_for_duration(f.dir + "/session.json: duration_s " + duration, session->duration_s,
-                                          parsed->rate_hz);
+        auto frames =
+            frames_for_duration(f.dir + "/session.json: duration_s " + duration, session->duration_s, parsed->rate_hz);
         if (!frames) return fail(frames.error().message);
         parsed->frames = *frames;
     }
@@ -74,16 +74,19 @@ Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, 
                      ": the session was cut short before its first frame was shown; there is nothing to replay"};
     if (covered == 0) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "ends at %s, before the first frame at --rate %g is shown (at %.9g s); "
-                      "nothing to replay at this rate: give a higher --rate", ends.c_str(), rate_hz, 1 / rate_hz);
+        std::snprintf(buf, sizeof buf,
+                      "ends at %s, before the first frame at --rate %g is shown (at %.9g s); "
+                      "nothing to replay at this rate: give a higher --rate",
+                      ends.c_str(), rate_hz, 1 / rate_hz);
         return Error{dir + "/session.json: the session " + buf};
     }
     if (frames != 0 && frames <= covered) return frames;
     if (covered > kMaxFrames) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, " at %g Hz: %lld frames to the session's end at %s; a run has 1 to %lld frames: "
-                      "give --frames or a lower --rate", rate_hz, static_cast<long long>(covered), ends.c_str(),
-                      static_cast<long long>(kMaxFrames));
+        std::snprintf(buf, sizeof buf,
+                      " at %g Hz: %lld frames to the session's end at %s; a run has 1 to %lld frames: "
+                      "give --frames or a lower --rate",
+                      rate_hz, static_cast<long long>(covered), ends.c_str(), static_cast<long long>(kMaxFrames));
         return Error{"replay " + dir + buf};
     }
     if (!s.finished()) {
@@ -97,13 +100,15 @@ Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, 
 
 Command add_replay_command(CLI::App& cli) {
     auto f = std::make_shared<ReplayFlags>();
-    auto* rp = cli.add_subcommand("replay", "Replay a recorded session through the same drivers: replay DIR [demo flags]");
+    auto* rp =
+        cli.add_subcommand("replay", "Replay a recorded session through the same drivers: replay DIR [demo flags]");
     rp->add_option("session", f->dir, "The session folder")->required();
     auto* sp = f->numbers.number(*rp, "--speed", f->speed, {0.01, 1000, "times real time"},
                                  "Replay at this many times real time (default 1)");
     auto* ms = rp->add_flag("--max-speed", f->max_speed, "Replay as fast as the machine allows");
     sp->excludes(ms);
-    rp->add_option("--check", f->check_file, "Compare each frame's outputs with this file; exit 1 at the first difference");
+    rp->add_option("--check", f->check_file,
+                   "Compare each frame's outputs with this file; exit 1 at the first difference");
     rp->add_option("--write-expected", f->expected_out, "Write each frame's outputs to this file");
     rp->allow_extras();
     return {rp, [f, rp] { return run_replay(*f, rp->remaining()); }};

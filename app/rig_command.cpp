@@ -39,22 +39,24 @@ nlohmann::json eye_json(const stereo::Eye& e) {
             {"position", {e.position.x, e.position.y, e.position.z}},
             {"view", matrix_json(e.view)},
             {"projection", matrix_json(e.projection)},
-            {"frustum", {{"left", e.frustum.left}, {"right", e.frustum.right},
-                         {"bottom", e.frustum.bottom}, {"top", e.frustum.top},
-                         {"near", e.frustum.near}, {"far", e.frustum.far}}}};
+            {"frustum",
+             {{"left", e.frustum.left},
+              {"right", e.frustum.right},
+              {"bottom", e.frustum.bottom},
+              {"top", e.frustum.top},
+              {"near", e.frustum.near},
+              {"far", e.frustum.far}}}};
 }
 
 void print_eye(const stereo::Eye& e) {
-    std::printf("%s eye at (%.6f, %.6f, %.6f)\n", std::string(stereo::eye_name(e.name)).c_str(),
-                e.position.x, e.position.y, e.position.z);
-    std::printf("  frustum left %.6f right %.6f bottom %.6f top %.6f near %.6f far %.6f\n",
-                e.frustum.left, e.frustum.right, e.frustum.bottom, e.frustum.top, e.frustum.near,
-                e.frustum.far);
+    std::printf("%s eye at (%.6f, %.6f, %.6f)\n", std::string(stereo::eye_name(e.name)).c_str(), e.position.x,
+                e.position.y, e.position.z);
+    std::printf("  frustum left %.6f right %.6f bottom %.6f top %.6f near %.6f far %.6f\n", e.frustum.left,
+                e.frustum.right, e.frustum.bottom, e.frustum.top, e.frustum.near, e.frustum.far);
     for (const char* what : {"view", "projection"}) {
         const glm::dmat4& m = what[0] == 'v' ? e.view : e.projection;
         std::printf("  %s (rows):\n", what);
-        for (int r = 0; r < 4; ++r)
-            std::printf("    % .6f % .6f % .6f % .6f\n", m[0][r], m[1][r], m[2][r], m[3][r]);
+        for (int r = 0; r < 4; ++r) std::printf("    % .6f % .6f % .6f % .6f\n", m[0][r], m[1][r], m[2][r], m[3][r]);
     }
 }
 
@@ -111,7 +113,8 @@ Command add_rig_command(CLI::App& cli) {
     s->numbers.number(*r, "--ipd", rig.ipd_mm, kIpdRange, "Interpupillary distance, mm");
     auto* rs = r->add_option("--screen", s->screen, "Screen W,H,D (default 0.6,0.3375,0.65)");
     r->add_option("--head", s->head, "Head position X,Y,Z in metres (default 0,0,D)");
-    s->numbers.number(*r, "--convergence", rig.convergence_m, kConvergenceRange, "Zero-parallax distance from the eyes, m");
+    s->numbers.number(*r, "--convergence", rig.convergence_m, kConvergenceRange,
+                      "Zero-parallax distance from the eyes, m");
     s->numbers.number(*r, "--near", rig.near_m, {0.001, 1000, "m"}, "Near clip distance, m");
     s->numbers.number(*r, "--far", rig.far_m, {0.001, 1e6, "m"}, "Far clip distance, m (beyond --near)");
     auto* rh = r->add_flag("--hmd", rig.hmd, "A head-mounted display instead of a screen");

@@ -29,11 +29,12 @@ int run_skin(const SkinOptions& o) {
     const runtime::GltfModel* model = &loaded->model;
     const int clip = loaded->clip;
     if (Status s = model->check_pose(clip, o.time_s, o.model); !s) return fail(s.error().message);
-    const auto posed = model->pose_skinned(clip, o.time_s, o.method == "dqs" ? runtime::SkinningMethod::dqs
-                                                                             : runtime::SkinningMethod::lbs);
+    const auto posed = model->pose_skinned(
+        clip, o.time_s, o.method == "dqs" ? runtime::SkinningMethod::dqs : runtime::SkinningMethod::lbs);
     if (posed.empty()) return fail(o.model + ": no skinned mesh (no node has both a mesh with joints and a skin)");
     for (const auto& p : posed)
-        if (Status s = runtime::check_finite(p.vertices, o.model + ": mesh " + p.name); !s) return fail(s.error().message);
+        if (Status s = runtime::check_finite(p.vertices, o.model + ": mesh " + p.name); !s)
+            return fail(s.error().message);
     if (o.json) {
         nlohmann::json j;
         j["meshes"] = nlohmann::json::array();
@@ -50,9 +51,10 @@ int run_skin(const SkinOptions& o) {
         std::printf("%s\n", j.dump().c_str());
         return 0;
     }
-    const std::string clip_name = clip < 0 ? "(rest)" : model->animations[static_cast<std::size_t>(clip)].name.empty()
-                                                           ? "(unnamed)"
-                                                           : model->animations[static_cast<std::size_t>(clip)].name;
+    const std::string clip_name = clip < 0 ? "(rest)"
+                                  : model->animations[static_cast<std::size_t>(clip)].name.empty()
+                                      ? "(unnamed)"
+                                      : model->animations[static_cast<std::size_t>(clip)].name;
     std::printf("%s: clip %s at %.3f s, %s\n", o.model.c_str(), clip_name.c_str(), o.time_s, o.method.c_str());
     for (const auto& p : posed) {
         glm::vec3 lo(1e30f), hi(-1e30f);

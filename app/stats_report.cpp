@@ -32,8 +32,7 @@ const std::array<Metric, FrameSummary::kMetrics>& metrics() {
     return m;
 }
 
-runtime::Percentiles over(const std::vector<runtime::FrameRecord>& frames, const Field& get,
-                          bool skip_first) {
+runtime::Percentiles over(const std::vector<runtime::FrameRecord>& frames, const Field& get, bool skip_first) {
     std::vector<double> v;
     for (std::size_t i = skip_first ? 1 : 0; i < frames.size(); ++i) v.push_back(get(frames[i]));
     return runtime::percentiles(std::move(v));
@@ -41,8 +40,7 @@ runtime::Percentiles over(const std::vector<runtime::FrameRecord>& frames, const
 
 }  // namespace
 
-Status write_stats_json(const std::string& path, const RunInfo& info,
-                        const std::vector<runtime::FrameRecord>& frames) {
+Status write_stats_json(const std::string& path, const RunInfo& info, const std::vector<runtime::FrameRecord>& frames) {
     using nlohmann::json;
     json j;
     j["version"] = kVersion;
@@ -66,8 +64,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info,
     json summary = json::object();
     for (const auto& m : metrics()) {
         const auto p = over(frames, m.get, std::string(m.name) == "interval_ms");
-        summary[m.name] = {{"median", p.median}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max},
-                           {"mean", p.mean}};
+        summary[m.name] = {{"median", p.median}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}, {"mean", p.mean}};
     }
     j["summary"] = summary;
     std::int64_t over_budget = 0;
@@ -212,10 +209,11 @@ void print_summary(const RunInfo& info, const FrameSummary& frames) {
     std::printf("  late frames %lld, dropped slots %lld, fixed steps %lld (dropped %lld)\n",
                 static_cast<long long>(info.late_frames), static_cast<long long>(info.dropped_slots),
                 static_cast<long long>(info.fixed_steps), static_cast<long long>(info.dropped_steps));
-    std::printf("  parallax: most crossed %.1f mm (%.2f deg), most uncrossed %.1f mm (%.2f deg), "
-                "eye separation %.1f mm%s; over budget in %lld frames\n",
-                frames.near_mm, frames.near_deg, frames.far_mm, frames.far_deg, frames.eye_separation_mm,
-                info.auto_parallax ? " (auto)" : "", static_cast<long long>(frames.over_budget));
+    std::printf(
+        "  parallax: most crossed %.1f mm (%.2f deg), most uncrossed %.1f mm (%.2f deg), "
+        "eye separation %.1f mm%s; over budget in %lld frames\n",
+        frames.near_mm, frames.near_deg, frames.far_mm, frames.far_deg, frames.eye_separation_mm,
+        info.auto_parallax ? " (auto)" : "", static_cast<long long>(frames.over_budget));
     if (!info.output_dir.empty()) {
         if (info.frames_written > 0)
             std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png\n", info.output_dir.c_str(), 0,

@@ -33,7 +33,7 @@ struct RunInfo {
     std::int64_t frames_written = 0;
     std::string stopped_by;  // "SIGINT" or "SIGTERM" when a signal ended the run early
     std::vector<PickEventRecord> pick_events;  // what the pick behaviours did
-    std::vector<MovedNode> moved;              // and where they left what they moved
+    std::vector<MovedNode> moved;  // and where they left what they moved
 };
 
 // What the printed summary needs of a run's frames, in bounded memory, so that a run kept
@@ -59,7 +59,7 @@ public:
 
     std::int64_t over_budget = 0;
     double near_mm = 0, near_deg = 0, far_mm = 0, far_deg = 0;  // most crossed, most uncrossed
-    double eye_separation_mm = 0;                                // the last frame's
+    double eye_separation_mm = 0;  // the last frame's
 
 private:
     std::size_t capacity_;
@@ -69,8 +69,7 @@ private:
     std::uint64_t rng_ = 0x9e3779b97f4a7c15;  // splitmix64 state: the sample is the same run to run
 };
 
-Status write_stats_json(const std::string& path, const RunInfo& info,
-                        const std::vector<runtime::FrameRecord>& frames);
+Status write_stats_json(const std::string& path, const RunInfo& info, const std::vector<runtime::FrameRecord>& frames);
 void print_summary(const RunInfo& info, const FrameSummary& frames);
 
 }  // namespace vergence::app

@@ -29,7 +29,7 @@ public:
     Time now() const override { return now_; }
     void sleep_until(Time t) override;
     void advance(Duration d);  // d >= 0
-    void set(Time t);          // t >= now(); time never runs backwards
+    void set(Time t);  // t >= now(); time never runs backwards
 
 private:
     Time now_;

@@ -21,7 +21,7 @@ public:
     OutputFile& operator=(const OutputFile&) = delete;
     ~OutputFile();  // an uncommitted file is discarded
 
-    Status write(std::span<const std::uint8_t> bytes);                          // appends
+    Status write(std::span<const std::uint8_t> bytes);  // appends
     Status write_at(std::uint64_t offset, std::span<const std::uint8_t> bytes);  // overwrites (a header)
     // Puts the file in place, replacing what was there; afterwards the object holds nothing.
     Status commit();

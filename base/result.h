@@ -16,7 +16,7 @@ template <class T>
 class [[nodiscard]] Result {
 public:
     Result(T value) : v_(std::move(value)) {}  // NOLINT: implicit by design
-    Result(Error e) : v_(std::move(e)) {}      // NOLINT
+    Result(Error e) : v_(std::move(e)) {}  // NOLINT
     bool ok() const { return v_.index() == 0; }
     explicit operator bool() const { return ok(); }
     T& value() & { return std::get<0>(v_); }

@@ -60,10 +60,12 @@ bool parse_number(std::string_view s, double& out) {
 std::optional<UnterminatedLine> unterminated_last_line(const Line& line, const std::string& origin, bool recorded,
                                                        std::string_view what) {
     if (!line.unterminated) return std::nullopt;
-    if (recorded) return UnterminatedLine{true, where(origin, line.number) + "no newline after the last record" + std::string(kCutShort)};
+    if (recorded)
+        return UnterminatedLine{
+            true, where(origin, line.number) + "no newline after the last record" + std::string(kCutShort)};
     return UnterminatedLine{false, where(origin, line.number) +
-                                       "the last line has no line end; if the file was cut off there, " + std::string(what) +
-                                       " may be incomplete"};
+                                       "the last line has no line end; if the file was cut off there, " +
+                                       std::string(what) + " may be incomplete"};
 }
 
 namespace {

@@ -34,8 +34,8 @@ private:
 };
 
 struct Line {
-    int number = 0;           // from 1
-    std::string_view text;    // without the newline
+    int number = 0;  // from 1
+    std::string_view text;  // without the newline
     bool unterminated = false;  // the file's last line, with no newline after it
 };
 

@@ -7,7 +7,7 @@
 
 namespace vergence {
 
-using Time = std::int64_t;      // nanoseconds on the runtime timeline
+using Time = std::int64_t;  // nanoseconds on the runtime timeline
 using Duration = std::int64_t;  // nanoseconds
 
 inline constexpr Duration kNanosPerSecond = 1'000'000'000;

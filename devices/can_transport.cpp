@@ -10,8 +10,8 @@ constexpr std::uint32_t kEff = 0x80000000u, kRtr = 0x40000000u, kErr = 0x2000000
 }
 
 bool CanFrame::operator==(const CanFrame& o) const {
-    return id == o.id && extended == o.extended && rtr == o.rtr && error == o.error && fd == o.fd &&
-           brs == o.brs && esi == o.esi && fd_flag8 == o.fd_flag8 && len == o.len && len8_dlc == o.len8_dlc &&
+    return id == o.id && extended == o.extended && rtr == o.rtr && error == o.error && fd == o.fd && brs == o.brs &&
+           esi == o.esi && fd_flag8 == o.fd_flag8 && len == o.len && len8_dlc == o.len8_dlc &&
            std::equal(data.begin(), data.begin() + (rtr ? 0 : len), o.data.begin());
 }
 
@@ -48,10 +48,12 @@ CanErrorReport describe_error_frame(const CanFrame& f) {
         if (d & 0x02) r.conditions.push_back("transmit buffer overflow");
         if (d & 0x30) {
             r.state = "error-passive";
-            r.conditions.push_back(std::string("error passive (") + (d & 0x10 ? (d & 0x20 ? "rx, tx" : "rx") : "tx") + ")");
+            r.conditions.push_back(std::string("error passive (") + (d & 0x10 ? (d & 0x20 ? "rx, tx" : "rx") : "tx") +
+                                   ")");
         } else if (d & 0x0c) {
             r.state = "error-warning";
-            r.conditions.push_back(std::string("error warning (") + (d & 0x04 ? (d & 0x08 ? "rx, tx" : "rx") : "tx") + ")");
+            r.conditions.push_back(std::string("error warning (") + (d & 0x04 ? (d & 0x08 ? "rx, tx" : "rx") : "tx") +
+                                   ")");
         }
         if (d & 0x40) {
             r.state = "error-active";
@@ -60,8 +62,13 @@ CanErrorReport describe_error_frame(const CanFrame& f) {
         if (!d) r.conditions.push_back("controller problem");
     }
     if (c & 0x008) {
-        static const char* const kTypes[] = {"single bit", "frame format", "bit stuffing", "dominant bit",
-                                             "recessive bit", "bus overload", "active error announcement",
+        static const char* const kTypes[] = {"single bit",
+                                             "frame format",
+                                             "bit stuffing",
+                                             "dominant bit",
+                                             "recessive bit",
+                                             "bus overload",
+                                             "active error announcement",
                                              "on transmission"};
         std::string what = "protocol violation";
         std::string types;
@@ -83,11 +90,12 @@ CanErrorReport describe_error_frame(const CanFrame& f) {
     }
     if (c & 0x200)
         r.conditions.push_back("error counters tx " + std::to_string(byte(6)) + ", rx " + std::to_string(byte(7)));
-    if (r.conditions.empty()) r.conditions.push_back("error frame of class 0x" + [&] {
-        char buf[16];
-        std::snprintf(buf, sizeof buf, "%x", c);
-        return std::string(buf);
-    }());
+    if (r.conditions.empty())
+        r.conditions.push_back("error frame of class 0x" + [&] {
+            char buf[16];
+            std::snprintf(buf, sizeof buf, "%x", c);
+            return std::string(buf);
+        }());
     return r;
 }
 

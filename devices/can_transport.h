@@ -17,16 +17,16 @@
 namespace vergence::devices {
 
 struct CanFrame {
-    Time arrival = 0;       // runtime timeline
-    std::uint32_t id = 0;   // without flag bits; for error frames the error class bits
+    Time arrival = 0;  // runtime timeline
+    std::uint32_t id = 0;  // without flag bits; for error frames the error class bits
     bool extended = false;  // 29-bit identifier
-    bool rtr = false;       // remote transmission request (classic only)
-    bool error = false;     // error frame (CAN_ERR_FLAG)
-    bool fd = false;        // CAN FD frame
-    bool brs = false;       // FD: bit-rate switch
-    bool esi = false;       // FD: error-state indicator
+    bool rtr = false;  // remote transmission request (classic only)
+    bool error = false;  // error frame (CAN_ERR_FLAG)
+    bool fd = false;  // CAN FD frame
+    bool brs = false;  // FD: bit-rate switch
+    bool esi = false;  // FD: error-state indicator
     bool fd_flag8 = false;  // FD: flags bit 0x08, which linux/can.h leaves undefined; kept as read
-    std::uint8_t len = 0;   // data length in bytes (0..8, FD 0..64); for RTR the requested DLC
+    std::uint8_t len = 0;  // data length in bytes (0..8, FD 0..64); for RTR the requested DLC
     // Classic frames of length 8 (data or remote): the raw DLC 9..15 the sender put on the wire
     // (linux/can.h len8_dlc, CAN_CTRLMODE_CC_LEN8_DLC), else 0.
     std::uint8_t len8_dlc = 0;
@@ -53,7 +53,7 @@ bool filters_pass(std::span<const CanFilter> filters, const CanFrame& f);
 // ("bus-off", "error-passive", "error-warning", "error-active" after recovery, "restarted"),
 // and every condition it carries in words ("lost arbitration at bit 3", "no ACK", ...).
 struct CanErrorReport {
-    std::string state;                    // empty when the frame reports no state change
+    std::string state;  // empty when the frame reports no state change
     std::vector<std::string> conditions;  // never empty for an error frame
 };
 CanErrorReport describe_error_frame(const CanFrame& f);

@@ -29,13 +29,13 @@ std::string_view transport_kind_name(TransportKind k);
 
 // What enumeration and hotplug report about a device, before any driver has it.
 struct DeviceDescriptor {
-    std::string path;     // bus path: /dev/hidraw3, vcan0, sim:controller, replay:DIR/head.tum
+    std::string path;  // bus path: /dev/hidraw3, vcan0, sim:controller, replay:DIR/head.tum
     std::string serial;
     std::string name;
-    std::string role;     // what the application uses it for: "head", "controller" (may be empty)
-    std::string source;   // the DeviceSource that found it
+    std::string role;  // what the application uses it for: "head", "controller" (may be empty)
+    std::string source;  // the DeviceSource that found it
     TransportKind transport = TransportKind::hid;
-    std::uint16_t bus = 0;                    // HID: Linux BUS_* type
+    std::uint16_t bus = 0;  // HID: Linux BUS_* type
     std::uint16_t vendor = 0, product = 0;
     std::uint16_t usage_page = 0, usage = 0;  // HID: the top-level application collection
     // USB: the interface a driver would claim (class, subclass, protocol, number).

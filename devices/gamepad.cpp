@@ -8,11 +8,23 @@ namespace vergence::devices {
 
 namespace {
 
-constexpr std::array<std::string_view, kGamepadButtons> kButtonNames = {
-    "a",     "b",         "x",          "y",            "back",          "guide", "start",  "leftstick",
-    "rightstick", "leftshoulder", "rightshoulder", "dpup", "dpdown", "dpleft", "dpright"};
-constexpr std::array<std::string_view, kGamepadAxes> kAxisNames = {"leftx",       "lefty",       "rightx",
-                                                                   "righty",      "lefttrigger", "righttrigger"};
+constexpr std::array<std::string_view, kGamepadButtons> kButtonNames = {"a",
+                                                                        "b",
+                                                                        "x",
+                                                                        "y",
+                                                                        "back",
+                                                                        "guide",
+                                                                        "start",
+                                                                        "leftstick",
+                                                                        "rightstick",
+                                                                        "leftshoulder",
+                                                                        "rightshoulder",
+                                                                        "dpup",
+                                                                        "dpdown",
+                                                                        "dpleft",
+                                                                        "dpright"};
+constexpr std::array<std::string_view, kGamepadAxes> kAxisNames = {"leftx",  "lefty",       "rightx",
+                                                                   "righty", "lefttrigger", "righttrigger"};
 
 template <typename E, std::size_t N>
 std::optional<E> find_name(const std::array<std::string_view, N>& names, std::string_view name) {
@@ -43,13 +55,26 @@ std::vector<ChannelInfo> gamepad_channels(std::string_view left_trigger, std::st
 namespace {
 
 constexpr GamepadBinding kNumbered[] = {
-    {"a", "button 1"},           {"x", "button 2"},           {"y", "button 3"},
-    {"b", "button 4"},           {"leftshoulder", "button 5"}, {"rightshoulder", "button 6"},
-    {"lefttrigger", "button 7"}, {"righttrigger", "button 8"}, {"back", "button 9"},
-    {"start", "button 10"},      {"leftstick", "button 11"},   {"rightstick", "button 12"},
-    {"dpup", "hat y", -1},       {"dpdown", "hat y", 1},       {"dpleft", "hat x", -1},
-    {"dpright", "hat x", 1},     {"leftx", "x"},               {"lefty", "y"},
-    {"rightx", "rz"},            {"righty", "z"},
+    {"a", "button 1"},
+    {"x", "button 2"},
+    {"y", "button 3"},
+    {"b", "button 4"},
+    {"leftshoulder", "button 5"},
+    {"rightshoulder", "button 6"},
+    {"lefttrigger", "button 7"},
+    {"righttrigger", "button 8"},
+    {"back", "button 9"},
+    {"start", "button 10"},
+    {"leftstick", "button 11"},
+    {"rightstick", "button 12"},
+    {"dpup", "hat y", -1},
+    {"dpdown", "hat y", 1},
+    {"dpleft", "hat x", -1},
+    {"dpright", "hat x", 1},
+    {"leftx", "x"},
+    {"lefty", "y"},
+    {"rightx", "rz"},
+    {"righty", "z"},
 };
 
 }  // namespace
@@ -71,8 +96,8 @@ GamepadLayout::GamepadLayout(std::span<const GamepadBinding> table, const std::v
     for (const GamepadBinding& g : table) {
         int index = -1;
         for (std::size_t i = 0; i < channels.size(); ++i)
-            if (channels[i].name == g.channel && (channels[i].kind == ChannelKind::button ||
-                                                   channels[i].kind == ChannelKind::axis)) {
+            if (channels[i].name == g.channel &&
+                (channels[i].kind == ChannelKind::button || channels[i].kind == ChannelKind::axis)) {
                 index = static_cast<int>(i);
                 break;
             }

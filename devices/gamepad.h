@@ -20,8 +20,21 @@
 namespace vergence::devices {
 
 enum class GamepadButton : std::uint8_t {
-    a, b, x, y, back, guide, start, leftstick, rightstick, leftshoulder, rightshoulder,
-    dpup, dpdown, dpleft, dpright,
+    a,
+    b,
+    x,
+    y,
+    back,
+    guide,
+    start,
+    leftstick,
+    rightstick,
+    leftshoulder,
+    rightshoulder,
+    dpup,
+    dpdown,
+    dpleft,
+    dpright,
 };
 enum class GamepadAxis : std::uint8_t { leftx, lefty, rightx, righty, lefttrigger, righttrigger };
 inline constexpr std::size_t kGamepadButtons = 15, kGamepadAxes = 6;
@@ -61,7 +74,7 @@ class GamepadLayout {
 public:
     struct Source {
         int channel = -1;  // index into the device's channels; -1: the pad has no such control
-        int sign = 0;      // 0: the whole channel; -1 or +1: that half of an axis
+        int sign = 0;  // 0: the whole channel; -1 or +1: that half of an axis
     };
 
     GamepadLayout() = default;

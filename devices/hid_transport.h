@@ -15,16 +15,16 @@
 namespace vergence::devices {
 
 struct HidDeviceInfo {
-    std::string path;    // /dev/hidraw3, sim:controller, replay:DIR/controller.hid
-    std::string name;    // the device's product string (hid-recorder's N: line)
-    std::string phys;    // physical path (P: line), may be empty
+    std::string path;  // /dev/hidraw3, sim:controller, replay:DIR/controller.hid
+    std::string name;  // the device's product string (hid-recorder's N: line)
+    std::string phys;  // physical path (P: line), may be empty
     std::string serial;
     std::uint16_t bus = 3;  // Linux BUS_* type: 3 USB, 5 Bluetooth, 6 virtual
     std::uint16_t vendor = 0, product = 0;
 };
 
 struct HidReport {
-    Time arrival = 0;                // when the transport received it, runtime timeline
+    Time arrival = 0;  // when the transport received it, runtime timeline
     std::vector<std::uint8_t> data;  // as hidraw delivers it: report ID first when numbered
 };
 

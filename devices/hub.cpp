@@ -6,7 +6,7 @@ namespace vergence::devices {
 
 namespace {
 constexpr Duration kReadTimeout = 100 * kNanosPerMilli;  // bounds how long an unplug waits for a reader
-constexpr int kMaxPumpPerUpdate = 1 << 20;               // a runaway device cannot hang update()
+constexpr int kMaxPumpPerUpdate = 1 << 20;  // a runaway device cannot hang update()
 }  // namespace
 
 bool DeviceMatch::matches(const DeviceDescriptor& d) const {
@@ -24,11 +24,10 @@ void DeviceProxy::bind(DeviceHandle h, const DeviceDescriptor& d, const std::vec
     descriptor_ = d;
     gamepad_ = gamepad;
     // A device that comes back with the same channels keeps its history and last values.
-    const bool same = channels.size() == channels_.size() &&
-                      std::equal(channels.begin(), channels.end(), channels_.begin(),
-                                 [](const ChannelInfo& a, const ChannelInfo& b) {
-                                     return a.kind == b.kind && a.name == b.name;
-                                 });
+    const bool same =
+        channels.size() == channels_.size() &&
+        std::equal(channels.begin(), channels.end(), channels_.begin(),
+                   [](const ChannelInfo& a, const ChannelInfo& b) { return a.kind == b.kind && a.name == b.name; });
     if (same) return;
     channels_ = channels;
     last_.assign(channels.size(), std::nullopt);
@@ -133,8 +132,8 @@ void DeviceHub::bind(DeviceSource* source, const DeviceDescriptor& d) {
     if (find(d)) return;  // already bound
     Driver* drv = driver_for(d);
     if (!drv) {
-        messages_.push_back(d.path + ": no driver for " + std::string(transport_kind_name(d.transport)) +
-                            " device " + d.name);
+        messages_.push_back(d.path + ": no driver for " + std::string(transport_kind_name(d.transport)) + " device " +
+                            d.name);
         return;
     }
     auto transport = source->open(d);
@@ -195,8 +194,7 @@ void DeviceHub::unbind(std::uint32_t index, const std::string& why) {
 }
 
 void DeviceHub::drain(Slot& slot, std::uint32_t index) {
-    for (std::string& w : slot.device->take_warnings())
-        messages_.push_back(slot.device->descriptor().path + ": " + w);
+    for (std::string& w : slot.device->take_warnings()) messages_.push_back(slot.device->descriptor().path + ": " + w);
     const DeviceHandle handle{index, slot.generation};
     const std::string status = slot.device->status();
     for (DeviceProxy& p : proxies_)

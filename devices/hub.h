@@ -102,7 +102,7 @@ struct DeviceSummary {
 class DeviceHub {
 public:
     enum class Mode {
-        pumped,    // devices are read on the caller's thread in update() (virtual clock)
+        pumped,  // devices are read on the caller's thread in update() (virtual clock)
         threaded,  // one reader thread per device (real clock)
     };
     DeviceHub(Clock& clock, Mode mode);

@@ -27,9 +27,9 @@ enum PoseValidity : std::uint32_t {
 struct Pose {
     glm::dvec3 position{0.0};
     glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
-    glm::dvec3 linear_velocity{0.0};             // m/s, tracking space
-    glm::dvec3 angular_velocity{0.0};            // rad/s, body frame
-    std::uint32_t validity = 0;                  // PoseValidity bits
+    glm::dvec3 linear_velocity{0.0};  // m/s, tracking space
+    glm::dvec3 angular_velocity{0.0};  // rad/s, body frame
+    std::uint32_t validity = 0;  // PoseValidity bits
 };
 
 // How a pose returned for a requested time was obtained.

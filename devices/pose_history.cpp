@@ -37,9 +37,7 @@ Pose interpolate(const Pose& a, const Pose& b, double u) {
 PoseHistory::PoseHistory(std::size_t capacity, Duration prediction_horizon)
     : ring_(std::max<std::size_t>(capacity, 2)), horizon_(prediction_horizon) {}
 
-const PoseHistory::Entry& PoseHistory::entry(std::size_t i) const {
-    return ring_[(start_ + i) % ring_.size()];
-}
+const PoseHistory::Entry& PoseHistory::entry(std::size_t i) const { return ring_[(start_ + i) % ring_.size()]; }
 
 Time PoseHistory::oldest() const {
     if (!count_) throw std::logic_error("PoseHistory::oldest: empty");

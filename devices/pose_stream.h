@@ -11,7 +11,7 @@
 namespace vergence::devices {
 
 struct PoseReading {
-    Time arrival = 0;   // when the stream delivered it, runtime timeline
+    Time arrival = 0;  // when the stream delivered it, runtime timeline
     PoseSample sample;  // the pose and the time it is for
 };
 

@@ -21,9 +21,9 @@ std::string_view channel_kind_name(ChannelKind k);
 
 struct ChannelInfo {
     ChannelKind kind = ChannelKind::axis;
-    std::string name;    // "x", "button 1", "head", "report"
-    std::string unit;    // axes: "" for normalized values; imu: "m/s^2, rad/s, uT"
-    double min = -1.0;   // axis range (the values a sample's `value` takes)
+    std::string name;  // "x", "button 1", "head", "report"
+    std::string unit;  // axes: "" for normalized values; imu: "m/s^2, rad/s, uT"
+    double min = -1.0;  // axis range (the values a sample's `value` takes)
     double max = 1.0;
 };
 
@@ -47,14 +47,14 @@ struct RawFrame {
 };
 
 struct Sample {
-    Time arrival = 0;                 // when the transport delivered it (runtime timeline)
-    Time device_time = kNoDeviceTime; // the device's own timestamp, mapped onto the timeline
-    std::uint16_t channel = 0;        // index into the device's channel list
+    Time arrival = 0;  // when the transport delivered it (runtime timeline)
+    Time device_time = kNoDeviceTime;  // the device's own timestamp, mapped onto the timeline
+    std::uint16_t channel = 0;  // index into the device's channel list
     ChannelKind kind = ChannelKind::axis;
-    double value = 0;                 // axis value, or 0/1 for a button
-    Pose pose;                        // pose channels
-    ImuReading imu;                   // imu channels
-    RawFrame raw;                     // raw channels
+    double value = 0;  // axis value, or 0/1 for a button
+    Pose pose;  // pose channels
+    ImuReading imu;  // imu channels
+    RawFrame raw;  // raw channels
 };
 
 }  // namespace vergence::devices

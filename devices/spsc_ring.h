@@ -55,18 +55,16 @@ public:
     // Samples dropped because the ring was full (any thread may read).
     std::uint64_t overflows() const { return overflows_.load(std::memory_order_relaxed); }
     // Approximate when called while the other side runs.
-    std::size_t size() const {
-        return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
-    }
+    std::size_t size() const { return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire); }
 
 private:
     static constexpr std::size_t kLine = 64;
     std::unique_ptr<T[]> slots_;
     std::size_t mask_ = 0;
     alignas(kLine) std::atomic<std::size_t> head_{0};  // written by the producer
-    std::size_t tail_cache_ = 0;                       // the producer's view of tail_
+    std::size_t tail_cache_ = 0;  // the producer's view of tail_
     alignas(kLine) std::atomic<std::size_t> tail_{0};  // written by the consumer
-    std::size_t head_cache_ = 0;                       // the consumer's view of head_
+    std::size_t head_cache_ = 0;  // the consumer's view of head_
     alignas(kLine) std::atomic<std::uint64_t> overflows_{0};
 };
 

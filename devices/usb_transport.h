@@ -15,7 +15,7 @@
 namespace vergence::devices {
 
 struct UsbEndpointInfo {
-    std::uint8_t address = 0;     // bit 7 set: IN
+    std::uint8_t address = 0;  // bit 7 set: IN
     std::uint8_t attributes = 0;  // bits 0-1: 0 control, 1 isochronous, 2 bulk, 3 interrupt
     std::uint16_t max_packet = 0;
     std::uint8_t interval = 0;
@@ -41,10 +41,10 @@ struct UsbSetup {
 
 struct UsbTransfer {
     UsbTransferType type = UsbTransferType::interrupt;
-    std::uint8_t endpoint = 0;        // bit 7 set: IN (device to host)
-    UsbSetup setup;                   // control transfers
-    std::vector<std::uint8_t> data;   // OUT: the bytes sent; IN: ignored (length gives the size)
-    std::uint16_t length = 0;         // IN: bytes asked for
+    std::uint8_t endpoint = 0;  // bit 7 set: IN (device to host)
+    UsbSetup setup;  // control transfers
+    std::vector<std::uint8_t> data;  // OUT: the bytes sent; IN: ignored (length gives the size)
+    std::uint16_t length = 0;  // IN: bytes asked for
     bool in() const { return endpoint & 0x80; }
 };
 
@@ -52,10 +52,10 @@ enum class UsbStatus : std::uint8_t { completed, timed_out, stalled, no_device, 
 std::string_view usb_status_name(UsbStatus s);
 
 struct UsbCompletion {
-    std::uint64_t id = 0;             // as returned by submit()
-    Time completed = 0;               // runtime timeline
+    std::uint64_t id = 0;  // as returned by submit()
+    Time completed = 0;  // runtime timeline
     UsbStatus status = UsbStatus::completed;
-    std::vector<std::uint8_t> data;   // IN: the bytes received; OUT: empty
+    std::vector<std::uint8_t> data;  // IN: the bytes received; OUT: empty
 };
 
 class UsbTransport {

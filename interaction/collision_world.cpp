@@ -30,8 +30,8 @@ void decompose(const glm::dmat4& m, btTransform& t, glm::dvec3& scale) {
 
 struct ContactSeen final : btCollisionWorld::ContactResultCallback {
     bool contact = false;
-    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int,
-                             int) override {
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
         if (cp.getDistance() <= 0) contact = true;  // touching or overlapping
         return 0;
     }
@@ -49,7 +49,6 @@ std::string_view collision_kind_name(CollisionEvent::Kind k) {
 }
 
 struct CollisionWorld::Impl : BulletWorld {
-
     struct Body {
         std::string name;
         const runtime::Shape* shape = nullptr;  // null for a volume
@@ -103,7 +102,8 @@ struct CollisionWorld::Impl : BulletWorld {
             }
             case CollisionPrecision::capsule: {
                 const double r = std::max(h.x, h.z);
-                b.collision_shape = std::make_unique<btCapsuleShape>(static_cast<btScalar>(r), static_cast<btScalar>(std::max(0.0, 2 * h.y - 2 * r)));
+                b.collision_shape = std::make_unique<btCapsuleShape>(
+                    static_cast<btScalar>(r), static_cast<btScalar>(std::max(0.0, 2 * h.y - 2 * r)));
                 break;
             }
             case CollisionPrecision::geometry: {
@@ -215,7 +215,8 @@ std::vector<CollisionEvent> CollisionWorld::step(runtime::Scene& scene, std::int
         const Impl::Body &a = *im.bodies[pair.first], &b = *im.bodies[pair.second];
         if (now && !before) events.push_back({CollisionEvent::Kind::entry, a.name, b.name, step_index});
         else if (!now && before) events.push_back({CollisionEvent::Kind::exit, a.name, b.name, step_index});
-        else if (now && (a.moved || b.moved)) events.push_back({CollisionEvent::Kind::movement, a.name, b.name, step_index});
+        else if (now && (a.moved || b.moved))
+            events.push_back({CollisionEvent::Kind::movement, a.name, b.name, step_index});
     }
     im.contact = std::move(now_contact);
     return events;

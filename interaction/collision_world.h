@@ -21,7 +21,7 @@ enum class CollisionPrecision { sphere, box, capsule, geometry };
 
 struct CollisionEvent {
     enum class Kind { entry, exit, movement } kind = Kind::entry;
-    std::string a, b;       // the two names (a shape's, or a volume's)
+    std::string a, b;  // the two names (a shape's, or a volume's)
     std::int64_t step = 0;  // the fixed step it happened on
 };
 

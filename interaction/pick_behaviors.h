@@ -35,29 +35,29 @@ std::string_view manipulation_name(Manipulation m);
 
 // A pointer as it is this step, in world coordinates.
 struct Pointer {
-    Ray ray;                                    // where it points
-    glm::dvec3 position{0.0};                   // the controller's position (mouse: the eye)
-    glm::dquat orientation{1.0, 0.0, 0.0, 0.0}; // the controller's orientation
-    std::optional<glm::dvec2> cursor;           // mouse: window pixels, y down; none: a controller
+    Ray ray;  // where it points
+    glm::dvec3 position{0.0};  // the controller's position (mouse: the eye)
+    glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // the controller's orientation
+    std::optional<glm::dvec2> cursor;  // mouse: window pixels, y down; none: a controller
     glm::dvec3 screen_right{1, 0, 0}, screen_up{0, 1, 0};  // mouse: the screen's axes
-    Manipulation held = Manipulation::none;     // the behaviour whose button is down
+    Manipulation held = Manipulation::none;  // the behaviour whose button is down
 };
 
 struct ManipulationEvent {
     enum class Kind { pick, drop } kind = Kind::pick;
     Manipulation manipulation = Manipulation::none;
-    std::string node;        // the transform moved
-    std::string shape;       // the shape picked
+    std::string node;  // the transform moved
+    std::string shape;  // the shape picked
     std::int64_t step = 0;
-    glm::dvec3 point{0.0};   // pick: the hit point; drop: the transform's world origin
+    glm::dvec3 point{0.0};  // pick: the hit point; drop: the transform's world origin
 };
 
 struct PickBehaviorOptions {
     double rotate_factor = 0.03;  // radians per pixel (Java 3D's MouseRotate)
-    double zoom_factor = 0.04;    // world units per pixel (Java 3D's MouseZoom)
-    double zoom_gain = 4.0;       // controller: object travel per unit of push along the ray
-    double tolerance_rad = 0;     // a press that misses tries a cone this wide (pick_cone)
-    PickOptions pick;             // layers, faces; precision geometry
+    double zoom_factor = 0.04;  // world units per pixel (Java 3D's MouseZoom)
+    double zoom_gain = 4.0;  // controller: object travel per unit of push along the ray
+    double tolerance_rad = 0;  // a press that misses tries a cone this wide (pick_cone)
+    PickOptions pick;  // layers, faces; precision geometry
 };
 
 class PickBehaviors {
@@ -81,9 +81,9 @@ private:
     runtime::Transform* target_ = nullptr;
     Manipulation active_ = Manipulation::none;
     std::string shape_;
-    Pointer last_;                 // the pointer at the previous step
-    double distance_ = 0;          // controller translate: the picked point's distance along the ray
-    glm::dvec3 anchor_{0.0};       // translate: where the picked point is now
+    Pointer last_;  // the pointer at the previous step
+    double distance_ = 0;  // controller translate: the picked point's distance along the ray
+    glm::dvec3 anchor_{0.0};  // translate: where the picked point is now
     glm::dvec3 press_direction_{0, 0, -1};  // mouse: the press ray (the drag plane's normal, zoom's axis)
     glm::dmat4 grab_offset_{1.0};  // grab: controller-from-target at the press
 };

@@ -16,16 +16,16 @@ glm::dvec2 screen_point(stereo::OutputMode mode, stereo::Extent window, glm::dve
             u = std::fmod(u * 2.0, 1.0);  // each half is the whole screen
             break;
         case stereo::OutputMode::top_bottom:
-        case stereo::OutputMode::top_bottom_half:
-            v = std::fmod(v * 2.0, 1.0);
-            break;
+        case stereo::OutputMode::top_bottom_half: v = std::fmod(v * 2.0, 1.0); break;
         default: break;
     }
     return {u, v};
 }
 
-Ray mouse_ray(const stereo::Screen& s, const glm::dvec3& centre_eye, glm::dvec2 uv, const runtime::ViewPlatform& platform) {
-    const glm::dvec3 on_screen = s.lower_left + uv.x * (s.lower_right - s.lower_left) + uv.y * (s.upper_left - s.lower_left);
+Ray mouse_ray(const stereo::Screen& s, const glm::dvec3& centre_eye, glm::dvec2 uv,
+              const runtime::ViewPlatform& platform) {
+    const glm::dvec3 on_screen =
+        s.lower_left + uv.x * (s.lower_right - s.lower_left) + uv.y * (s.upper_left - s.lower_left);
     const glm::dmat4 w = platform.world_from_tracking();
     const glm::dvec3 from(w * glm::dvec4(centre_eye, 1.0)), to(w * glm::dvec4(on_screen, 1.0));
     return {from, glm::normalize(to - from)};
@@ -39,7 +39,8 @@ std::vector<PickHit> pick_cone(PickWorld& world, const Ray& ray, double half_ang
     const glm::dvec3 b = glm::cross(d, a);
     for (int k = 0; k < 8; ++k) {
         const double phi = 2 * M_PI * k / 8;
-        const glm::dvec3 dir = std::cos(half_angle) * d + std::sin(half_angle) * (std::cos(phi) * a + std::sin(phi) * b);
+        const glm::dvec3 dir =
+            std::cos(half_angle) * d + std::sin(half_angle) * (std::cos(phi) * a + std::sin(phi) * b);
         for (PickHit& h : world.pick({ray.origin, dir}, options)) hits.push_back(h);
     }
     std::sort(hits.begin(), hits.end(), [](const PickHit& x, const PickHit& y) { return x.distance < y.distance; });

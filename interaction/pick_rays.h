@@ -17,7 +17,8 @@ namespace vergence::interaction {
 glm::dvec2 screen_point(stereo::OutputMode mode, stereo::Extent window, glm::dvec2 pixel);
 
 // The world ray from the centre eye (tracking space, metres) through screen point uv.
-Ray mouse_ray(const stereo::Screen& screen, const glm::dvec3& centre_eye, glm::dvec2 uv, const runtime::ViewPlatform& platform);
+Ray mouse_ray(const stereo::Screen& screen, const glm::dvec3& centre_eye, glm::dvec2 uv,
+              const runtime::ViewPlatform& platform);
 
 // Picks along the ray, and where it misses, along eight rays on a cone of `half_angle`
 // radians around it (a tolerance of a few pixels at the screen): the nearest of those hits.

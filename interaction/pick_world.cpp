@@ -189,7 +189,8 @@ void PickWorld::sync(runtime::Scene& scene) {
         const auto& mesh = item.shape->mesh();
         const bool moved = e.world != item.world;
         const bool new_mesh = e.mesh != mesh || (e.object && e.indices.size() != mesh->indices.size());
-        const bool deformed = e.mesh_revision != mesh->revision || e.deformed_revision != item.shape->deformed_revision();
+        const bool deformed =
+            e.mesh_revision != mesh->revision || e.deformed_revision != item.shape->deformed_revision();
         e.world = item.world;
         e.mesh_revision = mesh->revision;
         e.deformed_revision = item.shape->deformed_revision();
@@ -234,7 +235,8 @@ std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
         // Ray against each shape's bounding sphere (Java 3D's PickInfo with bounds).
         for (const auto& [shape, e] : im.entries) {
             if (!(shape->layers() & o.layers)) continue;
-            const runtime::BoundingSphere s = runtime::transform_bounds(shape->local_box(), shape->local_sphere(), e->world).sphere;
+            const runtime::BoundingSphere s =
+                runtime::transform_bounds(shape->local_box(), shape->local_sphere(), e->world).sphere;
             if (s.empty()) continue;
             const glm::dvec3 oc = ray.origin - s.centre;
             const double b = glm::dot(oc, dir), c = glm::dot(oc, oc) - s.radius * s.radius, disc = b * b - c;
@@ -258,7 +260,8 @@ std::vector<PickHit> PickWorld::pick(const Ray& ray, const PickOptions& o) {
         for (const auto& h : cb.hits) {
             const Entry& e = *h.entry;
             const auto v = static_cast<std::size_t>(e.indices[static_cast<std::size_t>(h.triangle) * 3]) * 3;
-            const glm::dvec3 a = glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]) + glm::dvec3(e.world[3]);
+            const glm::dvec3 a =
+                glm::dvec3(e.vertices[v], e.vertices[v + 1], e.vertices[v + 2]) + glm::dvec3(e.world[3]);
             // The exact point on the triangle's plane (Bullet's fraction is single precision).
             const double t = glm::dot(a - ray.origin, h.normal) / glm::dot(dir, h.normal);
             PickHit p;

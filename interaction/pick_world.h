@@ -26,17 +26,17 @@ struct Ray {
 
 struct PickHit {
     const runtime::Shape* shape = nullptr;
-    std::string node;          // the shape's name
-    double distance = 0;       // along the ray (world units)
-    glm::dvec3 point{0.0};     // world
-    glm::dvec3 normal{0.0};    // the face's geometric normal, world, unit (bounds: the sphere's)
-    int triangle = -1;         // in the mesh's triangle order; -1 when picked by bounds
-    bool back_face = false;    // the ray met the face from behind
+    std::string node;  // the shape's name
+    double distance = 0;  // along the ray (world units)
+    glm::dvec3 point{0.0};  // world
+    glm::dvec3 normal{0.0};  // the face's geometric normal, world, unit (bounds: the sphere's)
+    int triangle = -1;  // in the mesh's triangle order; -1 when picked by bounds
+    bool back_face = false;  // the ray met the face from behind
 };
 
 struct PickOptions {
     enum class Precision { geometry, bounds } precision = Precision::geometry;
-    bool all = false;         // every hit, nearest first; otherwise the nearest only
+    bool all = false;  // every hit, nearest first; otherwise the nearest only
     bool both_sides = false;  // hit single-sided faces from behind too
     std::uint32_t layers = ~0u;  // shapes on none of these layers are not pickable
     double max_distance = 1e7;
@@ -59,7 +59,7 @@ public:
     glm::dvec3 slide(const glm::dvec3& start, const glm::dvec3& motion, double radius, double height);
     std::size_t objects() const;
     std::uint64_t rebuilds() const;  // meshes (re)built from scratch, for tests
-    std::uint64_t refits() const;    // BVH refits of deformed meshes
+    std::uint64_t refits() const;  // BVH refits of deformed meshes
 
 private:
     struct Impl;

@@ -17,9 +17,7 @@ FrameLoop::FrameLoop(Clock& clock, const FrameLoopConfig& config, Time origin)
     if (config_.max_steps_per_frame < 1) throw std::invalid_argument("FrameLoop: max steps < 1");
 }
 
-Time FrameLoop::slot_time(std::int64_t k) const {
-    return grid_time(origin_, k, config_.display_rate_hz);
-}
+Time FrameLoop::slot_time(std::int64_t k) const { return grid_time(origin_, k, config_.display_rate_hz); }
 
 FrameTiming FrameLoop::step(FrameClient& client) {
     FrameTiming timing;

@@ -24,12 +24,12 @@ struct FrameLoopConfig {
 };
 
 struct FrameTiming {
-    std::int64_t index = 0;       // frame number, from 0
-    std::int64_t slot = 0;        // display slot the frame is for
-    Time slot_open = 0;           // when the frame began (the previous slot's vsync)
-    Time display_time = 0;        // predicted time the frame appears: latch poses here
+    std::int64_t index = 0;  // frame number, from 0
+    std::int64_t slot = 0;  // display slot the frame is for
+    Time slot_open = 0;  // when the frame began (the previous slot's vsync)
+    Time display_time = 0;  // predicted time the frame appears: latch poses here
     std::int64_t dropped_slots = 0;  // slots skipped before this frame because it was late
-    int fixed_steps = 0;          // fixed updates run for this frame
+    int fixed_steps = 0;  // fixed updates run for this frame
 };
 
 // What the loop drives.
@@ -48,8 +48,8 @@ public:
 // Why run() returned.
 enum class LoopEnd {
     frame_count,  // the configured number of frames ran
-    client,       // the client stopped running (a closed window, a write error)
-    stopped,      // the stop predicate asked for it (SIGINT, SIGTERM)
+    client,  // the client stopped running (a closed window, a write error)
+    stopped,  // the stop predicate asked for it (SIGINT, SIGTERM)
 };
 
 class FrameLoop {
@@ -82,8 +82,8 @@ private:
     Time last_display_time_;
     std::int64_t frames_ = 0;
     std::int64_t next_slot_ = 1;
-    std::int64_t steps_ = 0;         // fixed steps run
-    std::int64_t step_index_ = 0;    // last grid step accounted for (run or dropped)
+    std::int64_t steps_ = 0;  // fixed steps run
+    std::int64_t step_index_ = 0;  // last grid step accounted for (run or dropped)
     std::int64_t dropped_steps_ = 0;
     std::int64_t late_frames_ = 0;
     std::int64_t dropped_slots_ = 0;

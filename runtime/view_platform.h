@@ -11,7 +11,7 @@
 namespace vergence::runtime {
 
 struct ViewPlatform {
-    glm::dvec3 origin{0.0};                      // the world point at the tracking origin
+    glm::dvec3 origin{0.0};  // the world point at the tracking origin
     glm::dquat orientation{1.0, 0.0, 0.0, 0.0};  // tracking axes in the world
     double world_units_per_metre = 1.0;
 

@@ -18,8 +18,12 @@ glm::dmat4 projection_matrix(const Frustum& f) {
 }
 
 Frustum frustum_from_fov(const FovAngles& fov, double near, double far) {
-    return {near * std::tan(fov.left), near * std::tan(fov.right), near * std::tan(fov.down),
-            near * std::tan(fov.up),   near,                       far};
+    return {near * std::tan(fov.left),
+            near * std::tan(fov.right),
+            near * std::tan(fov.down),
+            near * std::tan(fov.up),
+            near,
+            far};
 }
 
 }  // namespace vergence::stereo

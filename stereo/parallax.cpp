@@ -26,9 +26,7 @@ ParallaxValue parallax_value(const ParallaxViewing& v, double p) {
     return out;
 }
 
-double crossed_limit_m(const ParallaxViewing& v, const ParallaxBudget& b) {
-    return limit_m(v, b.crossed_deg);
-}
+double crossed_limit_m(const ParallaxViewing& v, const ParallaxBudget& b) { return limit_m(v, b.crossed_deg); }
 
 double uncrossed_limit_m(const ParallaxViewing& v, const ParallaxBudget& b) {
     return std::min(limit_m(v, b.uncrossed_deg), v.ipd_m);
@@ -49,8 +47,7 @@ ParallaxReport parallax_report(const ParallaxViewing& v, double near_depth_m, do
     return r;
 }
 
-double fit_eye_separation(const ParallaxViewing& v, double near_depth_m, double far_depth_m,
-                          const ParallaxBudget& b) {
+double fit_eye_separation(const ParallaxViewing& v, double near_depth_m, double far_depth_m, const ParallaxBudget& b) {
     // P is linear in e: P = e * k(z) with k(z) = D (1/F - 1/z).
     double e = v.ipd_m;
     const double kn = v.screen_distance_m * (1.0 / v.convergence_m - 1.0 / near_depth_m);

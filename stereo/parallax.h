@@ -11,15 +11,15 @@ namespace vergence::stereo {
 
 struct ParallaxViewing {
     double eye_separation_m = 0.063;  // the separation rendered with
-    double ipd_m = 0.063;             // the viewer's own IPD (the divergence limit)
+    double ipd_m = 0.063;  // the viewer's own IPD (the divergence limit)
     double screen_distance_m = 0.65;  // D, from the centre eye to the screen plane
-    double convergence_m = 0.65;      // F, the zero-parallax distance
+    double convergence_m = 0.65;  // F, the zero-parallax distance
     double screen_width_m = 0.6;
-    int screen_width_px = 960;        // pixels across the screen width (one eye's image)
+    int screen_width_px = 960;  // pixels across the screen width (one eye's image)
 };
 
 struct ParallaxBudget {
-    double crossed_deg = 1.0;    // largest crossed (negative) parallax
+    double crossed_deg = 1.0;  // largest crossed (negative) parallax
     double uncrossed_deg = 1.0;  // largest uncrossed (positive) parallax
     // Uncrossed parallax is never allowed beyond the IPD (the eyes would diverge).
 };
@@ -30,10 +30,10 @@ struct ParallaxValue {
 
 struct ParallaxReport {
     double near_depth_m = 0, far_depth_m = 0;  // the depth range it was computed from
-    ParallaxValue nearest;                      // parallax of the nearest point
-    ParallaxValue farthest;                     // parallax of the farthest point
-    bool crossed_over = false;                  // nearest exceeds the crossed budget
-    bool uncrossed_over = false;                // farthest exceeds the uncrossed budget
+    ParallaxValue nearest;  // parallax of the nearest point
+    ParallaxValue farthest;  // parallax of the farthest point
+    bool crossed_over = false;  // nearest exceeds the crossed budget
+    bool uncrossed_over = false;  // farthest exceeds the uncrossed budget
     bool over_budget() const { return crossed_over || uncrossed_over; }
 };
 
@@ -49,7 +49,6 @@ ParallaxReport parallax_report(const ParallaxViewing& v, double near_depth_m, do
                                const ParallaxBudget& b);
 
 // The largest eye separation, at most the IPD, that puts [near, far] inside the budget.
-double fit_eye_separation(const ParallaxViewing& v, double near_depth_m, double far_depth_m,
-                          const ParallaxBudget& b);
+double fit_eye_separation(const ParallaxViewing& v, double near_depth_m, double far_depth_m, const ParallaxBudget& b);
 
 }  // namespace vergence::stereo

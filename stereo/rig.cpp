@@ -37,8 +37,7 @@ StereoRig StereoRig::for_screen(const Screen& screen) { return for_screens({scre
 StereoRig StereoRig::for_screens(std::vector<Screen> screens) {
     if (screens.empty()) throw std::invalid_argument("StereoRig: no screens");
     for (const Screen& s : screens)
-        if (!(s.width_m() > 0) || !(s.height_m() > 0) ||
-            !(glm::length(glm::cross(s.right(), s.up())) > 0.999))
+        if (!(s.width_m() > 0) || !(s.height_m() > 0) || !(glm::length(glm::cross(s.right(), s.up())) > 0.999))
             throw std::invalid_argument("StereoRig: a screen is not a rectangle");
     StereoRig rig;
     rig.screens_ = std::move(screens);
@@ -86,8 +85,7 @@ void StereoRig::set_hmd_eye_offsets(const glm::dvec3& left_m, const glm::dvec3& 
 Eye StereoRig::screen_eye(const Screen& screen, EyeName name, const glm::dvec3& pe,
                           const glm::dvec3& centre_eye) const {
     const glm::dvec3 vr = screen.right(), vu = screen.up(), vn = screen.normal();
-    const glm::dvec3 va = screen.lower_left - pe, vb = screen.lower_right - pe,
-                     vc = screen.upper_left - pe;
+    const glm::dvec3 va = screen.lower_left - pe, vb = screen.lower_right - pe, vc = screen.upper_left - pe;
     Eye eye;
     eye.name = name;
     eye.position = pe;
@@ -95,8 +93,12 @@ Eye StereoRig::screen_eye(const Screen& screen, EyeName name, const glm::dvec3& 
     eye.valid = d > 1e-6;
     if (!eye.valid) d = 1e-6;
     const double n = near_m_, scale = n / d;
-    eye.frustum = {glm::dot(vr, va) * scale, glm::dot(vr, vb) * scale, glm::dot(vu, va) * scale,
-                   glm::dot(vu, vc) * scale, n, far_m_};
+    eye.frustum = {glm::dot(vr, va) * scale,
+                   glm::dot(vr, vb) * scale,
+                   glm::dot(vu, va) * scale,
+                   glm::dot(vu, vc) * scale,
+                   n,
+                   far_m_};
     if (convergence_m_) {
         // Move the zero-parallax plane from the screen (distance D from the centre eye) to F:
         // shift this eye's image on the screen by -o (1 - D/F), where o is the eye's offset
@@ -122,8 +124,8 @@ Eye StereoRig::screen_eye(const Screen& screen, EyeName name, const glm::dvec3& 
     return eye;
 }
 
-Eye StereoRig::hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& fov,
-                       const glm::dvec3& head, const glm::dquat& orientation) const {
+Eye StereoRig::hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& fov, const glm::dvec3& head,
+                       const glm::dquat& orientation) const {
     Eye eye;
     eye.name = name;
     eye.position = head + orientation * offset;
@@ -138,8 +140,7 @@ Eye StereoRig::hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& 
         eye.frustum.bottom += sy;
         eye.frustum.top += sy;
     }
-    const glm::dmat4 pose =
-        glm::translate(glm::dmat4(1.0), eye.position) * glm::mat4_cast(orientation);
+    const glm::dmat4 pose = glm::translate(glm::dmat4(1.0), eye.position) * glm::mat4_cast(orientation);
     eye.view = glm::inverse(pose);
     eye.projection = projection_matrix(eye.frustum);
     return eye;
@@ -152,14 +153,10 @@ EyeViews StereoRig::eyes(const glm::dvec3& head_position, const glm::dquat& head
     EyeViews out;
     out.eye_separation_m = eye_separation();
     if (hmd_) {
-        const glm::dvec3 lo = hmd_offsets_[0] ? *hmd_offsets_[0] * separation_scale_
-                                              : glm::dvec3(-half, 0, 0);
-        const glm::dvec3 ro = hmd_offsets_[1] ? *hmd_offsets_[1] * separation_scale_
-                                              : glm::dvec3(half, 0, 0);
-        FovAngles centre_fov{std::min(fov_[0].left, fov_[1].left),
-                             std::max(fov_[0].right, fov_[1].right),
-                             std::max(fov_[0].up, fov_[1].up),
-                             std::min(fov_[0].down, fov_[1].down)};
+        const glm::dvec3 lo = hmd_offsets_[0] ? *hmd_offsets_[0] * separation_scale_ : glm::dvec3(-half, 0, 0);
+        const glm::dvec3 ro = hmd_offsets_[1] ? *hmd_offsets_[1] * separation_scale_ : glm::dvec3(half, 0, 0);
+        FovAngles centre_fov{std::min(fov_[0].left, fov_[1].left), std::max(fov_[0].right, fov_[1].right),
+                             std::max(fov_[0].up, fov_[1].up), std::min(fov_[0].down, fov_[1].down)};
         out.left = hmd_eye(EyeName::left, lo, fov_[0], head_position, q);
         out.right = hmd_eye(EyeName::right, ro, fov_[1], head_position, q);
         out.centre = hmd_eye(EyeName::centre, (lo + ro) * 0.5, centre_fov, head_position, q);

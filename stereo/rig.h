@@ -26,8 +26,8 @@ struct Screen {
 
     double width_m() const;
     double height_m() const;
-    glm::dvec3 right() const;   // unit vector along the bottom edge (Kooima's vr)
-    glm::dvec3 up() const;      // unit vector along the left edge (vu)
+    glm::dvec3 right() const;  // unit vector along the bottom edge (Kooima's vr)
+    glm::dvec3 up() const;  // unit vector along the left edge (vu)
     glm::dvec3 normal() const;  // unit normal towards the viewer (vn)
     glm::dvec3 centre() const;
     // Signed distance of a point from the screen plane, positive on the viewer's side.
@@ -42,11 +42,11 @@ std::string_view eye_name(EyeName e);
 
 struct Eye {
     EyeName name = EyeName::centre;
-    glm::dvec3 position{0.0};     // tracking space, metres
-    glm::dmat4 view{1.0};         // tracking space -> eye space
-    glm::dmat4 projection{1.0};   // eye space -> clip space (OpenGL depth range)
-    Frustum frustum;              // the window on the near plane, eye space metres
-    bool valid = true;            // false when the eye is on or behind the screen plane
+    glm::dvec3 position{0.0};  // tracking space, metres
+    glm::dmat4 view{1.0};  // tracking space -> eye space
+    glm::dmat4 projection{1.0};  // eye space -> clip space (OpenGL depth range)
+    Frustum frustum;  // the window on the near plane, eye space metres
+    bool valid = true;  // false when the eye is on or behind the screen plane
 };
 
 struct EyeViews {
@@ -65,7 +65,7 @@ public:
     // the head origin in head coordinates. Offsets default to -+ipd/2 along x.
     static StereoRig for_hmd(const FovAngles& left_fov, const FovAngles& right_fov);
 
-    void set_ipd(double ipd_m);               // eye separation, metres (default 63 mm)
+    void set_ipd(double ipd_m);  // eye separation, metres (default 63 mm)
     double ipd() const { return ipd_m_; }
     // Scales the eye separation used for rendering, in (0, 1]; the parallax budget's
     // automatic mode sets it. The IPD itself stays the viewer's.
@@ -92,10 +92,9 @@ public:
                   std::size_t screen_index = 0) const;
 
 private:
-    Eye screen_eye(const Screen& screen, EyeName name, const glm::dvec3& pe,
-                   const glm::dvec3& centre_eye) const;
-    Eye hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& fov,
-                const glm::dvec3& head, const glm::dquat& orientation) const;
+    Eye screen_eye(const Screen& screen, EyeName name, const glm::dvec3& pe, const glm::dvec3& centre_eye) const;
+    Eye hmd_eye(EyeName name, const glm::dvec3& offset, const FovAngles& fov, const glm::dvec3& head,
+                const glm::dquat& orientation) const;
 
     bool hmd_ = false;
     std::vector<Screen> screens_;

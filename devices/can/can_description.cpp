@@ -39,7 +39,8 @@ struct ConfigReader {
         const double lo = v[0].get<double>(), hi = v[1].get<double>();
         if (!(lo != hi)) return error(where + "." + key, "low and high must differ");
         if (!std::isfinite(hi - lo))
-            return error(where + "." + key, "[" + v[0].dump() + ", " + v[1].dump() + "] spans more than a double holds");
+            return error(where + "." + key,
+                         "[" + v[0].dump() + ", " + v[1].dump() + "] spans more than a double holds");
         return std::pair{lo, hi};
     }
     // A button's raw value exactly: a whole number its signal's bits hold.
@@ -61,7 +62,8 @@ struct ConfigReader {
         return raw;
     }
     // A signal by message and signal name; without a message, the one message that has it.
-    Result<std::pair<const Message*, const Signal*>> resolve(const Database& db, const json& j, const std::string& where,
+    Result<std::pair<const Message*, const Signal*>> resolve(const Database& db, const json& j,
+                                                             const std::string& where,
                                                              const char* key = "signal") const {
         auto sig = string(j, key, where);
         if (!sig) return sig.error();
@@ -215,7 +217,8 @@ Status parse_pose(const ConfigReader& r, const json& e, const std::string& where
         for (std::size_t k = 0; k < 3; ++k) {
             if (!v[k].is_string()) return r.error(where + "." + key, "expected signal names");
             const std::string s = v[k].get<std::string>();
-            if (!s.empty() && !m->signal(s)) return r.error(where + "." + key, "message " + *msg + " has no signal " + s);
+            if (!s.empty() && !m->signal(s))
+                return r.error(where + "." + key, "message " + *msg + " has no signal " + s);
             if (!s.empty())
                 if (Status one = r.single(*m, s, where + "." + key); !one) return one.error();
             (*into)[k] = s;
@@ -240,7 +243,8 @@ Status parse_output(const ConfigReader& r, const json& e, const std::string& whe
     if (ms->second->multiplexed) return r.error(where, "multiplexed signals cannot be outputs");
     // The message goes out with every signal at its start value until set.
     for (const Signal& s : ms->first->signals)
-        if (auto bits = start_bits(s); !bits) return r.error(where, "message " + ms->first->name + ": " + bits.error().message);
+        if (auto bits = start_bits(s); !bits)
+            return r.error(where, "message " + ms->first->name + ": " + bits.error().message);
     o.target = {ms->first->name, ms->second->name};
     auto from = r.string(e, "from", where, false);
     if (!from) return from.error();
@@ -286,8 +290,8 @@ Result<std::uint64_t> start_bits(const Signal& s) {
     }
     const RawRange range = raw_range(s);
     if (v != std::floor(v) || std::abs(v) >= 0x1p64 || !range.contains(static_cast<RawInt>(v)))
-        return Error{"signal " + s.name + "'s GenSigStartValue " + python_float_text(v) + " is not a raw value of its " +
-                     std::to_string(s.length) + " bits (" + range.text() + ")"};
+        return Error{"signal " + s.name + "'s GenSigStartValue " + python_float_text(v) +
+                     " is not a raw value of its " + std::to_string(s.length) + " bits (" + range.text() + ")"};
     return static_cast<std::uint64_t>(static_cast<RawInt>(v)) & bit_span(s).mask;
 }
 
@@ -319,7 +323,9 @@ Result<CanDeviceConfig> parse_can_device(std::string_view text, const std::strin
     for (const auto& [key, v] : j.items())
         if (key != "name" && key != "role" && key != "interface" && key != "dbc" && key != "axes" && key != "buttons" &&
             key != "poses" && key != "outputs" && key != "stale_after_ms")
-            return r.error(key, "unknown key (expected name, role, interface, dbc, axes, buttons, poses, outputs, stale_after_ms)");
+            return r.error(
+                key,
+                "unknown key (expected name, role, interface, dbc, axes, buttons, poses, outputs, stale_after_ms)");
     std::filesystem::path dbc = c.dbc_path;
     if (dbc.is_relative()) dbc = std::filesystem::path(path).parent_path() / dbc;
     c.dbc_path = dbc.lexically_normal().string();
@@ -330,8 +336,9 @@ Result<CanDeviceConfig> parse_can_device(std::string_view text, const std::strin
         // Up to a day, as a DBC's cycle time: the nanoseconds it becomes must not overflow.
         const json& v = j["stale_after_ms"];
         if (!v.is_number() || !(v.get<double>() > 0) || v.get<double>() > 86'400'000)
-            return r.error("stale_after_ms", (v.is_number() ? v.dump() + ": " : std::string()) +
-                                                 "expected a positive number of milliseconds, at most 86400000 (a day)");
+            return r.error("stale_after_ms",
+                           (v.is_number() ? v.dump() + ": " : std::string()) +
+                               "expected a positive number of milliseconds, at most 86400000 (a day)");
         c.stale_after_ms = v.get<double>();
     }
     auto list = [&](const char* key) -> Result<json> {

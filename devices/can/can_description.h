@@ -27,14 +27,14 @@ struct AxisMapping {
     std::string channel;
     SignalRef source;
     double from_min = -1, from_max = 1;  // "range": the signal's physical values...
-    double to_min = -1, to_max = 1;      // "to": ...mapped linearly onto these (clamped)
+    double to_min = -1, to_max = 1;  // "to": ...mapped linearly onto these (clamped)
 };
 
 struct ButtonMapping {
     std::string channel;
     SignalRef source;
     std::optional<double> threshold;  // pressed when the physical value >= threshold
-    std::optional<RawInt> value;      // pressed when the raw value equals this (a label resolved)
+    std::optional<RawInt> value;  // pressed when the raw value equals this (a label resolved)
     std::optional<double> float_value;  // a float signal's: pressed when it decodes to this physical value
 };
 
@@ -44,7 +44,7 @@ struct ButtonMapping {
 struct PoseMapping {
     std::string channel;
     std::string message;
-    std::array<std::string, 3> position;     // x, y, z signal names (may be empty)
+    std::array<std::string, 3> position;  // x, y, z signal names (may be empty)
     std::array<std::string, 3> orientation;  // yaw, pitch, roll signal names (may be empty)
 };
 

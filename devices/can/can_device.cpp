@@ -43,7 +43,8 @@ Result<std::unique_ptr<Device>> CanDriver::open(const DeviceDescriptor& d, Trans
 namespace {
 std::vector<ChannelInfo> channels_of(const CanDeviceConfig& c) {
     std::vector<ChannelInfo> out;
-    for (const auto& a : c.axes) out.push_back({ChannelKind::axis, a.channel, "", std::min(a.to_min, a.to_max), std::max(a.to_min, a.to_max)});
+    for (const auto& a : c.axes)
+        out.push_back({ChannelKind::axis, a.channel, "", std::min(a.to_min, a.to_max), std::max(a.to_min, a.to_max)});
     for (const auto& b : c.buttons) out.push_back({ChannelKind::button, b.channel, "", 0, 1});
     for (const auto& p : c.poses) out.push_back({ChannelKind::pose, p.channel, "", 0, 0});
     out.push_back({ChannelKind::raw, "frame", "", 0, 0});
@@ -63,16 +64,15 @@ CanDevice::CanDevice(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceC
     const Time now = clock_.now();
     for (const Message* m : c.input_messages()) {
         InputMessage in{m, std::nullopt, std::nullopt, false};
-        if (c.stale_after_ms)
-            in.stale_after = static_cast<Duration>(*c.stale_after_ms * kNanosPerMilli);
-        else if (m->cycle_time_ms)
-            in.stale_after = static_cast<Duration>(3 * *m->cycle_time_ms * kNanosPerMilli);
+        if (c.stale_after_ms) in.stale_after = static_cast<Duration>(*c.stale_after_ms * kNanosPerMilli);
+        else if (m->cycle_time_ms) in.stale_after = static_cast<Duration>(3 * *m->cycle_time_ms * kNanosPerMilli);
         in.last_seen = now;  // counted from the open: a bus that never says anything goes stale too
         inputs_.push_back(in);
     }
     for (const OutputMapping& o : c.outputs) {
         const Message* m = c.dbc.message(o.target.message);
-        auto it = std::find_if(out_messages_.begin(), out_messages_.end(), [&](const OutputMessage& x) { return x.message == m; });
+        auto it = std::find_if(out_messages_.begin(), out_messages_.end(),
+                               [&](const OutputMessage& x) { return x.message == m; });
         if (it != out_messages_.end()) continue;
         OutputMessage om;
         om.message = m;
@@ -88,7 +88,8 @@ CanDevice::CanDevice(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceC
     }
 }
 
-Result<std::unique_ptr<CanDevice>> CanDevice::open(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceConfig> config,
+Result<std::unique_ptr<CanDevice>> CanDevice::open(const DeviceDescriptor& d,
+                                                   std::shared_ptr<const CanDeviceConfig> config,
                                                    std::unique_ptr<CanTransport> t, Clock& clock) {
     std::vector<CanFilter> filters;
     for (const Message* m : config->input_messages()) {
@@ -107,7 +108,8 @@ std::vector<ChannelInfo> CanDevice::outputs() const {
     std::vector<ChannelInfo> out;
     for (const OutputMapping& o : config_->outputs) {
         const Signal* s = config_->dbc.message(o.target.message)->signal(o.target.signal);
-        out.push_back({ChannelKind::axis, o.name, s->unit, s->has_range() ? s->min : -HUGE_VAL, s->has_range() ? s->max : HUGE_VAL});
+        out.push_back({ChannelKind::axis, o.name, s->unit, s->has_range() ? s->min : -HUGE_VAL,
+                       s->has_range() ? s->max : HUGE_VAL});
     }
     return out;
 }
@@ -159,7 +161,8 @@ Status CanDevice::send_due(Time now) {
         // fatal: the next cycle sends the values again, and a vanished interface shows in
         // the next read.
         if (Status s = transport_->write(f); !s) {
-            if (s.error().message != last_send_error_) warn("output " + std::string(f.fd ? "FD " : "") + "frame not sent: " + s.error().message);
+            if (s.error().message != last_send_error_)
+                warn("output " + std::string(f.fd ? "FD " : "") + "frame not sent: " + s.error().message);
             last_send_error_ = s.error().message;
             continue;
         }
@@ -239,7 +242,7 @@ void CanDevice::handle(const CanFrame& f) {
     for (const ButtonMapping& b : c.buttons) {
         if (b.source.message == m.name)
             if (const DecodedSignal* d = value_of(b.source.signal)) {
-                const bool pressed = b.threshold    ? d->value >= *b.threshold
+                const bool pressed = b.threshold     ? d->value >= *b.threshold
                                      : b.float_value ? d->value == *b.float_value
                                                      : d->raw == *b.value;
                 emit_value(ch, pressed ? 1.0 : 0.0, f.arrival);

@@ -35,7 +35,8 @@ private:
 class CanDevice final : public Device {
 public:
     // The transport's filters are set to the mapped messages' ids.
-    static Result<std::unique_ptr<CanDevice>> open(const DeviceDescriptor& d, std::shared_ptr<const CanDeviceConfig> config,
+    static Result<std::unique_ptr<CanDevice>> open(const DeviceDescriptor& d,
+                                                   std::shared_ptr<const CanDeviceConfig> config,
                                                    std::unique_ptr<CanTransport> t, Clock& clock);
     Result<bool> read_input(Duration timeout) override;
     std::vector<ChannelInfo> outputs() const override;

@@ -43,10 +43,10 @@ bool valid_utf8(std::string_view s) {
 // Windows-1252 to UTF-8: 0x80..0x9F by the code page's table (the five bytes it leaves
 // undefined kept as the C1 controls of the same number, as Windows does), the rest Latin-1.
 std::string windows_1252_to_utf8(std::string_view s) {
-    static const std::uint16_t k80[32] = {
-        0x20AC, 0x0081, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021, 0x02C6, 0x2030, 0x0160,
-        0x2039, 0x0152, 0x008D, 0x017D, 0x008F, 0x0090, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022,
-        0x2013, 0x2014, 0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0x009D, 0x017E, 0x0178};
+    static const std::uint16_t k80[32] = {0x20AC, 0x0081, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+                                          0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0x008D, 0x017D, 0x008F,
+                                          0x0090, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+                                          0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0x009D, 0x017E, 0x0178};
     std::string out;
     out.reserve(s.size() + s.size() / 8);
     for (char ch : s) {
@@ -229,12 +229,40 @@ std::string shortest(double v) {
 }
 
 bool is_section_keyword(const std::string& s) {
-    static const char* const kKeywords[] = {
-        "VERSION", "NS_", "BS_", "BU_", "BO_", "CM_", "BA_DEF_", "BA_DEF_DEF_", "BA_", "VAL_", "VAL_TABLE_",
-        "SIG_VALTYPE_", "BO_TX_BU_", "EV_", "ENVVAR_DATA_", "SGTYPE_", "SIG_GROUP_", "SIG_TYPE_REF_",
-        "CAT_DEF_", "CAT_", "FILTER", "BA_DEF_REL_", "BA_REL_", "BA_DEF_DEF_REL_", "BA_DEF_SGTYPE_",
-        "BA_SGTYPE_", "SGTYPE_VAL_", "SG_MUL_VAL_", "SIGTYPE_VALTYPE_", "BU_SG_REL_", "BU_EV_REL_",
-        "BU_BO_REL_", "NS_DESC_", "EV_DATA_"};
+    static const char* const kKeywords[] = {"VERSION",
+                                            "NS_",
+                                            "BS_",
+                                            "BU_",
+                                            "BO_",
+                                            "CM_",
+                                            "BA_DEF_",
+                                            "BA_DEF_DEF_",
+                                            "BA_",
+                                            "VAL_",
+                                            "VAL_TABLE_",
+                                            "SIG_VALTYPE_",
+                                            "BO_TX_BU_",
+                                            "EV_",
+                                            "ENVVAR_DATA_",
+                                            "SGTYPE_",
+                                            "SIG_GROUP_",
+                                            "SIG_TYPE_REF_",
+                                            "CAT_DEF_",
+                                            "CAT_",
+                                            "FILTER",
+                                            "BA_DEF_REL_",
+                                            "BA_REL_",
+                                            "BA_DEF_DEF_REL_",
+                                            "BA_DEF_SGTYPE_",
+                                            "BA_SGTYPE_",
+                                            "SGTYPE_VAL_",
+                                            "SG_MUL_VAL_",
+                                            "SIGTYPE_VALTYPE_",
+                                            "BU_SG_REL_",
+                                            "BU_EV_REL_",
+                                            "BU_BO_REL_",
+                                            "NS_DESC_",
+                                            "EV_DATA_"};
     return std::find(std::begin(kKeywords), std::end(kKeywords), s) != std::end(kKeywords);
 }
 
@@ -261,7 +289,7 @@ private:
     bool is_ident(const char* s) const { return peek().kind == Token::Kind::identifier && peek().text == s; }
 
     Error error_at(const Token& t, const std::string& what) const {
-        std::string found = t.kind == Token::Kind::end ? "the end of the file"
+        std::string found = t.kind == Token::Kind::end      ? "the end of the file"
                             : t.kind == Token::Kind::string ? "\"" + t.text + "\""
                                                             : "'" + t.text + "'";
         return Error{lexer_.where(t.line, t.column) + ": " + what + ", found " + found};
@@ -278,7 +306,8 @@ private:
         return next().text;
     }
     Result<std::string> string(const char* what) {
-        if (peek().kind != Token::Kind::string) return error_here(std::string("expected ") + what + " (a quoted string)");
+        if (peek().kind != Token::Kind::string)
+            return error_here(std::string("expected ") + what + " (a quoted string)");
         return next().text;
     }
     Result<double> number(const char* what) {
@@ -293,11 +322,13 @@ private:
             std::uint64_t u = 0;
             const char* b = s.data() + (neg ? 3 : 2);
             const auto r = std::from_chars(b, s.data() + s.size(), u, 16);
-            if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return error_at(tok, std::string("expected ") + what);
+            if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+                return error_at(tok, std::string("expected ") + what);
             v = neg ? -static_cast<double>(u) : static_cast<double>(u);
         } else {
             const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-            if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return error_at(tok, std::string("expected ") + what);
+            if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+                return error_at(tok, std::string("expected ") + what);
         }
         return v;
     }
@@ -310,7 +341,8 @@ private:
         const char* b = s.data() + (s[0] == '+' ? 1 : 0);
         const auto r = std::from_chars(b, s.data() + s.size(), u, 10);
         if (r.ec != std::errc() || r.ptr != s.data() + s.size() || u > hi)
-            return error_at(tok, std::string("expected ") + what + " (a whole number up to " + std::to_string(hi) + ")");
+            return error_at(tok,
+                            std::string("expected ") + what + " (a whole number up to " + std::to_string(hi) + ")");
         return u;
     }
     // A whole number of any sign exactly, as cantools reads VAL_ values (Python ints), up to
@@ -459,8 +491,8 @@ private:
     // One pass with the names hashed (a message may have tens of thousands of signals).
     Status check_signal_names(const Message& m) const {
         struct Seen {
-            std::size_t first = 0;                               // the first signal of the name
-            std::optional<std::size_t> plain;                    // the first not multiplexed
+            std::size_t first = 0;  // the first signal of the name
+            std::optional<std::size_t> plain;  // the first not multiplexed
             std::unordered_map<std::uint64_t, std::size_t> mux;  // the first under each value
         };
         std::unordered_map<std::string_view, Seen> seen;
@@ -484,10 +516,8 @@ private:
                              ", first at line " + std::to_string(a.line) +
                              ": rename one (a decoded message has one value per name)"};
             }
-            if (b.multiplexed)
-                n.mux.emplace(*b.multiplexed, i);
-            else
-                n.plain = i;
+            if (b.multiplexed) n.mux.emplace(*b.multiplexed, i);
+            else n.plain = i;
         }
         return {};
     }
@@ -608,7 +638,7 @@ private:
     // (the database). A message or signal the file does not define is a warning, not an
     // error, as other tools do; the target is then empty.
     struct Target {
-        Message* message = nullptr;    // set for BO_ only
+        Message* message = nullptr;  // set for BO_ only
         std::vector<Signal*> signals;  // set for SG_ only
     };
     Result<Target> object_reference(const Token& at) {
@@ -739,8 +769,9 @@ private:
             if (!l) return l.error();
             auto [same, fresh] = last.try_emplace(*v, all.size());
             if (!fresh) {
-                warnings_.push_back(lexer_.where(at.line, at.column) + ": value " + to_string(*v) + " is labelled twice (\"" +
-                                    all[same->second].label + "\", then \"" + *l + "\"); the later label is kept");
+                warnings_.push_back(lexer_.where(at.line, at.column) + ": value " + to_string(*v) +
+                                    " is labelled twice (\"" + all[same->second].label + "\", then \"" + *l +
+                                    "\"); the later label is kept");
                 same->second = all.size();
             }
             all.push_back({*v, std::move(*l)});
@@ -824,22 +855,19 @@ private:
         const AttributeDefinition* cycle = definition("GenMsgCycleTime");
         for (Message& m : db_.messages) {
             std::optional<AttributeValue> v;
-            if (auto it = m.attributes.find("GenMsgCycleTime"); it != m.attributes.end())
-                v = it->second;
-            else if (cycle && cycle->default_value)
-                v = cycle->default_value;
+            if (auto it = m.attributes.find("GenMsgCycleTime"); it != m.attributes.end()) v = it->second;
+            else if (cycle && cycle->default_value) v = cycle->default_value;
             // A cycle time is a period a device can wait for: positive and at most a day (a
             // larger one would overflow the nanoseconds it becomes).
             if (v && std::holds_alternative<double>(*v) && std::get<double>(*v) > 0) {
-                if (std::get<double>(*v) <= kMaxCycleTimeMs)
-                    m.cycle_time_ms = std::get<double>(*v);
+                if (std::get<double>(*v) <= kMaxCycleTimeMs) m.cycle_time_ms = std::get<double>(*v);
                 else
-                    warnings_.push_back(lexer_.where(m.line, 1) + ": GenMsgCycleTime of " + m.name + " is over a day (" +
-                                        shortest(std::get<double>(*v)) + " ms); ignored");
+                    warnings_.push_back(lexer_.where(m.line, 1) + ": GenMsgCycleTime of " + m.name +
+                                        " is over a day (" + shortest(std::get<double>(*v)) + " ms); ignored");
             }
             m.fd = m.size > 8;
-            if (auto it = m.attributes.find("VFrameFormat"); it != m.attributes.end() &&
-                                                             std::holds_alternative<std::string>(it->second))
+            if (auto it = m.attributes.find("VFrameFormat");
+                it != m.attributes.end() && std::holds_alternative<std::string>(it->second))
                 m.fd = m.fd || std::get<std::string>(it->second).find("FD") != std::string::npos;
             const auto muxes = std::count_if(m.signals.begin(), m.signals.end(),
                                              [](const Signal& s) { return s.multiplexor && !s.multiplexed; });
@@ -927,7 +955,8 @@ Result<Database> parse_dbc(std::string_view text, const std::string& origin) {
     if (!tokens) return tokens.error();
     auto db = Parser(std::move(*tokens), lexer).parse();
     if (db && cp1252)
-        db->warnings.insert(db->warnings.begin(), origin + ": not UTF-8; read as Windows-1252, as cantools reads DBC files");
+        db->warnings.insert(db->warnings.begin(),
+                            origin + ": not UTF-8; read as Windows-1252, as cantools reads DBC files");
     return db;
 }
 

@@ -43,18 +43,18 @@ struct ValueLabel {
 struct Signal {
     std::string name;
     std::uint32_t start_bit = 0;  // as the DBC writes it (see above)
-    std::uint32_t length = 1;     // bits, 1..64
+    std::uint32_t length = 1;  // bits, 1..64
     ByteOrder order = ByteOrder::intel;
     bool is_signed = false;
     ValueType type = ValueType::integer;
     double factor = 1, offset = 0;  // physical = raw * factor + offset
     std::string factor_text = "1", offset_text = "0";  // as written: integers beyond 2^53 stay exact
-    double min = 0, max = 0;        // physical range; [0|0] means none
+    double min = 0, max = 0;  // physical range; [0|0] means none
     std::string unit;
     std::vector<std::string> receivers;
-    bool multiplexor = false;                   // M
-    std::optional<std::uint64_t> multiplexed;   // m<k>: present only when the multiplexor is k
-    std::vector<ValueLabel> labels;             // VAL_ (raw value -> label; a value given twice: the later)
+    bool multiplexor = false;  // M
+    std::optional<std::uint64_t> multiplexed;  // m<k>: present only when the multiplexor is k
+    std::vector<ValueLabel> labels;  // VAL_ (raw value -> label; a value given twice: the later)
     std::string comment;
     std::map<std::string, AttributeValue> attributes;
     int line = 0;  // where it was defined
@@ -66,7 +66,7 @@ struct Signal {
 
 struct Message {
     std::uint32_t id = 0;  // without the extended flag
-    bool extended = false; // 29-bit (the DBC id has bit 31 set)
+    bool extended = false;  // 29-bit (the DBC id has bit 31 set)
     std::string name;
     std::uint32_t size = 0;  // bytes
     std::string sender;
@@ -85,7 +85,7 @@ struct Message {
 struct AttributeDefinition {
     std::string name;
     std::string object;  // "", "BU_", "BO_", "SG_", "EV_"
-    std::string type;    // INT, HEX, FLOAT, STRING, ENUM
+    std::string type;  // INT, HEX, FLOAT, STRING, ENUM
     std::vector<std::string> enum_values;
     std::optional<AttributeValue> default_value;
 };

@@ -150,7 +150,8 @@ private:
         BigInt r;
         std::uint64_t carry = 0;
         for (std::size_t i = 0; i < std::max(a.limbs_.size(), b.limbs_.size()); ++i) {
-            const std::uint64_t t = carry + (i < a.limbs_.size() ? a.limbs_[i] : 0u) + (i < b.limbs_.size() ? b.limbs_[i] : 0u);
+            const std::uint64_t t =
+                carry + (i < a.limbs_.size() ? a.limbs_[i] : 0u) + (i < b.limbs_.size() ? b.limbs_[i] : 0u);
             r.limbs_.push_back(static_cast<std::uint32_t>(t));
             carry = t >> 32;
         }
@@ -247,7 +248,9 @@ bool integer_scaling(const Signal& s) { return s.type == ValueType::integer && w
 double physical_value(const Signal& s, std::uint64_t bits) {
     double raw = 0;
     switch (s.type) {
-        case ValueType::float32: raw = static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(bits))); break;
+        case ValueType::float32:
+            raw = static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(bits)));
+            break;
         case ValueType::float64: raw = std::bit_cast<double>(bits); break;
         case ValueType::integer: {
             const RawInt r = raw_integer(s, bits);
@@ -255,7 +258,8 @@ double physical_value(const Signal& s, std::uint64_t bits) {
             if (std::abs(raw * s.factor) < 0x1p53) break;  // doubles are exact where cantools' ints are
             // Past 2^53 cantools' Python ints keep what doubles round: the whole result for
             // integer scaling, raw * factor where the DBC writes the factor as an integer.
-            if (integer_scaling(s)) return (BigInt(r) * exact(s.factor_text, s.factor) + exact(s.offset_text, s.offset)).to_double();
+            if (integer_scaling(s))
+                return (BigInt(r) * exact(s.factor_text, s.factor) + exact(s.offset_text, s.offset)).to_double();
             if (auto f = BigInt::parse(s.factor_text)) return (BigInt(r) * *f).to_double() + s.offset;
             break;
         }
@@ -303,7 +307,8 @@ std::string python_float_text(double v) {
     if (point <= 0) return out + "0." + std::string(static_cast<std::size_t>(-point), '0') + digits;
     if (static_cast<std::size_t>(point) >= digits.size())
         return out + digits + std::string(static_cast<std::size_t>(point) - digits.size(), '0') + ".0";
-    return out + digits.substr(0, static_cast<std::size_t>(point)) + "." + digits.substr(static_cast<std::size_t>(point));
+    return out + digits.substr(0, static_cast<std::size_t>(point)) + "." +
+           digits.substr(static_cast<std::size_t>(point));
 }
 
 namespace {
@@ -341,14 +346,16 @@ Result<std::uint64_t> raw_bits(const Signal& s, double raw, const std::string& p
                      (s.is_signed ? " signed" : " unsigned") + " bits (" + range.text() + ")"};
     const std::uint64_t mask = s.length >= 64 ? ~0ull : (1ull << s.length) - 1;
     // Doubles at or above 2^63 do not convert to int64: go through uint64 for those.
-    const std::uint64_t bits = r < 0 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(r)) : static_cast<std::uint64_t>(r);
+    const std::uint64_t bits =
+        r < 0 ? static_cast<std::uint64_t>(static_cast<std::int64_t>(r)) : static_cast<std::uint64_t>(r);
     return bits & mask;
 }
 }  // namespace
 
 Result<std::uint64_t> encode_value(const Signal& s, double physical) {
     if (!std::isfinite(physical) && s.type == ValueType::integer)
-        return Error{"signal " + s.name + ": " + number(physical) + " is not a finite number, and its raw value is an integer"};
+        return Error{"signal " + s.name + ": " + number(physical) +
+                     " is not a finite number, and its raw value is an integer"};
     // The DBC range with a little slack for decimal factors (0.1 is not exact in binary).
     const double slack = std::abs(s.factor) * 1e-6;
     if (s.has_range() && (physical < s.min - slack || physical > s.max + slack))
@@ -384,8 +391,9 @@ DecodedMessage decode_message(const Message& m, const CanFrame& f) {
         if (s.type == ValueType::integer) {
             d.label = s.label_of(d.raw);
         } else {
-            const double r = s.type == ValueType::float32 ? static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(d.bits)))
-                                                           : std::bit_cast<double>(d.bits);
+            const double r = s.type == ValueType::float32
+                                 ? static_cast<double>(std::bit_cast<float>(static_cast<std::uint32_t>(d.bits)))
+                                 : std::bit_cast<double>(d.bits);
             if (whole(r) && std::abs(r) < 0x1p126) d.label = s.label_of(static_cast<RawInt>(r));
         }
         out.signals.push_back(d);
@@ -408,7 +416,8 @@ Result<CanFrame> encode_message(const Message& m, const std::map<std::string, do
     f.len = static_cast<std::uint8_t>(m.size);
     if (f.fd && !valid_fd_length(f.len))
         return Error{"message " + m.name + ": " + std::to_string(m.size) + " bytes is not a CAN FD length"};
-    if (!f.fd && f.len > 8) return Error{"message " + m.name + ": " + std::to_string(m.size) + " bytes in a classic frame"};
+    if (!f.fd && f.len > 8)
+        return Error{"message " + m.name + ": " + std::to_string(m.size) + " bytes in a classic frame"};
     std::optional<std::uint64_t> mux;
     if (const Signal* ms = m.multiplexor()) {
         auto it = values.find(ms->name);

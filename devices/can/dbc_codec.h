@@ -12,15 +12,15 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/can_transport.h"
 #include "devices/can/dbc.h"
+#include "devices/can_transport.h"
 
 namespace vergence::devices::can {
 
 // Where a signal's bits are: the bytes it touches and how to shift them into place.
 struct BitSpan {
     std::uint16_t first_byte = 0, last_byte = 0;  // inclusive
-    std::uint8_t shift = 0;                       // right shift of the assembled bytes
+    std::uint8_t shift = 0;  // right shift of the assembled bytes
     std::uint8_t length = 1;
     bool motorola = false;
     std::uint64_t mask = 1;
@@ -66,8 +66,8 @@ Result<std::uint64_t> encode_raw(const Signal& s, double raw);
 struct DecodedSignal {
     const Signal* signal = nullptr;
     std::uint64_t bits = 0;
-    RawInt raw = 0;             // raw_integer (for floats, the bits as an unsigned integer)
-    double value = 0;           // physical, as a double (physical_text has it exactly)
+    RawInt raw = 0;  // raw_integer (for floats, the bits as an unsigned integer)
+    double value = 0;  // physical, as a double (physical_text has it exactly)
     const std::string* label = nullptr;  // VAL_ of the raw value, or nullptr
 };
 

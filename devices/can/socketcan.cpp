@@ -1,10 +1,10 @@
 #include "devices/can/socketcan.h"
 
 // glibc's net/if.h before any linux/ header: both define the IFF_ flags.
-#include <net/if.h>
-#include <net/if_arp.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
+#include <net/if.h>
+#include <net/if_arp.h>
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
@@ -21,8 +21,10 @@ namespace {
 std::string errno_text(int e) { return std::strerror(e); }
 
 std::string no_interface_hint(const std::string& iface) {
-    return "no CAN interface " + iface + " (`ip link show` lists them; a virtual one for testing: `modprobe vcan && "
-           "ip link add dev " + iface + " type vcan && ip link set up " + iface + "`)";
+    return "no CAN interface " + iface +
+           " (`ip link show` lists them; a virtual one for testing: `modprobe vcan && "
+           "ip link add dev " +
+           iface + " type vcan && ip link set up " + iface + "`)";
 }
 
 // Interface facts through ioctls on any socket: index, flags, hardware type, MTU.
@@ -75,7 +77,8 @@ bool valid_interface_name(std::string_view name) {
 Result<std::unique_ptr<SocketCanTransport>> SocketCanTransport::open(const std::string& iface, Clock& clock,
                                                                      SocketCanOptions o) {
     if (!valid_interface_name(iface))
-        return Error{"'" + iface + "' is not an interface name (" + kInterfaceNameRule + "; `ip link show` lists them)"};
+        return Error{"'" + iface + "' is not an interface name (" + kInterfaceNameRule +
+                     "; `ip link show` lists them)"};
     const int s = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
     if (s < 0) {
         const int e = errno;
@@ -117,7 +120,8 @@ Result<std::unique_ptr<SocketCanTransport>> SocketCanTransport::open(const std::
     addr.can_ifindex = info->index;
     if (bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
         const int e = errno;
-        if (e == EPERM || e == EACCES) return fail("permission denied binding to " + iface + " (" + errno_text(e) + ")");
+        if (e == EPERM || e == EACCES)
+            return fail("permission denied binding to " + iface + " (" + errno_text(e) + ")");
         if (e == ENODEV) return fail(no_interface_hint(iface));
         return fail("cannot bind to " + iface + ": " + errno_text(e));
     }
@@ -159,7 +163,8 @@ Status SocketCanTransport::receive_batch(bool* got_any) {
     for (int i = 0; i < n; ++i) {
         const unsigned got = msgs[i].msg_len;
         if (got != CAN_MTU && got != CANFD_MTU)
-            return Error{interface_ + ": a read of " + std::to_string(got) + " bytes is neither a CAN (16) nor a CAN FD (72) frame"};
+            return Error{interface_ + ": a read of " + std::to_string(got) +
+                         " bytes is neither a CAN (16) nor a CAN FD (72) frame"};
         CanFrame f = from_kernel(slots[i].frame, got == CANFD_MTU);
         f.arrival = now;
         msghdr& msg = msgs[i].msg_hdr;
@@ -212,7 +217,8 @@ Result<std::optional<CanFrame>> SocketCanTransport::read(Duration timeout) {
 }
 
 Status SocketCanTransport::write(const CanFrame& f) {
-    if (f.fd && !fd_) return Error{interface_ + " does not take CAN FD frames: `ip link set " + interface_ + " mtu 72`"};
+    if (f.fd && !fd_)
+        return Error{interface_ + " does not take CAN FD frames: `ip link set " + interface_ + " mtu 72`"};
     // The kernel takes any FD length up to 64 (a controller pads it to the next DLC's length).
     if (f.len > (f.fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN))
         return Error{interface_ + ": cannot send a frame of " + std::to_string(f.len) + " bytes"};
@@ -242,21 +248,23 @@ Status SocketCanTransport::write(const CanFrame& f) {
             continue;
         }
         if (e == EINTR) continue;
-        if (e == ENETDOWN) return Error{"CAN interface " + interface_ + " is down: `ip link set up " + interface_ + "`"};
+        if (e == ENETDOWN)
+            return Error{"CAN interface " + interface_ + " is down: `ip link set up " + interface_ + "`"};
         if (e == ENODEV || e == ENXIO) return Error{"CAN interface " + interface_ + " went away"};
         return Error{interface_ + ": send failed: " + errno_text(e)};
     }
     failures_.fetch_add(1, std::memory_order_relaxed);
-    return Error{interface_ + ": transmit queue full for 100 ms (ENOBUFS); frame " + std::to_string(f.id) + " not sent"};
+    return Error{interface_ + ": transmit queue full for 100 ms (ENOBUFS); frame " + std::to_string(f.id) +
+                 " not sent"};
 }
 
 Status SocketCanTransport::set_filters(std::span<const CanFilter> filters) {
     std::vector<can_filter> k;
-    for (const CanFilter& f : filters)
-        k.push_back({f.inverted ? (f.id | CAN_INV_FILTER) : f.id, f.mask});
+    for (const CanFilter& f : filters) k.push_back({f.inverted ? (f.id | CAN_INV_FILTER) : f.id, f.mask});
     // No filters: everything (SocketCAN's default is one filter that passes all).
     if (k.empty()) k.push_back({0, 0});
-    if (setsockopt(sock_, SOL_CAN_RAW, CAN_RAW_FILTER, k.data(), static_cast<socklen_t>(k.size() * sizeof(can_filter))) < 0)
+    if (setsockopt(sock_, SOL_CAN_RAW, CAN_RAW_FILTER, k.data(),
+                   static_cast<socklen_t>(k.size() * sizeof(can_filter))) < 0)
         return Error{interface_ + ": cannot set " + std::to_string(k.size()) + " filters: " + errno_text(errno)};
     return {};
 }

@@ -19,17 +19,17 @@
 namespace vergence::devices::can {
 
 struct SocketCanOptions {
-    bool fd = true;             // CAN_RAW_FD_FRAMES: receive and send FD frames (when the MTU allows)
-    bool error_frames = true;   // CAN_RAW_ERR_FILTER: every error class
-    bool receive_own = false;   // CAN_RAW_RECV_OWN_MSGS
+    bool fd = true;  // CAN_RAW_FD_FRAMES: receive and send FD frames (when the MTU allows)
+    bool error_frames = true;  // CAN_RAW_ERR_FILTER: every error class
+    bool receive_own = false;  // CAN_RAW_RECV_OWN_MSGS
     int receive_buffer_bytes = 1 << 20;  // SO_RCVBUF, so bursts at 8 kHz and more wait in the kernel
 };
 
 struct SocketCanCounters {
     std::uint64_t received = 0, sent = 0;
-    std::uint64_t send_retries = 0;   // ENOBUFS: the interface's transmit queue was full
+    std::uint64_t send_retries = 0;  // ENOBUFS: the interface's transmit queue was full
     std::uint64_t send_failures = 0;  // given up after retrying
-    std::uint64_t kernel_drops = 0;   // SO_RXQ_OVFL: frames the socket's buffer had no room for
+    std::uint64_t kernel_drops = 0;  // SO_RXQ_OVFL: frames the socket's buffer had no room for
 };
 
 class SocketCanTransport final : public CanTransport {

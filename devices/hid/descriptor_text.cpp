@@ -39,7 +39,7 @@ std::vector<std::uint8_t> item_bytes(const Item& it) {
 }
 
 std::string collection_type_text(std::uint32_t t) {
-    static constexpr const char* kNames[] = {"Physical", "Application", "Logical", "Report",
+    static constexpr const char* kNames[] = {"Physical",    "Application",  "Logical",       "Report",
                                              "Named Array", "Usage Switch", "Usage Modifier"};
     if (t < 7) return kNames[t];
     if (t >= 0x80) return format("Vendor 0x%02x", t);
@@ -74,7 +74,8 @@ std::string describe_item(const Item& it, DumpState& st, std::vector<DumpState>&
                     return st.logical_min < 0 ? format("Logical Maximum (%d)", s) : format("Logical Maximum (%u)", u);
                 case 3: st.physical_min = s; return format("Physical Minimum (%d)", s);
                 case 4:
-                    return st.physical_min < 0 ? format("Physical Maximum (%d)", s) : format("Physical Maximum (%u)", u);
+                    return st.physical_min < 0 ? format("Physical Maximum (%d)", s)
+                                               : format("Physical Maximum (%u)", u);
                 case 5: {
                     const int e = (s & ~0xF) == 0 ? ((s & 0x8) ? s - 16 : s) : s;
                     return format("Unit Exponent (%d)", e);
@@ -152,8 +153,8 @@ std::string unit_text(std::uint32_t unit) {
     if (system > 4) return format("0x%x, vendor or reserved system", unit);
     // Base units by system for length, mass, time, temperature, current, luminous intensity.
     static constexpr const char* kBase[6][4] = {{"cm", "rad", "in", "deg"}, {"g", "g", "slug", "slug"},
-                                                {"s", "s", "s", "s"},      {"K", "K", "F", "F"},
-                                                {"A", "A", "A", "A"},      {"cd", "cd", "cd", "cd"}};
+                                                {"s", "s", "s", "s"},       {"K", "K", "F", "F"},
+                                                {"A", "A", "A", "A"},       {"cd", "cd", "cd", "cd"}};
     std::string out = std::string(kSystems[system]) + ":";
     bool any = false;
     for (int k = 0; k < 6; ++k) {

@@ -10,7 +10,7 @@ namespace {
 
 constexpr std::uint8_t kSensorReport = 0x0B, kKeepAlive = 0x11;
 constexpr std::size_t kSensorReportSize = 64;
-constexpr double kImuScale = 1e-4;        // m/s^2 and rad/s per count
+constexpr double kImuScale = 1e-4;  // m/s^2 and rad/s per count
 constexpr double kMagScaleUt = 1e-4 * 100;  // 1e-4 gauss per count, 100 uT per gauss
 constexpr std::uint16_t kKeepAliveMs = 10000;
 constexpr Duration kKeepAliveEvery = 3 * kNanosPerSecond;
@@ -98,7 +98,11 @@ std::optional<TrackerReport> parse_tracker_report(std::span<const std::uint8_t> 
 }
 
 std::vector<std::uint8_t> keep_alive_report(std::uint16_t interval_ms) {
-    return {kKeepAlive, 0x00, 0x00, 0x0B, static_cast<std::uint8_t>(interval_ms & 0xFF),
+    return {kKeepAlive,
+            0x00,
+            0x00,
+            0x0B,
+            static_cast<std::uint8_t>(interval_ms & 0xFF),
             static_cast<std::uint8_t>(interval_ms >> 8)};
 }
 

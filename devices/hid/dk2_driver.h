@@ -38,7 +38,7 @@ struct TrackerSample {
 };
 
 struct TrackerReport {
-    int samples_reported = 0;   // the report's count (can exceed two)
+    int samples_reported = 0;  // the report's count (can exceed two)
     std::vector<TrackerSample> samples;  // the ones it carries, oldest first (at most two)
     std::uint16_t counter = 0;
     double temperature_c = 0;

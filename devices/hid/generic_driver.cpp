@@ -18,18 +18,16 @@ enum class Kind { axis, one_sided_axis, relative_axis, button, array_button, hat
 
 struct Mapping {
     std::uint8_t report_id = 0;
-    std::size_t field = 0;      // index into the report's fields
+    std::size_t field = 0;  // index into the report's fields
     std::uint32_t element = 0;  // variable fields: which element
-    std::uint32_t usage = 0;    // array buttons: the usage that means pressed
+    std::uint32_t usage = 0;  // array buttons: the usage that means pressed
     Kind kind = Kind::axis;
     std::uint16_t channel = 0;  // hats: the x channel, y follows
-    int nav_axis = -1;          // multi-axis controllers: 0..5 for X, Y, Z, Rx, Ry, Rz
-    std::uint32_t value = 0;    // resolved: index of the element's value in the decoded report
+    int nav_axis = -1;  // multi-axis controllers: 0..5 for X, Y, Z, Rx, Ry, Rz
+    std::uint32_t value = 0;  // resolved: index of the element's value in the decoded report
 };
 
-bool one_sided(std::uint32_t u) {
-    return u == kAccelerator || u == kBrake || u == kClutch || u == kThrottle;
-}
+bool one_sided(std::uint32_t u) { return u == kAccelerator || u == kBrake || u == kClutch || u == kThrottle; }
 
 bool is_button_usage(std::uint32_t u, const Field& f) {
     const std::uint16_t page = static_cast<std::uint16_t>(u >> 16);
@@ -154,8 +152,7 @@ private:
                 case Kind::button: emit_value(m.channel, v != 0 ? 1 : 0, arrival); break;
                 case Kind::array_button: {
                     bool on = false;
-                    for (std::uint32_t i = 0; i < f.count; ++i)
-                        on |= array_usage(f, values_[m.value + i]) == m.usage;
+                    for (std::uint32_t i = 0; i < f.count; ++i) on |= array_usage(f, values_[m.value + i]) == m.usage;
                     emit_value(m.channel, on ? 1 : 0, arrival);
                     break;
                 }

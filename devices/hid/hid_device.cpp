@@ -16,8 +16,8 @@ Result<bool> HidDevice::read_input(Duration timeout) {
     return true;
 }
 
-void HidDevice::emit_imu(std::uint16_t imu_channel, std::uint16_t pose_channel, const ImuReading& reading,
-                         Time arrival, Time device_time, ImuOrientation& filter) {
+void HidDevice::emit_imu(std::uint16_t imu_channel, std::uint16_t pose_channel, const ImuReading& reading, Time arrival,
+                         Time device_time, ImuOrientation& filter) {
     Sample imu;
     imu.kind = ChannelKind::imu;
     imu.channel = imu_channel;

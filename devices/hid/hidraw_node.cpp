@@ -16,9 +16,10 @@ namespace vergence::devices::hid {
 
 std::string hidraw_open_error(const std::string& path, int err) {
     if (err == EACCES || err == EPERM)
-        return path + ": permission denied; install the udev rule that lets the logged-in user open game "
-                      "controllers and trackers: sudo cp udev/70-vergence.rules /etc/udev/rules.d/ && sudo udevadm "
-                      "control --reload && sudo udevadm trigger (then unplug and replug the device)";
+        return path +
+               ": permission denied; install the udev rule that lets the logged-in user open game "
+               "controllers and trackers: sudo cp udev/70-vergence.rules /etc/udev/rules.d/ && sudo udevadm "
+               "control --reload && sudo udevadm trigger (then unplug and replug the device)";
     if (err == ENOENT || err == ENODEV || err == ENXIO) return path + ": no such device (unplugged?)";
     if (err == EISDIR) return path + ": a directory, not a hidraw node (/dev/hidrawN)";
     return path + ": " + std::strerror(err);
@@ -33,7 +34,8 @@ Status check_node_type(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) return Error{hidraw_open_error(path, errno)};
     if (!S_ISCHR(st.st_mode))
-        return Error{path + ": " + (S_ISREG(st.st_mode) ? std::string("a regular file") : describe_file_type(st.st_mode)) +
+        return Error{path + ": " +
+                     (S_ISREG(st.st_mode) ? std::string("a regular file") : describe_file_type(st.st_mode)) +
                      ", not a hidraw node (/dev/hidrawN)"};
     // The kernel links each character device's /sys/dev/char/MAJ:MIN to its device, whose
     // subsystem link names its class (Documentation/ABI/stable/sysfs-devices: /sys/dev).
@@ -54,8 +56,8 @@ Status check_node_type(const std::string& path) {
 
 std::string not_hidraw(const std::string& path, int err) {
     if (err == ENOTTY || err == EINVAL)
-        return path + ": a character device, but not a hidraw node (/dev/hidrawN): HIDIOCGRDESCSIZE: " +
-               std::strerror(err);
+        return path +
+               ": a character device, but not a hidraw node (/dev/hidrawN): HIDIOCGRDESCSIZE: " + std::strerror(err);
     return path + ": HIDIOCGRDESCSIZE failed: " + std::strerror(err);
 }
 

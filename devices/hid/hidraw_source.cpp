@@ -95,7 +95,8 @@ Result<std::unique_ptr<HidapiTransport>> HidapiTransport::open(const std::string
         info.product = node->info.product;
     }
     if (node->info.bus) info.bus = node->info.bus;
-    return std::unique_ptr<HidapiTransport>(new HidapiTransport(dev, clock, std::move(info), std::move(node->descriptor)));
+    return std::unique_ptr<HidapiTransport>(
+        new HidapiTransport(dev, clock, std::move(info), std::move(node->descriptor)));
 }
 
 std::string HidapiTransport::error_text() const {
@@ -104,7 +105,9 @@ std::string HidapiTransport::error_text() const {
 }
 
 Result<std::optional<HidReport>> HidapiTransport::read(Duration timeout) {
-    const int ms = timeout <= 0 ? 0 : static_cast<int>(std::min<Duration>((timeout + kNanosPerMilli - 1) / kNanosPerMilli, 60'000));
+    const int ms = timeout <= 0
+                       ? 0
+                       : static_cast<int>(std::min<Duration>((timeout + kNanosPerMilli - 1) / kNanosPerMilli, 60'000));
     const int n = hid_read_timeout(as_dev(dev_), buffer_.data(), buffer_.size(), ms);
     if (n < 0) return Error{info_.path + ": " + error_text() + " (unplugged?)"};
     if (n == 0) return std::optional<HidReport>();
@@ -124,8 +127,7 @@ Result<std::vector<std::uint8_t>> HidapiTransport::get_feature(std::uint8_t repo
     std::vector<std::uint8_t> buf(std::max<std::size_t>(length, 1), 0);
     buf[0] = report_id;
     const int n = hid_get_feature_report(as_dev(dev_), buf.data(), buf.size());
-    if (n < 0)
-        return Error{info_.path + ": reading feature report " + std::to_string(report_id) + ": " + error_text()};
+    if (n < 0) return Error{info_.path + ": reading feature report " + std::to_string(report_id) + ": " + error_text()};
     buf.resize(static_cast<std::size_t>(n));
     return buf;
 }

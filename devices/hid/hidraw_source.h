@@ -26,7 +26,8 @@ class HidapiTransport final : public HidTransport {
 public:
     // Opens `path` (a /dev/hidraw node). `info` is what enumeration found; the node's ioctls
     // fill in what it lacks.
-    static Result<std::unique_ptr<HidapiTransport>> open(const std::string& path, Clock& clock, HidDeviceInfo info = {});
+    static Result<std::unique_ptr<HidapiTransport>> open(const std::string& path, Clock& clock,
+                                                         HidDeviceInfo info = {});
     ~HidapiTransport() override;
 
     const HidDeviceInfo& info() const override { return info_; }
@@ -64,8 +65,13 @@ struct HidrawSourceOptions {
     // head trackers (Oculus), "controller" for the rest. `wanted` sees the device with its role.
     std::function<std::string(const DeviceDescriptor&)> role_of;
     // Opening a new node: the delays between tries (udev may not have set its permissions).
-    std::vector<Duration> retry_delays = {0, 20 * kNanosPerMilli, 50 * kNanosPerMilli, 100 * kNanosPerMilli,
-                                          200 * kNanosPerMilli, 400 * kNanosPerMilli, 800 * kNanosPerMilli,
+    std::vector<Duration> retry_delays = {0,
+                                          20 * kNanosPerMilli,
+                                          50 * kNanosPerMilli,
+                                          100 * kNanosPerMilli,
+                                          200 * kNanosPerMilli,
+                                          400 * kNanosPerMilli,
+                                          800 * kNanosPerMilli,
                                           1600 * kNanosPerMilli};
 };
 
@@ -91,7 +97,7 @@ private:
 
     Clock& clock_;
     HidrawSourceOptions options_;
-    void* udev_ = nullptr;     // struct udev*
+    void* udev_ = nullptr;  // struct udev*
     void* monitor_ = nullptr;  // struct udev_monitor*
     bool enumerated_ = false;
     std::vector<Pending> pending_;

@@ -8,7 +8,7 @@
 namespace vergence::devices::hid {
 namespace {
 
-constexpr std::uint32_t kFastMaxBits = 57;      // with a shift of up to 7, fits one 64-bit load
+constexpr std::uint32_t kFastMaxBits = 57;  // with a shift of up to 7, fits one 64-bit load
 constexpr std::uint32_t kStackReportBytes = 1024;  // reports up to this size decode from the stack
 
 }  // namespace

@@ -24,8 +24,8 @@ public:
     };
     struct CompiledReport {
         const Report* report = nullptr;
-        std::uint32_t bytes = 0;       // the report's size, ID byte included
-        std::uint32_t value_count = 0; // elements over all its fields
+        std::uint32_t bytes = 0;  // the report's size, ID byte included
+        std::uint32_t value_count = 0;  // elements over all its fields
         std::vector<FieldSlot> fields;
     };
 

@@ -10,8 +10,18 @@ namespace {
 // Item tags (HID 1.11, 6.2.2.4 - 6.2.2.8).
 enum MainTag : std::uint8_t { kInput = 8, kOutput = 9, kCollection = 10, kFeature = 11, kEndCollection = 12 };
 enum GlobalTag : std::uint8_t {
-    kUsagePage = 0, kLogicalMin = 1, kLogicalMax = 2, kPhysicalMin = 3, kPhysicalMax = 4,
-    kUnitExponent = 5, kUnit = 6, kReportSize = 7, kReportId = 8, kReportCount = 9, kPush = 10, kPop = 11,
+    kUsagePage = 0,
+    kLogicalMin = 1,
+    kLogicalMax = 2,
+    kPhysicalMin = 3,
+    kPhysicalMax = 4,
+    kUnitExponent = 5,
+    kUnit = 6,
+    kReportSize = 7,
+    kReportId = 8,
+    kReportCount = 9,
+    kPush = 10,
+    kPop = 11,
 };
 enum LocalTag : std::uint8_t { kUsage = 0, kUsageMin = 1, kUsageMax = 2, kDelimiter = 10 };
 
@@ -74,7 +84,8 @@ public:
             return Error{"unbalanced collections: " + std::to_string(open_.size()) +
                          " still open at the end of the descriptor (byte " + std::to_string(bytes.size()) + ")"};
         if (l_.delimiter_depth)
-            return Error{"unbalanced delimiter at the end of the descriptor (byte " + std::to_string(bytes.size()) + ")"};
+            return Error{"unbalanced delimiter at the end of the descriptor (byte " + std::to_string(bytes.size()) +
+                         ")"};
         return std::move(d_);
     }
 
@@ -83,7 +94,9 @@ private:
         switch (it.tag) {
             case kUsagePage: g_.usage_page = it.data; break;
             case kLogicalMin: g_.logical_min = it.sdata; break;
-            case kLogicalMax: g_.logical_max = g_.logical_min < 0 ? std::int64_t{it.sdata} : std::int64_t{it.data}; break;
+            case kLogicalMax:
+                g_.logical_max = g_.logical_min < 0 ? std::int64_t{it.sdata} : std::int64_t{it.data};
+                break;
             case kPhysicalMin: g_.physical_min = it.sdata; break;
             case kPhysicalMax:
                 g_.physical_max = g_.physical_min < 0 ? std::int64_t{it.sdata} : std::int64_t{it.data};
@@ -122,8 +135,7 @@ private:
                 g_ = stack_.back();
                 stack_.pop_back();
                 break;
-            default:
-                return Error{"unknown global item tag " + std::to_string(it.tag) + at(it.offset)};
+            default: return Error{"unknown global item tag " + std::to_string(it.tag) + at(it.offset)};
         }
         return {};
     }
@@ -151,16 +163,17 @@ private:
             if (hi == 0)
                 return Error{"usage range " + range + ": no usage left of the " + std::to_string(kMaxUsages) +
                              " allowed (the kernel refuses it too)"};
-            const std::string why = it.data < lo ? ": its maximum is below its minimum, so the kernel's unsigned count wraps"
-                                                 : "";
-            d_.warnings.push_back("usage range " + range +
-                                  (hi < lo ? " adds no usage" : " read as " + std::to_string(lo) + ".." + std::to_string(hi)) +
-                                  why + ": more than " + std::to_string(kMaxUsages) +
-                                  " usages, the rest ignored as the kernel does");
+            const std::string why =
+                it.data < lo ? ": its maximum is below its minimum, so the kernel's unsigned count wraps" : "";
+            d_.warnings.push_back(
+                "usage range " + range +
+                (hi < lo ? " adds no usage" : " read as " + std::to_string(lo) + ".." + std::to_string(hi)) + why +
+                ": more than " + std::to_string(kMaxUsages) + " usages, the rest ignored as the kernel does");
         }
         if (hi < lo) return {};
-        const std::uint64_t n = hi == std::numeric_limits<std::uint32_t>::max() ? std::numeric_limits<std::uint64_t>::max()
-                                                                             : std::uint64_t{hi} - lo + 1;
+        const std::uint64_t n = hi == std::numeric_limits<std::uint32_t>::max()
+                                    ? std::numeric_limits<std::uint64_t>::max()
+                                    : std::uint64_t{hi} - lo + 1;
         if (n > kMaxUsages - index)
             return Error{"usage range " + range + ": more than " + std::to_string(kMaxUsages) +
                          " usages (the kernel refuses it too)"};
@@ -197,8 +210,12 @@ private:
                 if (l_.delimiter_branch > 1) return {};
                 return usage_range(l_.usage_min.value_or(0), it);
             }
-            case 3: case 4: case 5: case 7: case 8: case 9:
-                return {};  // designators and strings: no bearing on the layout
+            case 3:
+            case 4:
+            case 5:
+            case 7:
+            case 8:
+            case 9: return {};  // designators and strings: no bearing on the layout
             default:
                 d_.warnings.push_back("unknown local item tag " + std::to_string(it.tag) + at(it.offset) + " ignored");
                 return {};
@@ -251,23 +268,22 @@ private:
 
     Status add_field(const Item& it, ReportType type) {
         const Globals& g = g_;
-        const bool bad_range = g.logical_min < 0 ? g.logical_max < g.logical_min
-                                                 : static_cast<std::uint32_t>(g.logical_max) <
-                                                       static_cast<std::uint32_t>(g.logical_min);
+        const bool bad_range =
+            g.logical_min < 0 ? g.logical_max < g.logical_min
+                              : static_cast<std::uint32_t>(g.logical_max) < static_cast<std::uint32_t>(g.logical_min);
         if (bad_range)
             return Error{"Logical Maximum " + std::to_string(g.logical_max) + " is below Logical Minimum " +
                          std::to_string(g.logical_min) + " for the field" + at(it.offset)};
         if (g.report_size == 0 && g.report_count > 0)  // hid-core.c accepts it; real pads and mice declare one
             d_.warnings.push_back("Report Size 0 for the " + std::string(report_type_name(type)) + " field of " +
                                   std::to_string(g.report_count) + (g.report_count == 1 ? " element" : " elements") +
-                                  at(it.offset) +
-                                  ": they occupy no bits and read as 0");
+                                  at(it.offset) + ": they occupy no bits and read as 0");
         Report& r = report(type, g.report_id);
         const std::uint32_t bits = g.report_size * g.report_count;
         const std::uint32_t id_bits = r.id ? 8u : 0u;
         if (r.size_bits - id_bits + bits > kMaxReportBytes * 8)
-            return Error{std::string(report_type_name(type)) + " report " + std::to_string(r.id) +
-                         " grows past " + std::to_string(kMaxReportBytes) + " bytes with the field" + at(it.offset)};
+            return Error{std::string(report_type_name(type)) + " report " + std::to_string(r.id) + " grows past " +
+                         std::to_string(kMaxReportBytes) + " bytes with the field" + at(it.offset)};
         Field f;
         f.type = type;
         f.report_id = r.id;
@@ -342,9 +358,10 @@ Result<std::vector<Item>> parse_items(std::span<const std::uint8_t> bytes) {
             it.size = bytes[i + 1];
             it.tag = bytes[i + 2];
             if (i + 3 + it.size > bytes.size())
-                return Error{"truncated long item" + at(i) + ": " + std::to_string(it.size) + " data bytes announced, " +
-                             std::to_string(bytes.size() - i - 3) + " left"};
-            it.long_data.assign(bytes.begin() + static_cast<long>(i + 3), bytes.begin() + static_cast<long>(i + 3 + it.size));
+                return Error{"truncated long item" + at(i) + ": " + std::to_string(it.size) +
+                             " data bytes announced, " + std::to_string(bytes.size() - i - 3) + " left"};
+            it.long_data.assign(bytes.begin() + static_cast<long>(i + 3),
+                                bytes.begin() + static_cast<long>(i + 3 + it.size));
             i += 3 + it.size;
             items.push_back(std::move(it));
             continue;

@@ -26,12 +26,12 @@ enum class ItemType : std::uint8_t { main = 0, global = 1, local = 2, reserved =
 
 // One item as it appears in the descriptor.
 struct Item {
-    std::size_t offset = 0;      // byte offset of its prefix
+    std::size_t offset = 0;  // byte offset of its prefix
     ItemType type = ItemType::main;
     std::uint8_t tag = 0;
-    std::uint8_t size = 0;       // data bytes: 0, 1, 2, 4 (long items: 0..255)
-    std::uint32_t data = 0;      // unsigned little-endian value (short items)
-    std::int32_t sdata = 0;      // the same, sign-extended from its size
+    std::uint8_t size = 0;  // data bytes: 0, 1, 2, 4 (long items: 0..255)
+    std::uint32_t data = 0;  // unsigned little-endian value (short items)
+    std::int32_t sdata = 0;  // the same, sign-extended from its size
     std::vector<std::uint8_t> long_data;  // long items
 };
 
@@ -40,28 +40,39 @@ std::string_view report_type_name(ReportType t);
 
 // Main item data bits (HID 1.11, 6.2.2.5).
 enum FieldFlags : std::uint32_t {
-    kConstant = 1u << 0, kVariable = 1u << 1, kRelative = 1u << 2, kWrap = 1u << 3,
-    kNonLinear = 1u << 4, kNoPreferred = 1u << 5, kNullState = 1u << 6, kVolatile = 1u << 7,
+    kConstant = 1u << 0,
+    kVariable = 1u << 1,
+    kRelative = 1u << 2,
+    kWrap = 1u << 3,
+    kNonLinear = 1u << 4,
+    kNoPreferred = 1u << 5,
+    kNullState = 1u << 6,
+    kVolatile = 1u << 7,
     kBufferedBytes = 1u << 8,
 };
 
 enum class CollectionType : std::uint8_t {
-    physical = 0, application = 1, logical = 2, report = 3, named_array = 4, usage_switch = 5,
+    physical = 0,
+    application = 1,
+    logical = 2,
+    report = 3,
+    named_array = 4,
+    usage_switch = 5,
     usage_modifier = 6,  // 0x07..0x7F reserved, 0x80..0xFF vendor: kept as the raw byte below
 };
 
 struct Collection {
-    std::uint8_t type = 0;      // the Collection item's data byte
-    std::uint32_t usage = 0;    // page << 16 | id (0 when none was given)
-    int parent = -1;            // index into HidDescriptor::collections
+    std::uint8_t type = 0;  // the Collection item's data byte
+    std::uint32_t usage = 0;  // page << 16 | id (0 when none was given)
+    int parent = -1;  // index into HidDescriptor::collections
 };
 
 // One Input, Output or Feature item: `count` elements of `size` bits from `start_bit`.
 struct Field {
     ReportType type = ReportType::input;
     std::uint8_t report_id = 0;
-    std::uint32_t start_bit = 0;   // in the report as hidraw delivers it (the ID byte is bits 0..7)
-    std::uint32_t size = 0;        // bits per element
+    std::uint32_t start_bit = 0;  // in the report as hidraw delivers it (the ID byte is bits 0..7)
+    std::uint32_t size = 0;  // bits per element
     std::uint32_t count = 0;
     // Variable fields: one usage per element (the last repeats when fewer were given, HID
     // 1.11 6.2.2.8). Array fields: the usages the elements' indices select from.
@@ -71,8 +82,8 @@ struct Field {
     std::int64_t physical_min = 0, physical_max = 0;
     std::uint32_t unit = 0;
     std::int32_t unit_exponent = 0;
-    std::uint32_t flags = 0;       // FieldFlags
-    int collection = -1;           // the innermost collection around it (Descriptor::collections), -1 if none
+    std::uint32_t flags = 0;  // FieldFlags
+    int collection = -1;  // the innermost collection around it (Descriptor::collections), -1 if none
 
     bool constant() const { return flags & kConstant; }
     bool variable() const { return flags & kVariable; }
@@ -81,7 +92,7 @@ struct Field {
 
 struct Report {
     ReportType type = ReportType::input;
-    std::uint8_t id = 0;          // 0 when the descriptor has no report IDs
+    std::uint8_t id = 0;  // 0 when the descriptor has no report IDs
     std::uint32_t size_bits = 0;  // including the ID byte when there is one
     std::vector<Field> fields;
 };
@@ -90,7 +101,7 @@ struct Descriptor {
     std::vector<Item> items;
     std::vector<Collection> collections;
     std::vector<Report> reports;  // in order of first appearance
-    bool numbered = false;        // the descriptor uses report IDs
+    bool numbered = false;  // the descriptor uses report IDs
     // What the parser tolerated, as the kernel does with a warning: unknown main and local
     // tags, reserved item types, long items, Report Size 0, a usage range cut at 12288 usages.
     std::vector<std::string> warnings;
@@ -105,7 +116,7 @@ Result<std::vector<Item>> parse_items(std::span<const std::uint8_t> bytes);
 Result<Descriptor> parse_report_descriptor(std::span<const std::uint8_t> bytes);
 
 inline constexpr std::uint32_t kMaxReportBytes = 16383;  // HID_MAX_BUFFER_SIZE - 1 (report ID)
-inline constexpr std::uint32_t kMaxUsages = 12288;       // HID_MAX_USAGES
+inline constexpr std::uint32_t kMaxUsages = 12288;  // HID_MAX_USAGES
 inline constexpr std::uint32_t kMaxFieldBits = 256;
 // Collections open at once. The kernel grows its stack without a limit; a bound keeps each
 // field's collection path (hid-decode --json lists it) and so the output linear in the input.

@@ -23,9 +23,7 @@ constexpr int kGyroRange = 2048 * kGyroResPerDegS, kAccRange = 4 * kAccResPerG;
 constexpr int kS16Max = 32767;
 constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 
-int le16s(std::span<const std::uint8_t> b, std::size_t at) {
-    return static_cast<std::int16_t>(b[at] | b[at + 1] << 8);
-}
+int le16s(std::span<const std::uint8_t> b, std::size_t at) { return static_cast<std::int16_t>(b[at] | b[at + 1] << 8); }
 
 void sanitize(ImuCalibration& c, int* bad) {
     int n = 0;
@@ -56,8 +54,8 @@ TouchPoint touch_point(std::span<const std::uint8_t> b, std::size_t at) {
 void buttons_from(SonyInput& in, std::uint8_t b0, std::uint8_t b1, std::uint8_t b2) {
     in.hat = b0 & 0x0F;
     std::uint32_t m = (b0 >> 4) & 0x0F;  // square, cross, circle, triangle
-    m |= std::uint32_t{b1} << 4;         // l1, r1, l2, r2, share/create, options, l3, r3
-    m |= std::uint32_t{b2 & 0x07u} << 12; // ps, touchpad, mute
+    m |= std::uint32_t{b1} << 4;  // l1, r1, l2, r2, share/create, options, l3, r3
+    m |= std::uint32_t{b2 & 0x07u} << 12;  // ps, touchpad, mute
     in.buttons = m;
 }
 
@@ -75,12 +73,12 @@ struct ButtonChannel {
 // The standard gamepad controls (devices/gamepad.h) of both pads, as SDL's mapping lays them out:
 // the face buttons by position (cross is a, circle b, square x, triangle y).
 constexpr GamepadBinding kSonyGamepad[] = {
-    {"a", "cross"},           {"b", "circle"},        {"x", "square"},     {"y", "triangle"},
-    {"back", "share"},        {"back", "create"},     {"guide", "ps"},     {"start", "options"},
-    {"leftstick", "l3"},      {"rightstick", "r3"},   {"leftshoulder", "l1"}, {"rightshoulder", "r1"},
-    {"dpup", "hat y", -1},    {"dpdown", "hat y", 1}, {"dpleft", "hat x", -1}, {"dpright", "hat x", 1},
-    {"leftx", "left x"},      {"lefty", "left y"},    {"rightx", "right x"}, {"righty", "right y"},
-    {"lefttrigger", "l2"},    {"righttrigger", "r2"},
+    {"a", "cross"},        {"b", "circle"},        {"x", "square"},         {"y", "triangle"},
+    {"back", "share"},     {"back", "create"},     {"guide", "ps"},         {"start", "options"},
+    {"leftstick", "l3"},   {"rightstick", "r3"},   {"leftshoulder", "l1"},  {"rightshoulder", "r1"},
+    {"dpup", "hat y", -1}, {"dpdown", "hat y", 1}, {"dpleft", "hat x", -1}, {"dpright", "hat x", 1},
+    {"leftx", "left x"},   {"lefty", "left y"},    {"rightx", "right x"},   {"righty", "right y"},
+    {"lefttrigger", "l2"}, {"righttrigger", "r2"},
 };
 
 class SonyDevice final : public HidDevice {
@@ -111,11 +109,19 @@ public:
     }
 
     static std::vector<ButtonChannel> buttons(Model model) {
-        std::vector<ButtonChannel> b = {{kSquare, "square"}, {kCross, "cross"}, {kCircle, "circle"},
-                                        {kTriangle, "triangle"}, {kL1, "l1"}, {kR1, "r1"},
-                                        {kL2Button, "l2 button"}, {kR2Button, "r2 button"},
+        std::vector<ButtonChannel> b = {{kSquare, "square"},
+                                        {kCross, "cross"},
+                                        {kCircle, "circle"},
+                                        {kTriangle, "triangle"},
+                                        {kL1, "l1"},
+                                        {kR1, "r1"},
+                                        {kL2Button, "l2 button"},
+                                        {kR2Button, "r2 button"},
                                         {kShare, model == Model::dualshock4 ? "share" : "create"},
-                                        {kOptions, "options"}, {kL3, "l3"}, {kR3, "r3"}, {kPs, "ps"},
+                                        {kOptions, "options"},
+                                        {kL3, "l3"},
+                                        {kR3, "r3"},
+                                        {kPs, "ps"},
                                         {kTouchpad, "touchpad"}};
         if (model == Model::dualsense) b.push_back({kMute, "mute"});
         return b;
@@ -130,7 +136,8 @@ private:
 
     void apply(const SonyInput& in, Time arrival) {
         std::uint16_t ch = 1;
-        for (std::uint8_t v : in.sticks) emit_value(ch++, normalize_axis(v, 0, 255, false, options_.dead_zone), arrival);
+        for (std::uint8_t v : in.sticks)
+            emit_value(ch++, normalize_axis(v, 0, 255, false, options_.dead_zone), arrival);
         emit_value(ch++, in.l2 / 255.0, arrival);
         emit_value(ch++, in.r2 / 255.0, arrival);
         // hid-playstation.c's ps_gamepad_hat_mapping: north is y = -1, clockwise.
@@ -192,8 +199,7 @@ ImuCalibration sony_calibration(std::span<const std::uint8_t> b, std::size_t siz
     return c;
 }
 
-Result<std::unique_ptr<Device>> open_sony(const DeviceDescriptor& d, Transport transport, Model model,
-                                          SonyOptions o) {
+Result<std::unique_ptr<Device>> open_sony(const DeviceDescriptor& d, Transport transport, Model model, SonyOptions o) {
     const char* what = model == Model::dualshock4 ? "DualShock 4" : "DualSense";
     if (!transport.hid) return Error{"not a HID transport"};
     HidTransport& t = *transport.hid;
@@ -214,11 +220,12 @@ Result<std::unique_ptr<Device>> open_sony(const DeviceDescriptor& d, Transport t
     auto feature = t.get_feature(id, size);
     if (!feature) problem = feature.error().message;
     else if (feature->size() < size || (*feature)[0] != id)
-        problem = "feature report " + std::to_string(id) + " came back with " + std::to_string(feature->size()) +
-                  " bytes";
+        problem =
+            "feature report " + std::to_string(id) + " came back with " + std::to_string(feature->size()) + " bytes";
     int bad = 0;
     if (problem.empty())
-        cal = model == Model::dualshock4 ? dualshock4_calibration(*feature, &bad) : dualsense_calibration(*feature, &bad);
+        cal =
+            model == Model::dualshock4 ? dualshock4_calibration(*feature, &bad) : dualsense_calibration(*feature, &bad);
     auto device = std::make_unique<SonyDevice>(d, model, std::move(transport.hid), cal, o);
     if (!problem.empty())
         device->warn(std::string(what) + ": no motion calibration (" + problem +

@@ -25,8 +25,7 @@
 
 namespace vergence::devices::hid {
 
-inline constexpr std::uint16_t kSonyVendor = 0x054c, kDualShock4 = 0x05c4, kDualShock4v2 = 0x09cc,
-                               kDualSense = 0x0ce6;
+inline constexpr std::uint16_t kSonyVendor = 0x054c, kDualShock4 = 0x05c4, kDualShock4v2 = 0x09cc, kDualSense = 0x0ce6;
 
 // Per axis, as hid-playstation.c keeps it: calibrated = numer * (raw - bias) / denom, in
 // 1/1024 deg/s for the gyroscope and 1/8192 g for the accelerometer.
@@ -59,9 +58,21 @@ struct TouchPoint {
 };
 
 enum SonyButton : std::uint32_t {
-    kSquare = 1u << 0, kCross = 1u << 1, kCircle = 1u << 2, kTriangle = 1u << 3, kL1 = 1u << 4, kR1 = 1u << 5,
-    kL2Button = 1u << 6, kR2Button = 1u << 7, kShare = 1u << 8, kOptions = 1u << 9, kL3 = 1u << 10, kR3 = 1u << 11,
-    kPs = 1u << 12, kTouchpad = 1u << 13, kMute = 1u << 14,
+    kSquare = 1u << 0,
+    kCross = 1u << 1,
+    kCircle = 1u << 2,
+    kTriangle = 1u << 3,
+    kL1 = 1u << 4,
+    kR1 = 1u << 5,
+    kL2Button = 1u << 6,
+    kR2Button = 1u << 7,
+    kShare = 1u << 8,
+    kOptions = 1u << 9,
+    kL3 = 1u << 10,
+    kR3 = 1u << 11,
+    kPs = 1u << 12,
+    kTouchpad = 1u << 13,
+    kMute = 1u << 14,
 };
 
 // The main input report, decoded but not yet scaled.
@@ -73,7 +84,7 @@ struct SonyInput {
     std::optional<std::array<TouchPoint, 2>> touch;  // absent when the report carries none
     std::array<std::int16_t, 3> gyro{}, accel{};
     std::uint32_t timestamp = 0;  // DualShock 4: 16 bits of 16/3 us; DualSense: 32 bits of 1/3 us
-    int battery_percent = -1;     // -1 when unknown
+    int battery_percent = -1;  // -1 when unknown
 };
 
 std::optional<SonyInput> parse_dualshock4_usb(std::span<const std::uint8_t> report);

@@ -8,10 +8,10 @@ namespace vergence::devices::hid {
 
 constexpr std::uint32_t usage(std::uint16_t page, std::uint16_t id) { return std::uint32_t{page} << 16 | id; }
 
-inline constexpr std::uint16_t kPageGenericDesktop = 0x01, kPageSimulation = 0x02, kPageGame = 0x05,
-                               kPageButton = 0x09, kPageConsumer = 0x0C,
-                               kPageVendorFirst = 0xFF00;
-inline constexpr std::uint32_t kJoystick = usage(kPageGenericDesktop, 0x04), kGamepad = usage(kPageGenericDesktop, 0x05),
+inline constexpr std::uint16_t kPageGenericDesktop = 0x01, kPageSimulation = 0x02, kPageGame = 0x05, kPageButton = 0x09,
+                               kPageConsumer = 0x0C, kPageVendorFirst = 0xFF00;
+inline constexpr std::uint32_t kJoystick = usage(kPageGenericDesktop, 0x04),
+                               kGamepad = usage(kPageGenericDesktop, 0x05),
                                kMultiAxis = usage(kPageGenericDesktop, 0x08), kX = usage(kPageGenericDesktop, 0x30),
                                kY = usage(kPageGenericDesktop, 0x31), kZ = usage(kPageGenericDesktop, 0x32),
                                kRx = usage(kPageGenericDesktop, 0x33), kRy = usage(kPageGenericDesktop, 0x34),

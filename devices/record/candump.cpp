@@ -156,7 +156,8 @@ Result<CanFrame> parse_can_frame(std::string_view s, std::string* ignored) {
         }
         f.fd = true;
         const int flags = hex_digit_at(rest, 1);
-        if (flags < 0) return Error{"CAN FD frame without its flags digit after '##': expected 0..F (1 BRS, 2 ESI, 4 FD)"};
+        if (flags < 0)
+            return Error{"CAN FD frame without its flags digit after '##': expected 0..F (1 BRS, 2 ESI, 4 FD)"};
         f.brs = flags & kFdBrs;
         f.esi = flags & kFdEsi;
         f.fd_flag8 = flags & kFdFlag8;
@@ -187,8 +188,8 @@ Result<CanLog> parse_candump(std::string_view text, const std::string& origin, b
     auto finish = [&]() -> Result<CanLog> {
         if (ignored_lines)
             log.warnings.push_back(first_ignored + ", as can-utils' parse_canframe reads it" +
-                                   (ignored_lines > 1 ? " (and " + std::to_string(ignored_lines - 1) +
-                                                            " more line" + (ignored_lines > 2 ? "s" : "") + " so)"
+                                   (ignored_lines > 1 ? " (and " + std::to_string(ignored_lines - 1) + " more line" +
+                                                            (ignored_lines > 2 ? "s" : "") + " so)"
                                                       : ""));
         return std::move(log);
     };
@@ -219,7 +220,8 @@ Result<CanLog> parse_candump(std::string_view text, const std::string& origin, b
         if (ok) {
             auto [p1, e1] = std::from_chars(ts.data(), ts.data() + dot, sec);
             auto [p2, e2] = std::from_chars(ts.data() + dot + 1, ts.data() + ts.size(), frac);
-            ok = e1 == std::errc() && p1 == ts.data() + dot && e2 == std::errc() && p2 == ts.data() + ts.size() && frac >= 0;
+            ok = e1 == std::errc() && p1 == ts.data() + dot && e2 == std::errc() && p2 == ts.data() + ts.size() &&
+                 frac >= 0;
         }
         if (!ok) return fail("the timestamp '" + std::string(ts) + "' is not <seconds>.<6 or 9 digits>");
         // Nanoseconds in 64 bits reach the year 2262; beyond is not a time (found by fuzzing).

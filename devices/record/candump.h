@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/can_transport.h"
 #include "base/text_lines.h"
+#include "devices/can_transport.h"
 
 namespace vergence::devices::record {
 

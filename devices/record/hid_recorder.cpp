@@ -19,8 +19,8 @@ Result<std::vector<std::uint8_t>> counted_bytes(const std::vector<std::string_vi
     if (first >= w.size()) return Error{at + "expected a byte count"};
     if (!parse_whole(w[first], len)) return Error{at + "expected a byte count, got '" + std::string(w[first]) + "'"};
     if (w.size() - first - 1 != len)
-        return Error{at + "the count says " + std::to_string(len) + " bytes but " + std::to_string(w.size() - first - 1) +
-                     " follow"};
+        return Error{at + "the count says " + std::to_string(len) + " bytes but " +
+                     std::to_string(w.size() - first - 1) + " follow"};
     std::vector<std::uint8_t> out(len);
     for (std::size_t k = 0; k < len; ++k)
         if (!parse_hex_byte(w[first + 1 + k], out[k]))
@@ -97,7 +97,8 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
             }
             return e;
         };
-        if (l.size() < 2 || l[1] != ':') return fail(Error{at + "expected a line like 'E: ...', got '" + std::string(l) + "'"});
+        if (l.size() < 2 || l[1] != ':')
+            return fail(Error{at + "expected a line like 'E: ...', got '" + std::string(l) + "'"});
         const char tag = l[0];
         const std::string_view body = l.size() > 2 ? l.substr(l[2] == ' ' ? 3 : 2) : std::string_view{};
         const auto w = split_words(body);
@@ -134,8 +135,7 @@ Result<HidRecording> parse_hid_recording(std::string_view text, const std::strin
                 device(current).events.push_back(std::move(*event));
                 break;
             }
-            default:
-                return fail(Error{at + "unknown line type '" + std::string(1, tag) + ":'"});
+            default: return fail(Error{at + "unknown line type '" + std::string(1, tag) + ":'"});
         }
         // A line cut short by a kill still parses when it is a name, a path, IDs or a device
         // number (R: and E: lines carry their byte count): say that it may be cut.

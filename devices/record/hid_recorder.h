@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "base/result.h"
+#include "base/text_lines.h"
 #include "base/time.h"
 #include "devices/hid_transport.h"
-#include "base/text_lines.h"
 
 namespace vergence::devices::record {
 

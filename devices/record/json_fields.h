@@ -29,7 +29,7 @@ public:
     std::int64_t whole(const char* key, std::int64_t min, std::int64_t max);  // integers only: 1.0 is not one
     double number(const char* key, double min, double max, const char* unit);
     std::vector<double> numbers(const char* key, std::size_t count);  // exactly `count` numbers
-    std::vector<std::string> words(const char* key);                  // a list of strings
+    std::vector<std::string> words(const char* key);  // a list of strings
 
     // Keeps a problem with the field (unless one is kept): "<where>"KEY" is VALUE; expected EXPECTED".
     void bad(const char* key, const nlohmann::json& value, const std::string& expected);

@@ -183,9 +183,8 @@ Transport SessionRecorder::wrap(const DeviceDescriptor& d, Transport t) {
                                                base_);
     } else if (t.usb) {
         dev.stream = dev.id + ".usb";
-        t.usb = std::make_unique<RecordingUsb>(std::move(t.usb),
-                                               opened(UsbLogWriter::create(stem + ".usb", t.usb->info()), report),
-                                               clock_, base_);
+        t.usb = std::make_unique<RecordingUsb>(
+            std::move(t.usb), opened(UsbLogWriter::create(stem + ".usb", t.usb->info()), report), clock_, base_);
     }
     session_.devices.push_back(dev);
     if (auto s = write_session(dir_, session_); !s) report(s.error().message);

@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "devices/device_identity.h"
-#include "devices/record/json_fields.h"
 #include "base/input_file.h"
 #include "base/text_lines.h"
+#include "devices/device_identity.h"
+#include "devices/record/json_fields.h"
 
 namespace vergence::devices::record {
 
@@ -111,11 +111,10 @@ Status write_session(const std::string& dir, const Session& s) {
     j["demo"] = s.demo;
     j["devices"] = json::array();
     for (const SessionDevice& d : s.devices) {
-        json o = {{"id", d.id},
-                  {"stream", d.stream},
-                  {"usage_page", d.descriptor.usage_page},
-                  {"usage", d.descriptor.usage}};
-        for_each_identity_field(d.descriptor, "kind", [&](std::string_view k, const auto& v) { o[std::string(k)] = v; });
+        json o = {
+            {"id", d.id}, {"stream", d.stream}, {"usage_page", d.descriptor.usage_page}, {"usage", d.descriptor.usage}};
+        for_each_identity_field(d.descriptor, "kind",
+                                [&](std::string_view k, const auto& v) { o[std::string(k)] = v; });
         if (d.descriptor.transport == TransportKind::usb) {
             o["interface_class"] = d.descriptor.interface_class;
             o["interface_subclass"] = d.descriptor.interface_subclass;

@@ -17,19 +17,19 @@ inline constexpr int kSessionVersion = 1;
 inline constexpr double kMaxSessionSeconds = 9e9;
 
 struct SessionDevice {
-    std::string id;          // unique in the session: "head", "controller"
-    std::string stream;      // file name in the session folder
+    std::string id;  // unique in the session: "head", "controller"
+    std::string stream;  // file name in the session folder
     std::string velocities;  // pose streams: the velocity sidecar's file name, or empty
-    std::string interface;   // CAN: the interface name
+    std::string interface;  // CAN: the interface name
     DeviceDescriptor descriptor;  // path, name, serial, role, transport, ids as recorded
 };
 
 struct Session {
     int version = kSessionVersion;
-    std::string software;        // "vergence 0.1.0"
-    Time clock_base_ns = 0;      // the timeline time that stream times count from
-    double duration_s = 0;       // 0 while recording: to the last frame's display time
-    std::int64_t frames = 0;     // frames the run ran (fewer than its command's when stopped); 0 while recording
+    std::string software;  // "vergence 0.1.0"
+    Time clock_base_ns = 0;  // the timeline time that stream times count from
+    double duration_s = 0;  // 0 while recording: to the last frame's display time
+    std::int64_t frames = 0;  // frames the run ran (fewer than its command's when stopped); 0 while recording
     std::vector<std::string> demo;  // the demo command the recording ran ("demo", "helicopter", ...)
     std::vector<SessionDevice> devices;
 

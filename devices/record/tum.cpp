@@ -150,9 +150,9 @@ Status parse_tum_velocities(std::string_view text, const std::string& origin, Tu
         tr.poses.pop_back();
         tr.lines.pop_back();
     } else if (k < tr.poses.size()) {
-        return Error{origin + (last_line ? ":" + std::to_string(last_line) + ": ends after " + std::to_string(k) +
-                                               " velocities"
-                                         : ": holds no velocities") +
+        return Error{origin +
+                     (last_line ? ":" + std::to_string(last_line) + ": ends after " + std::to_string(k) + " velocities"
+                                : ": holds no velocities") +
                      ", but " + tr.origin + " has " + std::to_string(tr.poses.size()) + " poses (pose " +
                      std::to_string(k + 1) + " at " + pose_at(tr, k) +
                      " has none); the sidecar holds one line per pose: record the session again"};

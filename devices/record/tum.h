@@ -10,16 +10,16 @@
 #include <vector>
 
 #include "base/result.h"
-#include "devices/pose.h"
 #include "base/text_lines.h"
+#include "devices/pose.h"
 
 namespace vergence::devices::record {
 
 struct TumTrajectory {
-    std::string origin;                 // the file, for messages
-    std::vector<PoseSample> poses;      // time = seconds since the start, as nanoseconds
-    std::vector<int> lines;             // each pose's line in the file
-    bool has_velocities = false;        // a sidecar was read
+    std::string origin;  // the file, for messages
+    std::vector<PoseSample> poses;  // time = seconds since the start, as nanoseconds
+    std::vector<int> lines;  // each pose's line in the file
+    bool has_velocities = false;  // a sidecar was read
     std::vector<std::string> warnings;
 };
 

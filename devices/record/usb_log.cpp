@@ -44,8 +44,8 @@ bool read_counted(const std::vector<std::string_view>& w, std::size_t i, bool wi
 // (everything after the fifth word, `body` being the line after its tag).
 Status device_line(const std::vector<std::string_view>& w, std::string_view body, UsbDeviceInfo& info) {
     std::uint32_t v = 0, p = 0, c = 0, sc = 0, pr = 0;
-    if (w.size() < 5 || !parse_hex(w[0], v) || !parse_hex(w[1], p) || !parse_hex(w[2], c) ||
-        !parse_hex(w[3], sc) || !parse_hex(w[4], pr))
+    if (w.size() < 5 || !parse_hex(w[0], v) || !parse_hex(w[1], p) || !parse_hex(w[2], c) || !parse_hex(w[3], sc) ||
+        !parse_hex(w[4], pr))
         return Error{"expected 'D: <vendor> <product> <class> <subclass> <protocol> <name>'"};
     // USB descriptors' idVendor and idProduct are 16 bits, the interface's class, subclass and
     // protocol 8 (USB 2.0, 9.6.1 and 9.6.5).
@@ -164,7 +164,8 @@ Result<UsbLog> parse_usb_log(std::string_view text, const std::string& origin, b
         if (w.size() < 3) return fail("too few fields");
         Duration t = 0;
         std::uint64_t id = 0;
-        if (!parse_seconds(w[0], t) || !parse_whole(w[1], id)) return fail("expected '<seconds> <transfer id>' after the tag");
+        if (!parse_seconds(w[0], t) || !parse_whole(w[1], id))
+            return fail("expected '<seconds> <transfer id>' after the tag");
         if (t < last) return fail("time goes backwards");
         if (tag == 'S') {
             UsbSubmitEntry e{t, id, {}, line.number};
@@ -206,7 +207,8 @@ Status UsbLogWriter::submitted(Duration t, std::uint64_t id, const UsbTransfer& 
 }
 
 Status UsbLogWriter::completed(Duration t, const UsbCompletion& c) {
-    std::string line = "C: " + format_seconds(t) + " " + std::to_string(c.id) + " " + std::string(usb_status_name(c.status)) + " ";
+    std::string line =
+        "C: " + format_seconds(t) + " " + std::to_string(c.id) + " " + std::string(usb_status_name(c.status)) + " ";
     append_bytes(line, c.data);
     return out_.write(line);
 }

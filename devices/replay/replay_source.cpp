@@ -42,8 +42,7 @@ public:
     Status write(std::span<const std::uint8_t>) override { return {}; }  // a recording has no one to hear
     Result<std::vector<std::uint8_t>> get_feature(std::uint8_t id, std::size_t length) override {
         const auto it = rec_.features.find(id);
-        if (it == rec_.features.end())
-            return Error{"the recording holds no feature report " + std::to_string(id)};
+        if (it == rec_.features.end()) return Error{"the recording holds no feature report " + std::to_string(id)};
         std::vector<std::uint8_t> out = it->second;
         if (out.size() > length) out.resize(length);
         return out;
@@ -190,7 +189,9 @@ Result<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::string& dir,
         Stream st;
         st.device = dev;
         const std::string path = dir + "/" + dev.stream;
-        auto keep = [&](const std::vector<std::string>& w) { src->warnings_.insert(src->warnings_.end(), w.begin(), w.end()); };
+        auto keep = [&](const std::vector<std::string>& w) {
+            src->warnings_.insert(src->warnings_.end(), w.begin(), w.end());
+        };
         auto ends = [&](Duration t) {  // the time of this stream's last record
             if (!any_record || t > src->duration_) {
                 src->duration_ = t;
@@ -211,10 +212,10 @@ Result<std::unique_ptr<ReplaySource>> ReplaySource::open(const std::string& dir,
                 break;
             }
             case TransportKind::pose: {
-                auto tr = record::read_tum(path,
-                                           dev.velocities.empty() ? std::nullopt
-                                                                  : std::optional<std::string>(dir + "/" + dev.velocities),
-                                           cut_short);
+                auto tr = record::read_tum(
+                    path,
+                    dev.velocities.empty() ? std::nullopt : std::optional<std::string>(dir + "/" + dev.velocities),
+                    cut_short);
                 if (!tr) return tr.error();
                 keep(tr->warnings);
                 if (!tr->poses.empty()) ends(tr->poses.back().time);

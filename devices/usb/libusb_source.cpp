@@ -20,8 +20,7 @@ class LibusbContext {
 public:
     static Result<std::shared_ptr<LibusbContext>> create() {
         libusb_context* ctx = nullptr;
-        if (const int rc = libusb_init(&ctx); rc != 0)
-            return Error{std::string("libusb_init: ") + libusb_strerror(rc)};
+        if (const int rc = libusb_init(&ctx); rc != 0) return Error{std::string("libusb_init: ") + libusb_strerror(rc)};
         auto c = std::shared_ptr<LibusbContext>(new LibusbContext(ctx));
         c->thread_ = std::thread([raw = c.get()] { raw->loop(); });
         return c;
@@ -320,7 +319,8 @@ Result<Transport> LibusbSource::open(const DeviceDescriptor& d) {
     libusb_set_auto_detach_kernel_driver(h, 1);
     if (const int rc = libusb_claim_interface(h, d.interface_number); rc != 0) {
         libusb_close(h);
-        return Error{d.path + ": claiming interface " + std::to_string(d.interface_number) + ": " + libusb_strerror(rc)};
+        return Error{d.path + ": claiming interface " + std::to_string(d.interface_number) + ": " +
+                     libusb_strerror(rc)};
     }
     UsbDeviceInfo info = usb_info(d);
     libusb_config_descriptor* cfg = nullptr;

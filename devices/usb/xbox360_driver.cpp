@@ -18,17 +18,32 @@ struct ButtonBit {
 
 // xpad360_process_packet: byte 2 d-pad up, down, left, right, start, back, left and right
 // stick; byte 3 LB, RB, guide, (unused), A, B, X, Y.
-constexpr ButtonBit kButtons[] = {{"a", 3, 0x10},    {"b", 3, 0x20},     {"x", 3, 0x40},  {"y", 3, 0x80},
-                                  {"lb", 3, 0x01},   {"rb", 3, 0x02},    {"back", 2, 0x20}, {"start", 2, 0x10},
-                                  {"guide", 3, 0x04}, {"ls", 2, 0x40},   {"rs", 2, 0x80}};
+constexpr ButtonBit kButtons[] = {{"a", 3, 0x10},     {"b", 3, 0x20},  {"x", 3, 0x40},    {"y", 3, 0x80},
+                                  {"lb", 3, 0x01},    {"rb", 3, 0x02}, {"back", 2, 0x20}, {"start", 2, 0x10},
+                                  {"guide", 3, 0x04}, {"ls", 2, 0x40}, {"rs", 2, 0x80}};
 
 // The standard gamepad controls (devices/gamepad.h): the pad SDL's naming was made from.
 constexpr GamepadBinding kXboxGamepad[] = {
-    {"a", "a"},           {"b", "b"},             {"x", "x"},              {"y", "y"},
-    {"back", "back"},     {"guide", "guide"},     {"start", "start"},      {"leftstick", "ls"},
-    {"rightstick", "rs"}, {"leftshoulder", "lb"}, {"rightshoulder", "rb"}, {"dpup", "hat y", -1},
-    {"dpdown", "hat y", 1}, {"dpleft", "hat x", -1}, {"dpright", "hat x", 1}, {"leftx", "left x"},
-    {"lefty", "left y"},  {"rightx", "right x"},  {"righty", "right y"},   {"lefttrigger", "lt"},
+    {"a", "a"},
+    {"b", "b"},
+    {"x", "x"},
+    {"y", "y"},
+    {"back", "back"},
+    {"guide", "guide"},
+    {"start", "start"},
+    {"leftstick", "ls"},
+    {"rightstick", "rs"},
+    {"leftshoulder", "lb"},
+    {"rightshoulder", "rb"},
+    {"dpup", "hat y", -1},
+    {"dpdown", "hat y", 1},
+    {"dpleft", "hat x", -1},
+    {"dpright", "hat x", 1},
+    {"leftx", "left x"},
+    {"lefty", "left y"},
+    {"rightx", "right x"},
+    {"righty", "right y"},
+    {"lefttrigger", "lt"},
     {"righttrigger", "rt"},
 };
 
@@ -166,7 +181,9 @@ std::vector<std::uint8_t> xbox360_rumble(std::uint8_t strong, std::uint8_t weak)
     return {0x00, 0x08, 0x00, strong, weak, 0x00, 0x00, 0x00};
 }
 
-std::vector<std::uint8_t> xbox360_led(std::uint8_t command) { return {0x01, 0x03, static_cast<std::uint8_t>(command % 16)}; }
+std::vector<std::uint8_t> xbox360_led(std::uint8_t command) {
+    return {0x01, 0x03, static_cast<std::uint8_t>(command % 16)};
+}
 
 std::vector<ProbeKey> Xbox360Driver::probes() const {
     ProbeKey by_class;

@@ -13,7 +13,7 @@ double ramp(double t, double d, double r) {
     if (t >= d) return 1.0;
     if (r <= 0) return t / d;
     const double v = 1.0 / (d - r);  // cruise speed
-    const double a = v / r;          // acceleration
+    const double a = v / r;  // acceleration
     if (t < r) return 0.5 * a * t * t;
     if (t < d - r) return v * (t - 0.5 * r);
     const double u = d - t;
@@ -25,20 +25,21 @@ double ramp(double t, double d, double r) {
 Alpha::Alpha(const Params& p) : p_(p) {
     if ((p_.mode & (kIncreasing | kDecreasing)) == 0) throw std::invalid_argument("Alpha: no mode");
     if (p_.loop_count == 0 || p_.loop_count < -1) throw std::invalid_argument("Alpha: loop count");
-    if (p_.increasing < 0 || p_.decreasing < 0 || p_.at_one < 0 || p_.at_zero < 0 ||
-        p_.increasing_ramp < 0 || p_.decreasing_ramp < 0 || p_.phase_delay < 0)
+    if (p_.increasing < 0 || p_.decreasing < 0 || p_.at_one < 0 || p_.at_zero < 0 || p_.increasing_ramp < 0 ||
+        p_.decreasing_ramp < 0 || p_.phase_delay < 0)
         throw std::invalid_argument("Alpha: negative duration");
     if (period() <= 0) throw std::invalid_argument("Alpha: zero period");
     p_.increasing_ramp = std::min(p_.increasing_ramp, p_.increasing / 2);
     p_.decreasing_ramp = std::min(p_.decreasing_ramp, p_.decreasing / 2);
 }
 
-Alpha::Alpha(int loop_count, Duration increasing) : Alpha([&] {
-        Params p;
-        p.loop_count = loop_count;
-        p.increasing = increasing;
-        return p;
-    }()) {}
+Alpha::Alpha(int loop_count, Duration increasing)
+    : Alpha([&] {
+          Params p;
+          p.loop_count = loop_count;
+          p.increasing = increasing;
+          return p;
+      }()) {}
 
 Duration Alpha::period() const {
     Duration d = 0;

@@ -15,13 +15,13 @@ public:
     enum Mode : unsigned { kIncreasing = 1, kDecreasing = 2 };
 
     struct Params {
-        int loop_count = -1;           // -1: loop for ever
-        unsigned mode = kIncreasing;   // kIncreasing, kDecreasing or both
-        Time start_time = 0;           // the base of all the times below
+        int loop_count = -1;  // -1: loop for ever
+        unsigned mode = kIncreasing;  // kIncreasing, kDecreasing or both
+        Time start_time = 0;  // the base of all the times below
         Duration trigger_time = 0;
         Duration phase_delay = 0;
         Duration increasing = kNanosPerSecond;  // increasingAlphaDuration
-        Duration increasing_ramp = 0;           // acceleration time at each end
+        Duration increasing_ramp = 0;  // acceleration time at each end
         Duration at_one = 0;
         Duration decreasing = 0;
         Duration decreasing_ramp = 0;

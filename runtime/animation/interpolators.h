@@ -53,8 +53,8 @@ private:
 // Uniform scale (1 - a) min + a max.
 class ScaleInterpolator final : public Interpolator {
 public:
-    ScaleInterpolator(const Alpha& alpha, Transform* target, double min_scale = 0.1,
-                      double max_scale = 1.0, const glm::dmat4& axis = glm::dmat4(1));
+    ScaleInterpolator(const Alpha& alpha, Transform* target, double min_scale = 0.1, double max_scale = 1.0,
+                      const glm::dmat4& axis = glm::dmat4(1));
 
 private:
     glm::dmat4 operation(double a) const override;

@@ -78,7 +78,8 @@ Result<std::unique_ptr<AudioRenderer>> AudioRenderer::create_loopback(int rate) 
     if (!alcIsExtensionPresent(nullptr, "ALC_SOFT_loopback"))
         return Error{"audio: this OpenAL has no loopback device (ALC_SOFT_loopback); OpenAL Soft (libopenal1) has"};
     auto open = reinterpret_cast<LPALCLOOPBACKOPENDEVICESOFT>(alcGetProcAddress(nullptr, "alcLoopbackOpenDeviceSOFT"));
-    auto supported = reinterpret_cast<LPALCISRENDERFORMATSUPPORTEDSOFT>(alcGetProcAddress(nullptr, "alcIsRenderFormatSupportedSOFT"));
+    auto supported = reinterpret_cast<LPALCISRENDERFORMATSUPPORTEDSOFT>(
+        alcGetProcAddress(nullptr, "alcIsRenderFormatSupportedSOFT"));
     std::unique_ptr<AudioRenderer> r(new AudioRenderer());
     r->rate_ = rate;
     r->al_ = std::make_unique<Al>();
@@ -88,10 +89,18 @@ Result<std::unique_ptr<AudioRenderer>> AudioRenderer::create_loopback(int rate) 
     if (!r->al_->device) return Error{"audio: cannot open an OpenAL loopback device"};
     if (!supported(r->al_->device, rate, ALC_STEREO_SOFT, ALC_FLOAT_SOFT))
         return Error{"audio: OpenAL cannot render stereo float at " + std::to_string(rate) + " Hz"};
-    const ALCint attrs[] = {ALC_FORMAT_CHANNELS_SOFT, ALC_STEREO_SOFT, ALC_FORMAT_TYPE_SOFT, ALC_FLOAT_SOFT,
-                            ALC_FREQUENCY, rate, ALC_HRTF_SOFT, ALC_FALSE, 0};
+    const ALCint attrs[] = {ALC_FORMAT_CHANNELS_SOFT,
+                            ALC_STEREO_SOFT,
+                            ALC_FORMAT_TYPE_SOFT,
+                            ALC_FLOAT_SOFT,
+                            ALC_FREQUENCY,
+                            rate,
+                            ALC_HRTF_SOFT,
+                            ALC_FALSE,
+                            0};
     r->al_->context = alcCreateContext(r->al_->device, attrs);
-    if (!r->al_->context || !alcMakeContextCurrent(r->al_->context)) return Error{"audio: cannot create an OpenAL context"};
+    if (!r->al_->context || !alcMakeContextCurrent(r->al_->context))
+        return Error{"audio: cannot create an OpenAL context"};
     alDopplerFactor(0.0f);  // positions jump between frames: no pitch shifts from them
     if (alIsExtensionPresent("AL_EXT_source_distance_model")) alEnable(AL_SOURCE_DISTANCE_MODEL);
     return r;
@@ -116,8 +125,7 @@ std::size_t AudioRenderer::add(const PointSound& sound) {
     const std::vector<float>& pcm = sound.samples && !sound.samples->empty() ? *sound.samples : none;
     // 16-bit PCM: every OpenAL takes it (float buffers are an extension).
     std::vector<std::int16_t> samples16(pcm.size());
-    for (std::size_t i = 0; i < pcm.size(); ++i)
-        samples16[i] = pcm16(pcm[i]);
+    for (std::size_t i = 0; i < pcm.size(); ++i) samples16[i] = pcm16(pcm[i]);
     alBufferData(s.buffer, AL_FORMAT_MONO16, samples16.data(), static_cast<ALsizei>(samples16.size() * 2), rate_);
     alGenSources(1, &s.source);
     alSourcei(s.source, AL_BUFFER, static_cast<ALint>(s.buffer));
@@ -185,7 +193,7 @@ std::array<std::uint8_t, kWavHeaderBytes> wav_header(int rate, int channels, std
     le(c, 2);
     le(r, 4);
     le(r * c * 2, 4);  // bytes per second
-    le(c * 2, 2);      // bytes per frame
+    le(c * 2, 2);  // bytes per frame
     le(16, 2);
     tag("data");
     le(data_bytes, 4);

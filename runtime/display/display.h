@@ -36,7 +36,7 @@ namespace vergence::runtime {
 // One view to render this frame: where the eye is and how it sees (the stereo rig's matrices,
 // or a runtime's), and the framebuffer to render it into.
 struct View {
-    stereo::Eye eye;                 // position (tracking metres), view, projection, frustum
+    stereo::Eye eye;  // position (tracking metres), view, projection, frustum
     RenderTarget* target = nullptr;  // owned by the display, valid until the next views()
 };
 

@@ -12,10 +12,10 @@
 namespace vergence::runtime {
 
 struct WindowDisplayOptions {
-    WindowOptions window;      // size, title, key callback; quad_buffer follows the mode
+    WindowOptions window;  // size, title, key callback; quad_buffer follows the mode
     stereo::Extent eye_size{960, 540};
     stereo::OutputMode mode = stereo::OutputMode::anaglyph;
-    bool capture = false;      // read every frame back (frame_image)
+    bool capture = false;  // read every frame back (frame_image)
 };
 
 class WindowDisplay final : public Display {

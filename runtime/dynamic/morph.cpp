@@ -27,11 +27,13 @@ Result<Morph> Morph::create(std::vector<std::shared_ptr<const Mesh>> targets) {
 
 Status Morph::set_weights(std::span<const double> w) {
     if (w.size() != targets_.size())
-        return Error{"morph: " + std::to_string(w.size()) + " weights for " + std::to_string(targets_.size()) + " meshes"};
+        return Error{"morph: " + std::to_string(w.size()) + " weights for " + std::to_string(targets_.size()) +
+                     " meshes"};
     double sum = 0;
     for (double x : w) sum += x;
     // javax.media.j3d.Morph.setWeights: "sum of all weights is NOT 1.0" beyond 1e-4.
-    if (!(std::abs(sum - 1.0) <= 1e-4)) return Error{"morph weights sum to " + std::to_string(sum) + ", not 1 (within 1e-4)"};
+    if (!(std::abs(sum - 1.0) <= 1e-4))
+        return Error{"morph weights sum to " + std::to_string(sum) + ", not 1 (within 1e-4)"};
     weights_.assign(w.begin(), w.end());
     Mesh& out = *out_;
     for (std::size_t v = 0; v < out.vertices.size(); ++v) {

@@ -48,10 +48,13 @@ void lbs_one_set(const SkinData& s, std::span<const glm::mat4> joints, bool have
 #if defined(__SSE2__)
     static_assert(sizeof(glm::mat4) == 64 && sizeof(glm::vec4) == 16, "glm::mat4 is four packed columns");
     const float* base = &joints[0][0][0];
-    auto col = [&](std::size_t joint, int c) { return _mm_loadu_ps(base + joint * 16 + static_cast<std::size_t>(c) * 4); };
+    auto col = [&](std::size_t joint, int c) {
+        return _mm_loadu_ps(base + joint * 16 + static_cast<std::size_t>(c) * 4);
+    };
     // cross(a, b) for the xyz lanes: a.yzx * b.zxy - a.zxy * b.yzx.
     auto cross = [](__m128 a, __m128 b) {
-        const __m128 a_yzx = _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 0, 2, 1)), b_yzx = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 0, 2, 1));
+        const __m128 a_yzx = _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 0, 2, 1)),
+                     b_yzx = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 0, 2, 1));
         const __m128 c = _mm_sub_ps(_mm_mul_ps(a, b_yzx), _mm_mul_ps(a_yzx, b));
         return _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 0, 2, 1));
     };
@@ -92,7 +95,8 @@ void lbs_one_set(const SkinData& s, std::span<const glm::mat4> joints, bool have
         out.positions[v] = glm::vec3(c0 * p.x + c1 * p.y + c2 * p.z + c3);
         if (have_normals) {
             const glm::vec3 x(c0), y(c1), z(c2), nn = s.normals[v];
-            out.normals[v] = safe_normalize(glm::cross(y, z) * nn.x + glm::cross(z, x) * nn.y + glm::cross(x, y) * nn.z);
+            out.normals[v] =
+                safe_normalize(glm::cross(y, z) * nn.x + glm::cross(z, x) * nn.y + glm::cross(x, y) * nn.z);
         }
     }
 #endif
@@ -107,7 +111,8 @@ void dqs_one_set(const SkinData& s, const std::vector<DualQuat>& dq, bool have_n
     const glm::vec4* wv = s.weights[0].data();
 #if defined(__SSE2__)
     auto cross = [](__m128 a, __m128 b) {
-        const __m128 a_yzx = _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 0, 2, 1)), b_yzx = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 0, 2, 1));
+        const __m128 a_yzx = _mm_shuffle_ps(a, a, _MM_SHUFFLE(3, 0, 2, 1)),
+                     b_yzx = _mm_shuffle_ps(b, b, _MM_SHUFFLE(3, 0, 2, 1));
         const __m128 c = _mm_sub_ps(_mm_mul_ps(a, b_yzx), _mm_mul_ps(a_yzx, b));
         return _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 0, 2, 1));
     };
@@ -128,17 +133,21 @@ void dqs_one_set(const SkinData& s, const std::vector<DualQuat>& dq, bool have_n
             const __m128 wkv = _mm_set1_ps(wk);
             return _mm_or_ps(_mm_and_ps(neg, _mm_sub_ps(zero, wkv)), _mm_andnot_ps(neg, wkv));
         };
-        const __m128 wa = _mm_set1_ps(w.x), wb = signed_weight(br, w.y), wc = signed_weight(cr, w.z), wd = signed_weight(dr, w.w);
-        const __m128 b0 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wa, ar), _mm_mul_ps(wb, br)), _mm_add_ps(_mm_mul_ps(wc, cr), _mm_mul_ps(wd, dr)));
-        const __m128 be = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wa, _mm_loadu_ps(&dq[j.x].dual.x)), _mm_mul_ps(wb, _mm_loadu_ps(&dq[j.y].dual.x))),
-                                     _mm_add_ps(_mm_mul_ps(wc, _mm_loadu_ps(&dq[j.z].dual.x)), _mm_mul_ps(wd, _mm_loadu_ps(&dq[j.w].dual.x))));
+        const __m128 wa = _mm_set1_ps(w.x), wb = signed_weight(br, w.y), wc = signed_weight(cr, w.z),
+                     wd = signed_weight(dr, w.w);
+        const __m128 b0 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(wa, ar), _mm_mul_ps(wb, br)),
+                                     _mm_add_ps(_mm_mul_ps(wc, cr), _mm_mul_ps(wd, dr)));
+        const __m128 be = _mm_add_ps(
+            _mm_add_ps(_mm_mul_ps(wa, _mm_loadu_ps(&dq[j.x].dual.x)), _mm_mul_ps(wb, _mm_loadu_ps(&dq[j.y].dual.x))),
+            _mm_add_ps(_mm_mul_ps(wc, _mm_loadu_ps(&dq[j.z].dual.x)), _mm_mul_ps(wd, _mm_loadu_ps(&dq[j.w].dual.x))));
         const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(dot4(b0, b0)));
         const __m128 r = _mm_mul_ps(b0, inv), d = _mm_mul_ps(be, inv);
         const __m128 rw = _mm_shuffle_ps(r, r, 0xFF), dw = _mm_shuffle_ps(d, d, 0xFF);
         const glm::vec3 pp = s.positions[v];
         const __m128 p = _mm_setr_ps(pp.x, pp.y, pp.z, 0.0f);
         const __m128 rotated = _mm_add_ps(p, _mm_mul_ps(two, cross(r, _mm_add_ps(cross(r, p), _mm_mul_ps(rw, p)))));
-        const __m128 moved = _mm_add_ps(rotated, _mm_mul_ps(two, _mm_add_ps(_mm_sub_ps(_mm_mul_ps(rw, d), _mm_mul_ps(dw, r)), cross(r, d))));
+        const __m128 moved = _mm_add_ps(
+            rotated, _mm_mul_ps(two, _mm_add_ps(_mm_sub_ps(_mm_mul_ps(rw, d), _mm_mul_ps(dw, r)), cross(r, d))));
         alignas(16) float o[4];
         _mm_store_ps(o, moved);
         out.positions[v] = {o[0], o[1], o[2]};
@@ -163,7 +172,8 @@ void dqs_one_set(const SkinData& s, const std::vector<DualQuat>& dq, bool have_n
         const glm::vec3 r = glm::vec3(b0) * inv, dd = glm::vec3(be) * inv;
         const float rw = b0.w * inv, dw = be.w * inv;
         const glm::vec3 p = s.positions[v];
-        out.positions[v] = p + 2.0f * glm::cross(r, glm::cross(r, p) + rw * p) + 2.0f * (rw * dd - dw * r + glm::cross(r, dd));
+        out.positions[v] =
+            p + 2.0f * glm::cross(r, glm::cross(r, p) + rw * p) + 2.0f * (rw * dd - dw * r + glm::cross(r, dd));
         if (have_normals) {
             const glm::vec3 nn = s.normals[v];
             out.normals[v] = nn + 2.0f * glm::cross(r, glm::cross(r, nn) + rw * nn);

@@ -10,10 +10,10 @@
 #include <span>
 #include <vector>
 
+#include <glm/ext/vector_uint4_sized.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
-#include <glm/ext/vector_uint4_sized.hpp>
 
 namespace vergence::runtime {
 
@@ -24,7 +24,7 @@ enum class SkinningMethod { lbs, dqs };
 struct SkinData {
     std::vector<glm::vec3> positions, normals;
     std::vector<std::vector<glm::u16vec4>> joints;  // [set][vertex]
-    std::vector<std::vector<glm::vec4>> weights;    // [set][vertex], all sets summing to 1
+    std::vector<std::vector<glm::vec4>> weights;  // [set][vertex], all sets summing to 1
     std::size_t vertex_count() const { return positions.size(); }
 };
 
@@ -39,8 +39,7 @@ bool has_scale(const glm::mat4& m, float tolerance = 1e-4f);
 // Moves every vertex by the joint matrices (one per joint index). Normals are transformed
 // by the blended matrix's inverse transpose (LBS) or the blended rotation (DQS) and
 // renormalized.
-void skin(const SkinData& skin, std::span<const glm::mat4> joint_matrices, SkinningMethod method,
-          SkinnedVertices& out);
+void skin(const SkinData& skin, std::span<const glm::mat4> joint_matrices, SkinningMethod method, SkinnedVertices& out);
 
 // One vertex, for tests and tools.
 glm::vec3 skin_position_lbs(const SkinData& skin, std::size_t vertex, std::span<const glm::mat4> joint_matrices);

@@ -18,7 +18,8 @@ namespace vergence::runtime {
 class DistanceLod final : public ViewBehavior {
 public:
     // `centre` in the switch's own coordinates; thresholds must increase.
-    DistanceLod(Switch* target, std::vector<double> thresholds, double hysteresis = 0.05, glm::dvec3 centre = glm::dvec3(0.0));
+    DistanceLod(Switch* target, std::vector<double> thresholds, double hysteresis = 0.05,
+                glm::dvec3 centre = glm::dvec3(0.0));
     void update_view(const Viewer& viewer) override;
     // The level for a distance, given the current one (none yet: -1): what update_view sets.
     int select(double distance);

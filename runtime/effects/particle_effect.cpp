@@ -51,7 +51,8 @@ std::shared_ptr<const TextureImage> dot_sprite() {
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) {
                 const double dx = (x + 0.5) / kSize * 2 - 1, dy = (y + 0.5) / kSize * 2 - 1;
-                const double a = std::exp(-(dx * dx + dy * dy) * 4.0) * std::clamp(1.0 - std::sqrt(dx * dx + dy * dy), 0.0, 1.0) * 1.6;
+                const double a = std::exp(-(dx * dx + dy * dy) * 4.0) *
+                                 std::clamp(1.0 - std::sqrt(dx * dx + dy * dy), 0.0, 1.0) * 1.6;
                 std::uint8_t* p = &t->rgba[(y * kSize + x) * 4];
                 p[0] = p[1] = p[2] = 255;
                 p[3] = static_cast<std::uint8_t>(std::lround(std::clamp(a, 0.0, 1.0) * 255));

@@ -23,7 +23,7 @@ double ParticleSystem::reeves() { return 2.0 * uniform() - 1.0; }
 void ParticleSystem::advance(double dt) {
     const double k = params_.drag;
     const double a = std::exp(-k * dt);
-    const double c = k > 0 ? (1 - a) / k : dt;           // how far a unit velocity carries
+    const double c = k > 0 ? (1 - a) / k : dt;  // how far a unit velocity carries
     const double e = k > 0 ? (dt - c) / k : dt * dt / 2;  // how far a unit acceleration does
     const glm::vec3 g = params_.gravity;
     const float fa = static_cast<float>(a), fc = static_cast<float>(c);

@@ -29,24 +29,24 @@
 namespace vergence::runtime {
 
 struct EmitterParams {
-    glm::vec3 position{0.0f};             // a point emitter, in the system's space
-    double rate = 100, rate_variance = 0; // particles per second
+    glm::vec3 position{0.0f};  // a point emitter, in the system's space
+    double rate = 100, rate_variance = 0;  // particles per second
     glm::vec3 direction{0, 1, 0};
     double spread = 3.14159265358979323846;  // cone half-angle, radians (pi: every direction)
-    double speed = 1, speed_variance = 0;     // units per second
+    double speed = 1, speed_variance = 0;  // units per second
     double lifetime = 1, lifetime_variance = 0;  // seconds
-    double size = 0.05, size_variance = 0;    // a particle's width, units
-    glm::vec4 birth_color{1.0f};          // linear RGB and opacity, at birth
+    double size = 0.05, size_variance = 0;  // a particle's width, units
+    glm::vec4 birth_color{1.0f};  // linear RGB and opacity, at birth
     glm::vec4 death_color{1.0f, 1.0f, 1.0f, 0.0f};  // at the end of life; linear in between
-    glm::vec3 gravity{0, -9.81f, 0};      // units per second squared
-    double drag = 0;                      // k, per second: dv/dt = gravity - k v
+    glm::vec3 gravity{0, -9.81f, 0};  // units per second squared
+    double drag = 0;  // k, per second: dv/dt = gravity - k v
     std::size_t max_particles = 1'000'000;  // births beyond this are dropped
 };
 
 // The living particles, structure of arrays (the update loop vectorizes over them).
 struct ParticleArrays {
     std::vector<float> x, y, z, vx, vy, vz, life, size;
-    std::vector<double> birth;      // the system's time at birth, seconds
+    std::vector<double> birth;  // the system's time at birth, seconds
     std::vector<std::uint64_t> id;  // birth order, from 0
 };
 
@@ -70,7 +70,7 @@ public:
 
 private:
     double uniform();  // U in [0, 1)
-    double reeves();   // R in [-1, 1)
+    double reeves();  // R in [-1, 1)
     void emit(double dt);
 
     EmitterParams params_;

@@ -23,7 +23,7 @@ FT_Library library() {
 
 struct Glyph {
     int left, top, width, rows;  // pixels: left of the pen, above the baseline
-    int pen;                     // the pen's x
+    int pen;  // the pen's x
     std::vector<std::uint8_t> coverage;
 };
 
@@ -51,7 +51,12 @@ Result<Label> make_label(const std::string& text, const LabelStyle& style) {
         if (FT_Load_Char(face, ch, FT_LOAD_RENDER) != 0)
             return Error{style.font + ": cannot render the character '" + std::string(1, static_cast<char>(ch)) + "'"};
         const FT_GlyphSlot g = face->glyph;
-        Glyph gl{g->bitmap_left, g->bitmap_top, static_cast<int>(g->bitmap.width), static_cast<int>(g->bitmap.rows), pen, {}};
+        Glyph gl{g->bitmap_left,
+                 g->bitmap_top,
+                 static_cast<int>(g->bitmap.width),
+                 static_cast<int>(g->bitmap.rows),
+                 pen,
+                 {}};
         gl.coverage.resize(static_cast<std::size_t>(gl.width) * gl.rows);
         for (int r = 0; r < gl.rows; ++r)
             std::copy_n(g->bitmap.buffer + r * g->bitmap.pitch, gl.width, gl.coverage.begin() + r * gl.width);
@@ -71,7 +76,8 @@ Result<Label> make_label(const std::string& text, const LabelStyle& style) {
     image->width = x1 - x0 + 2 * kMargin;
     image->height = y1 - y0 + 2 * kMargin;
     image->rgba.assign(static_cast<std::size_t>(image->width) * image->height * 4, 0);
-    for (std::size_t i = 0; i < image->rgba.size(); i += 4) image->rgba[i] = image->rgba[i + 1] = image->rgba[i + 2] = 255;
+    for (std::size_t i = 0; i < image->rgba.size(); i += 4)
+        image->rgba[i] = image->rgba[i + 1] = image->rgba[i + 2] = 255;
     for (const Glyph& g : glyphs)
         for (int r = 0; r < g.rows; ++r)
             for (int c = 0; c < g.width; ++c) {

@@ -19,14 +19,14 @@ inline constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/De
 
 struct LabelStyle {
     std::string font = kDefaultFont;
-    int pixel_size = 64;   // the font's em in texture pixels
-    double em = 0.25;      // the em in the label's units
-    glm::vec3 color{1.0f}; // linear RGB
+    int pixel_size = 64;  // the font's em in texture pixels
+    double em = 0.25;  // the em in the label's units
+    glm::vec3 color{1.0f};  // linear RGB
 };
 
 struct Label {
     std::shared_ptr<const Mesh> mesh;  // the quad
-    Material material;                 // unlit, alpha-blended, the text as its texture
+    Material material;  // unlit, alpha-blended, the text as its texture
     // The ink box in the label's units, centred on its origin: from FreeType's glyph
     // metrics (bitmap offsets and sizes along the pen's advances), not from the pixels.
     double width = 0, height = 0;

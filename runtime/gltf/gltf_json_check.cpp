@@ -53,7 +53,8 @@ public:
         if (!it->is_array()) return error(where, std::string(key) + " " + written(*it) + " is not an array of indices");
         for (std::size_t i = 0; i < it->size(); ++i)
             if (!whole_in((*it)[i], 0, kMaxIndex, 1))
-                return error(where, std::string(key) + " element " + std::to_string(i) + " " + written((*it)[i]) + " is not " + kIndexRule);
+                return error(where, std::string(key) + " element " + std::to_string(i) + " " + written((*it)[i]) +
+                                        " is not " + kIndexRule);
         return {};
     }
     // Every value of an optional object is an index (a primitive's attributes, a morph target).
@@ -62,7 +63,8 @@ public:
         if (it == o.end()) return {};
         if (!it->is_object()) return error(where, std::string(key) + " " + written(*it) + " is not an object");
         for (const auto& [name, v] : it->items())
-            if (!whole_in(v, 0, kMaxIndex, 1)) return error(where, std::string(key) + " " + name + " " + written(v) + " is not " + kIndexRule);
+            if (!whole_in(v, 0, kMaxIndex, 1))
+                return error(where, std::string(key) + " " + name + " " + written(v) + " is not " + kIndexRule);
         return {};
     }
     // An optional array of `n` numbers (any count when n is 0), each from lo to hi.
@@ -124,21 +126,26 @@ Status check_gltf_json(std::string_view text, const std::string& origin) {
     const double kAnyNumber = std::numeric_limits<double>::max();
     const std::string from0 = "a whole number from 0", from1 = "a whole number from 1";
     auto view = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "buffer", w); }, [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
+        return first_error([&] { return c.index(o, "buffer", w); },
+                           [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
                            [&] { return c.whole(o, "byteLength", w, 1, kAny, from1); },
                            [&] { return c.whole(o, "byteStride", w, 4, 252, "a multiple of 4 from 4 to 252", 4); });
     };
     auto sparse_part = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "bufferView", w); }, [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
+        return first_error([&] { return c.index(o, "bufferView", w); },
+                           [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
                            [&] {
                                const auto t = o.find("componentType");
-                               if (t == o.end() || (t->is_number_integer() && (*t == 5121 || *t == 5123 || *t == 5125))) return Status{};
-                               return Status{c.error(w, "componentType " + written(*t) +
-                                                            " is not 5121, 5123 or 5125 (UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT)")};
+                               if (t == o.end() || (t->is_number_integer() && (*t == 5121 || *t == 5123 || *t == 5125)))
+                                   return Status{};
+                               return Status{c.error(
+                                   w, "componentType " + written(*t) +
+                                          " is not 5121, 5123 or 5125 (UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT)")};
                            });
     };
     auto accessor = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "bufferView", w); }, [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
+        return first_error([&] { return c.index(o, "bufferView", w); },
+                           [&] { return c.whole(o, "byteOffset", w, 0, kAny, from0); },
                            [&] { return c.whole(o, "count", w, 1, kAny, from1); },
                            [&] {
                                return c.member(o, "sparse", w, [&](const Json& s, const std::string& sw) {
@@ -149,78 +156,99 @@ Status check_gltf_json(std::string_view text, const std::string& origin) {
                            });
     };
     auto node = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "camera", w); }, [&] { return c.index(o, "mesh", w); },
-                           [&] { return c.index(o, "skin", w); }, [&] { return c.indices(o, "children", w); },
-                           [&] { return c.numbers(o, "translation", w, 3, -kAnyNumber, kAnyNumber, "3 numbers"); },
-                           [&] { return c.numbers(o, "rotation", w, 4, -1, 1, "4 numbers from -1 to 1 (a unit quaternion x, y, z, w)"); },
-                           [&] { return c.numbers(o, "scale", w, 3, -kAnyNumber, kAnyNumber, "3 numbers"); },
-                           [&] { return c.numbers(o, "matrix", w, 16, -kAnyNumber, kAnyNumber, "16 numbers (a column-major 4x4 matrix)"); },
-                           [&] { return c.numbers(o, "weights", w, 0, -kAnyNumber, kAnyNumber, "an array of numbers"); });
+        return first_error(
+            [&] { return c.index(o, "camera", w); }, [&] { return c.index(o, "mesh", w); },
+            [&] { return c.index(o, "skin", w); }, [&] { return c.indices(o, "children", w); },
+            [&] { return c.numbers(o, "translation", w, 3, -kAnyNumber, kAnyNumber, "3 numbers"); },
+            [&] {
+                return c.numbers(o, "rotation", w, 4, -1, 1, "4 numbers from -1 to 1 (a unit quaternion x, y, z, w)");
+            },
+            [&] { return c.numbers(o, "scale", w, 3, -kAnyNumber, kAnyNumber, "3 numbers"); },
+            [&] {
+                return c.numbers(o, "matrix", w, 16, -kAnyNumber, kAnyNumber, "16 numbers (a column-major 4x4 matrix)");
+            },
+            [&] { return c.numbers(o, "weights", w, 0, -kAnyNumber, kAnyNumber, "an array of numbers"); });
     };
     auto primitive = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "indices", w); }, [&] { return c.index(o, "material", w); },
-                           [&] { return c.whole(o, "mode", w, 0, 6, "a primitive mode from 0 to 6"); },
-                           [&] { return c.index_values(o, "attributes", w); },
-                           [&] {
-                               return c.each(o, "targets", w, "target", [&](const Json& t, const std::string& tw) {
-                                   for (const auto& [name, v] : t.items())
-                                       if (!whole_in(v, 0, kMaxIndex, 1))
-                                           return Status{c.error(tw, name + " " + written(v) + " is not " + Checker::kIndexRule)};
-                                   return Status{};
-                               });
-                           });
+        return first_error(
+            [&] { return c.index(o, "indices", w); }, [&] { return c.index(o, "material", w); },
+            [&] { return c.whole(o, "mode", w, 0, 6, "a primitive mode from 0 to 6"); },
+            [&] { return c.index_values(o, "attributes", w); },
+            [&] {
+                return c.each(o, "targets", w, "target", [&](const Json& t, const std::string& tw) {
+                    for (const auto& [name, v] : t.items())
+                        if (!whole_in(v, 0, kMaxIndex, 1))
+                            return Status{c.error(tw, name + " " + written(v) + " is not " + Checker::kIndexRule)};
+                    return Status{};
+                });
+            });
     };
     auto mesh = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.numbers(o, "weights", w, 0, -kAnyNumber, kAnyNumber, "an array of numbers"); },
-                           [&] { return c.each(o, "primitives", w, "primitive", primitive); });
+        return first_error(
+            [&] { return c.numbers(o, "weights", w, 0, -kAnyNumber, kAnyNumber, "an array of numbers"); },
+            [&] { return c.each(o, "primitives", w, "primitive", primitive); });
     };
     auto skin = [&](const Json& o, const std::string& w) {
-        return first_error([&] { return c.index(o, "inverseBindMatrices", w); }, [&] { return c.index(o, "skeleton", w); },
-                           [&] { return c.indices(o, "joints", w); });
+        return first_error([&] { return c.index(o, "inverseBindMatrices", w); },
+                           [&] { return c.index(o, "skeleton", w); }, [&] { return c.indices(o, "joints", w); });
     };
     auto animation = [&](const Json& o, const std::string& w) {
         return first_error(
             [&] {
                 return c.each(o, "channels", w, "channel", [&](const Json& ch, const std::string& cw) {
                     return first_error([&] { return c.index(ch, "sampler", cw); },
-                                       [&] { return c.member(ch, "target", cw, [&](const Json& t, const std::string& tw) { return c.index(t, "node", tw); }); });
+                                       [&] {
+                                           return c.member(ch, "target", cw, [&](const Json& t, const std::string& tw) {
+                                               return c.index(t, "node", tw);
+                                           });
+                                       });
                 });
             },
             [&] {
                 return c.each(o, "samplers", w, "sampler", [&](const Json& s, const std::string& sw) {
-                    return first_error([&] { return c.index(s, "input", sw); }, [&] { return c.index(s, "output", sw); });
+                    return first_error([&] { return c.index(s, "input", sw); },
+                                       [&] { return c.index(s, "output", sw); });
                 });
             });
     };
     auto material = [&](const Json& o, const std::string& w) {
         return c.member(o, "pbrMetallicRoughness", w, [&](const Json& p, const std::string& pw) {
-            return first_error([&] { return c.numbers(p, "baseColorFactor", pw, 4, 0.0, 1.0, "4 numbers from 0 to 1"); },
-                               [&] {
-                                   return c.member(p, "baseColorTexture", pw, [&](const Json& t, const std::string& tw) {
-                                       return first_error([&] { return c.index(t, "index", tw); },
-                                                          [&] { return c.whole(t, "texCoord", tw, 0, kMaxIndex, from0); });
-                                   });
-                               });
+            return first_error(
+                [&] { return c.numbers(p, "baseColorFactor", pw, 4, 0.0, 1.0, "4 numbers from 0 to 1"); },
+                [&] {
+                    return c.member(p, "baseColorTexture", pw, [&](const Json& t, const std::string& tw) {
+                        return first_error([&] { return c.index(t, "index", tw); },
+                                           [&] { return c.whole(t, "texCoord", tw, 0, kMaxIndex, from0); });
+                    });
+                });
         });
     };
     return first_error(
         [&] { return c.index(doc, "scene", ""); },
-        [&] { return c.each(doc, "scenes", "", "scene", [&](const Json& o, const std::string& w) { return c.indices(o, "nodes", w); }); },
+        [&] {
+            return c.each(doc, "scenes", "", "scene",
+                          [&](const Json& o, const std::string& w) { return c.indices(o, "nodes", w); });
+        },
         [&] { return c.each(doc, "nodes", "", "node", node); }, [&] { return c.each(doc, "meshes", "", "mesh", mesh); },
         [&] { return c.each(doc, "accessors", "", "accessor", accessor); },
         [&] { return c.each(doc, "bufferViews", "", "bufferView", view); },
         [&] {
-            return c.each(doc, "buffers", "", "buffer",
-                          [&](const Json& o, const std::string& w) { return c.whole(o, "byteLength", w, 1, kAny, from1); });
+            return c.each(doc, "buffers", "", "buffer", [&](const Json& o, const std::string& w) {
+                return c.whole(o, "byteLength", w, 1, kAny, from1);
+            });
         },
-        [&] { return c.each(doc, "skins", "", "skin", skin); }, [&] { return c.each(doc, "animations", "", "animation", animation); },
+        [&] { return c.each(doc, "skins", "", "skin", skin); },
+        [&] { return c.each(doc, "animations", "", "animation", animation); },
         [&] { return c.each(doc, "materials", "", "material", material); },
         [&] {
             return c.each(doc, "textures", "", "texture", [&](const Json& o, const std::string& w) {
                 return first_error([&] { return c.index(o, "source", w); }, [&] { return c.index(o, "sampler", w); });
             });
         },
-        [&] { return c.each(doc, "images", "", "image", [&](const Json& o, const std::string& w) { return c.index(o, "bufferView", w); }); });
+        [&] {
+            return c.each(doc, "images", "", "image",
+                          [&](const Json& o, const std::string& w) { return c.index(o, "bufferView", w); });
+        });
 }
 
 }  // namespace vergence::runtime

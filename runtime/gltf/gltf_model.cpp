@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <limits>
 
+#include <tiny_gltf.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#include <tiny_gltf.h>
 
 #include "base/input_file.h"
 #include "base/json_nesting.h"
@@ -27,7 +27,9 @@ struct Accessor {
     std::vector<double> values;
     int components = 0;
     std::size_t count = 0;
-    double at(std::size_t i, int c) const { return values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)]; }
+    double at(std::size_t i, int c) const {
+        return values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)];
+    }
 };
 
 class Reader {
@@ -47,16 +49,18 @@ public:
         out.count = a.count;
         if (a.count > (1u << 26)) return error(name + " claims " + std::to_string(a.count) + " elements");
         if (a.bufferView >= 0) {
-            if (Status s = elements({a.bufferView, a.byteOffset, a.count, a.componentType, out.components, a.normalized, true}, name,
-                                    out.values);
+            if (Status s =
+                    elements({a.bufferView, a.byteOffset, a.count, a.componentType, out.components, a.normalized, true},
+                             name, out.values);
                 !s)
                 return s.error();
         } else {
             // Without a buffer view the elements are zeros (glTF 2.0 section 3.6.2.1), which a
             // sparse accessor then overrides; nothing in the file bounds how many.
             if (a.count * static_cast<std::size_t>(out.components) > kMaxViewlessValues)
-                return error(name + " has no buffer view and claims " + std::to_string(a.count) + " elements; Vergence reads up to " +
-                             std::to_string(kMaxViewlessValues) + " values from none");
+                return error(name + " has no buffer view and claims " + std::to_string(a.count) +
+                             " elements; Vergence reads up to " + std::to_string(kMaxViewlessValues) +
+                             " values from none");
             out.values.assign(a.count * static_cast<std::size_t>(out.components), 0.0);
         }
         if (a.sparse.isSparse) {
@@ -97,16 +101,20 @@ private:
     // keeps them as floats).
     Status elements(const Span& s, const std::string& name, std::vector<double>& out) const {
         const int csize = tg::GetComponentSizeInBytes(static_cast<std::uint32_t>(s.component_type));
-        if (csize <= 0) return error(name + " has component type " + std::to_string(s.component_type) + ", which glTF does not define");
+        if (csize <= 0)
+            return error(name + " has component type " + std::to_string(s.component_type) +
+                         ", which glTF does not define");
         if (s.view < 0 || static_cast<std::size_t>(s.view) >= m_.bufferViews.size())
             return error(name + " names buffer view " + std::to_string(s.view) + ", which does not exist");
         const tg::BufferView& v = m_.bufferViews[static_cast<std::size_t>(s.view)];
         if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m_.buffers.size())
-            return error(name + ": its buffer view names buffer " + std::to_string(v.buffer) + ", which does not exist");
+            return error(name + ": its buffer view names buffer " + std::to_string(v.buffer) +
+                         ", which does not exist");
         const std::vector<unsigned char>& data = m_.buffers[static_cast<std::size_t>(v.buffer)].data;
         const std::size_t element = static_cast<std::size_t>(csize) * static_cast<std::size_t>(s.components);
         const std::size_t stride = s.strided && v.byteStride ? v.byteStride : element;
-        if (stride < element) return error(name + ": byte stride " + std::to_string(v.byteStride) + " is smaller than an element");
+        if (stride < element)
+            return error(name + ": byte stride " + std::to_string(v.byteStride) + " is smaller than an element");
         if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset)
             return error(name + ": its buffer view runs past the end of buffer " + std::to_string(v.buffer) +
                          " (missing or short buffer?)");
@@ -117,10 +125,13 @@ private:
         for (std::size_t i = 0; i < s.count; ++i) {
             const unsigned char* e = base + i * stride;
             for (int c = 0; c < s.components; ++c) {
-                const double x = component(e + static_cast<std::size_t>(c) * static_cast<std::size_t>(csize), s.component_type, s.normalized);
-                if (!std::isfinite(x)) return error(name + " holds NaN or infinity (element " + std::to_string(i) + ")");
+                const double x = component(e + static_cast<std::size_t>(c) * static_cast<std::size_t>(csize),
+                                           s.component_type, s.normalized);
+                if (!std::isfinite(x))
+                    return error(name + " holds NaN or infinity (element " + std::to_string(i) + ")");
                 if (std::abs(x) > std::numeric_limits<float>::max())
-                    return error(name + " holds " + std::to_string(x) + ", outside the 32-bit float range (element " + std::to_string(i) + ")");
+                    return error(name + " holds " + std::to_string(x) + ", outside the 32-bit float range (element " +
+                                 std::to_string(i) + ")");
                 out[i * static_cast<std::size_t>(s.components) + static_cast<std::size_t>(c)] = x;
             }
         }
@@ -129,14 +140,41 @@ private:
 
     static double component(const unsigned char* p, int type, bool normalized) {
         switch (type) {
-            case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
-            case TINYGLTF_COMPONENT_TYPE_DOUBLE: { double d; std::memcpy(&d, p, 8); return d; }
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+                float f;
+                std::memcpy(&f, p, 4);
+                return f;
+            }
+            case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+                double d;
+                std::memcpy(&d, p, 8);
+                return d;
+            }
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : *p;
-            case TINYGLTF_COMPONENT_TYPE_BYTE: { const double x = static_cast<std::int8_t>(*p); return normalized ? std::max(x / 127.0, -1.0) : x; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); return normalized ? u / 65535.0 : u; }
-            case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t i; std::memcpy(&i, p, 2); return normalized ? std::max(i / 32767.0, -1.0) : i; }
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { std::uint32_t u; std::memcpy(&u, p, 4); return u; }
-            default: { std::int32_t i; std::memcpy(&i, p, 4); return i; }  // INT: the only size-4 type left
+            case TINYGLTF_COMPONENT_TYPE_BYTE: {
+                const double x = static_cast<std::int8_t>(*p);
+                return normalized ? std::max(x / 127.0, -1.0) : x;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                std::uint16_t u;
+                std::memcpy(&u, p, 2);
+                return normalized ? u / 65535.0 : u;
+            }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                std::int16_t i;
+                std::memcpy(&i, p, 2);
+                return normalized ? std::max(i / 32767.0, -1.0) : i;
+            }
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+                std::uint32_t u;
+                std::memcpy(&u, p, 4);
+                return u;
+            }
+            default: {
+                std::int32_t i;
+                std::memcpy(&i, p, 4);
+                return i;
+            }  // INT: the only size-4 type left
         }
     }
 
@@ -146,28 +184,37 @@ private:
         const auto& sp = a.sparse;
         const std::string sname = name + " sparse";
         if (sp.count < 1 || static_cast<std::size_t>(sp.count) > a.count)
-            return error(sname + " count " + std::to_string(sp.count) + " is not from 1 to the accessor's " + std::to_string(a.count));
+            return error(sname + " count " + std::to_string(sp.count) + " is not from 1 to the accessor's " +
+                         std::to_string(a.count));
         const int it = sp.indices.componentType;
-        if (it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        if (it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
             return error(sname + " indices have component type " + std::to_string(it) + ", not 5121, 5123 or 5125");
         if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) return error(sname + " has a negative byteOffset");
         const auto n = static_cast<std::size_t>(sp.count);
         std::vector<double> idx, vals;
-        if (Status s = elements({sp.indices.bufferView, static_cast<std::size_t>(sp.indices.byteOffset), n, it, 1, false, false}, sname + " indices", idx); !s)
+        if (Status s = elements(
+                {sp.indices.bufferView, static_cast<std::size_t>(sp.indices.byteOffset), n, it, 1, false, false},
+                sname + " indices", idx);
+            !s)
             return s;
-        if (Status s = elements({sp.values.bufferView, static_cast<std::size_t>(sp.values.byteOffset), n, a.componentType, out.components, a.normalized, false},
+        if (Status s = elements({sp.values.bufferView, static_cast<std::size_t>(sp.values.byteOffset), n,
+                                 a.componentType, out.components, a.normalized, false},
                                 sname + " values", vals);
             !s)
             return s;
         for (std::size_t i = 0; i < n; ++i) {
             if (idx[i] >= static_cast<double>(a.count))
-                return error(sname + " index " + std::to_string(i) + " is " + std::to_string(static_cast<std::uint64_t>(idx[i])) + ", past the accessor's " +
+                return error(sname + " index " + std::to_string(i) + " is " +
+                             std::to_string(static_cast<std::uint64_t>(idx[i])) + ", past the accessor's " +
                              std::to_string(a.count) + " elements");
             if (i && idx[i] <= idx[i - 1])
-                return error(sname + " indices do not increase: index " + std::to_string(i) + " is " + std::to_string(static_cast<std::uint64_t>(idx[i])) +
-                             " after " + std::to_string(static_cast<std::uint64_t>(idx[i - 1])));
+                return error(sname + " indices do not increase: index " + std::to_string(i) + " is " +
+                             std::to_string(static_cast<std::uint64_t>(idx[i])) + " after " +
+                             std::to_string(static_cast<std::uint64_t>(idx[i - 1])));
             const auto e = static_cast<std::size_t>(idx[i]) * static_cast<std::size_t>(out.components);
-            std::copy_n(vals.begin() + static_cast<std::ptrdiff_t>(i) * out.components, out.components, out.values.begin() + static_cast<std::ptrdiff_t>(e));
+            std::copy_n(vals.begin() + static_cast<std::ptrdiff_t>(i) * out.components, out.components,
+                        out.values.begin() + static_cast<std::ptrdiff_t>(e));
         }
         return {};
     }
@@ -212,7 +259,8 @@ Status load_primitive(const Reader& r, const tg::Model& m, const tg::Primitive& 
     for (int set = 0;; ++set) {
         const std::string js = "JOINTS_" + std::to_string(set), ws = "WEIGHTS_" + std::to_string(set);
         if (attr(js.c_str()) < 0 && attr(ws.c_str()) < 0) break;
-        if (attr(js.c_str()) < 0 || attr(ws.c_str()) < 0) return r.error(where + " has " + (attr(js.c_str()) < 0 ? ws : js) + " without its pair");
+        if (attr(js.c_str()) < 0 || attr(ws.c_str()) < 0)
+            return r.error(where + " has " + (attr(js.c_str()) < 0 ? ws : js) + " without its pair");
         auto j = r.read_n(attr(js.c_str()), 4, where + " " + js, n);
         if (!j) return j.error();
         auto w = r.read_n(attr(ws.c_str()), 4, where + " " + ws, n);
@@ -245,7 +293,9 @@ Status load_primitive(const Reader& r, const tg::Model& m, const tg::Primitive& 
         }
         for (auto& set : out.skin.weights) set[i] = glm::vec4(glm::dvec4(set[i]) / sum);
     }
-    if (unweighted) warnings.push_back(where + ": " + std::to_string(unweighted) + " vertices have no weight (they collapse to the origin)");
+    if (unweighted)
+        warnings.push_back(where + ": " + std::to_string(unweighted) +
+                           " vertices have no weight (they collapse to the origin)");
     if (p.indices >= 0) {
         auto idx = r.read_n(p.indices, 1, where + " indices");
         if (!idx) return idx.error();
@@ -253,8 +303,9 @@ Status load_primitive(const Reader& r, const tg::Model& m, const tg::Primitive& 
         for (std::size_t i = 0; i < idx->count; ++i) {
             const double x = idx->values[i];
             if (x < 0 || x >= static_cast<double>(n))
-                return r.error(where + " indices (accessor " + std::to_string(p.indices) + ") element " + std::to_string(i) +
-                               " is " + std::to_string(static_cast<long long>(x)) + ", past the " + std::to_string(n) + " vertices");
+                return r.error(where + " indices (accessor " + std::to_string(p.indices) + ") element " +
+                               std::to_string(i) + " is " + std::to_string(static_cast<long long>(x)) + ", past the " +
+                               std::to_string(n) + " vertices");
             raw[i] = static_cast<std::uint32_t>(x);
         }
         out.indices = std::move(raw);
@@ -266,7 +317,8 @@ Status load_primitive(const Reader& r, const tg::Model& m, const tg::Primitive& 
     if (mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN) {
         std::vector<std::uint32_t> tri;
         for (std::size_t i = 2; i < out.indices.size(); ++i) {
-            if (mode == TINYGLTF_MODE_TRIANGLE_FAN) tri.insert(tri.end(), {out.indices[0], out.indices[i - 1], out.indices[i]});
+            if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+                tri.insert(tri.end(), {out.indices[0], out.indices[i - 1], out.indices[i]});
             else if (i % 2 == 0) tri.insert(tri.end(), {out.indices[i - 2], out.indices[i - 1], out.indices[i]});
             else tri.insert(tri.end(), {out.indices[i - 1], out.indices[i - 2], out.indices[i]});
         }
@@ -309,7 +361,11 @@ Status read_transform(const Reader& r, const tg::Node& tn, const std::string& wh
     for (const auto* v : {&tn.translation, &tn.rotation, &tn.scale, &tn.matrix})
         for (double x : *v)
             if (!(std::abs(x) <= std::numeric_limits<float>::max()))
-                return r.error(where + " has " + (v == &tn.translation ? "translation " : v == &tn.rotation ? "rotation " : v == &tn.scale ? "scale " : "matrix ") +
+                return r.error(where + " has " +
+                               (v == &tn.translation ? "translation "
+                                : v == &tn.rotation  ? "rotation "
+                                : v == &tn.scale     ? "scale "
+                                                     : "matrix ") +
                                numbers_text(*v) + ", which is not finite in 32-bit floats");
     if (tn.translation.size() == 3) g.translation = {tn.translation[0], tn.translation[1], tn.translation[2]};
     if (tn.rotation.size() == 4) {
@@ -356,13 +412,15 @@ Status check_hierarchy(const Reader& r, const tg::Model& m, const std::vector<Gl
                 cycle += " -> " + std::to_string(*it);
                 if (*it == p) break;
             }
-            return r.error(node_name(m, p) + " is its own descendant (a cycle of children: " + cycle + "); glTF nodes form trees");
+            return r.error(node_name(m, p) + " is its own descendant (a cycle of children: " + cycle +
+                           "); glTF nodes form trees");
         }
         int d = p < 0 ? -1 : depth[static_cast<std::size_t>(p)];
         for (auto it = walk.rbegin(); it != walk.rend(); ++it) {
             depth[static_cast<std::size_t>(*it)] = ++d;
             if (d >= kMaxNodeDepth)
-                return r.error(node_name(m, *it) + " lies " + std::to_string(d) + " levels below its root; Vergence reads hierarchies up to " +
+                return r.error(node_name(m, *it) + " lies " + std::to_string(d) +
+                               " levels below its root; Vergence reads hierarchies up to " +
                                std::to_string(kMaxNodeDepth - 1) + " levels deep");
         }
     }
@@ -375,16 +433,19 @@ Result<GltfSampler> read_sampler(const Reader& r, const tg::AnimationSampler& ts
     GltfSampler gs;
     if (ts.interpolation == "STEP") gs.interpolation = GltfSampler::Interpolation::step;
     else if (ts.interpolation == "CUBICSPLINE") gs.interpolation = GltfSampler::Interpolation::cubicspline;
-    else if (ts.interpolation.empty() || ts.interpolation == "LINEAR") gs.interpolation = GltfSampler::Interpolation::linear;
+    else if (ts.interpolation.empty() || ts.interpolation == "LINEAR")
+        gs.interpolation = GltfSampler::Interpolation::linear;
     else return r.error(where + " has interpolation " + ts.interpolation);
     auto in = r.read_n(ts.input, 1, where + " input");
     if (!in) return in.error();
     for (std::size_t k = 0; k < in->count; ++k) {
         gs.times.push_back(static_cast<float>(in->values[k]));
-        if (gs.times[k] < 0) return r.error(where + " key " + std::to_string(k) + " is at " + std::to_string(gs.times[k]) + " s; key times start at 0 or later");
+        if (gs.times[k] < 0)
+            return r.error(where + " key " + std::to_string(k) + " is at " + std::to_string(gs.times[k]) +
+                           " s; key times start at 0 or later");
         if (k && !(gs.times[k] > gs.times[k - 1]))
-            return r.error(where + " key times do not increase: key " + std::to_string(k) + " at " + std::to_string(gs.times[k]) + " s after " +
-                           std::to_string(gs.times[k - 1]) + " s");
+            return r.error(where + " key times do not increase: key " + std::to_string(k) + " at " +
+                           std::to_string(gs.times[k]) + " s after " + std::to_string(gs.times[k - 1]) + " s");
     }
     auto outv = r.read(ts.output, where + " output");
     if (!outv) return outv.error();
@@ -405,16 +466,18 @@ Status check_channel(const Reader& r, const GltfSampler& s, GltfChannel::Path pa
     const std::size_t per_key = cubic ? 3 : 1;
     if (s.times.empty()) return r.error(where + ": the sampler has no keys");
     if (s.values.size() != s.times.size() * per_key)
-        return r.error(where + ": " + std::to_string(s.values.size()) + " output values for " + std::to_string(s.times.size()) + " keys" +
-                       (cubic ? " (CUBICSPLINE takes three a key)" : ""));
+        return r.error(where + ": " + std::to_string(s.values.size()) + " output values for " +
+                       std::to_string(s.times.size()) + " keys" + (cubic ? " (CUBICSPLINE takes three a key)" : ""));
     const int want = path == GltfChannel::Path::rotation ? 4 : 3;
     if (s.components != want)
-        return r.error(where + ": output values have " + std::to_string(s.components) + " components, expected " + std::to_string(want));
+        return r.error(where + ": output values have " + std::to_string(s.components) + " components, expected " +
+                       std::to_string(want));
     if (path != GltfChannel::Path::rotation) return {};
     for (std::size_t k = 0; k < s.times.size(); ++k) {
         const double len = glm::length(glm::dvec4(s.values[cubic ? 3 * k + 1 : k]));
         if (!(std::abs(len - 1.0) <= kUnitQuaternionTolerance))
-            return r.error(where + ": key " + std::to_string(k) + " rotation has length " + std::to_string(len) + "; a rotation is a unit quaternion");
+            return r.error(where + ": key " + std::to_string(k) + " rotation has length " + std::to_string(len) +
+                           "; a rotation is a unit quaternion");
     }
     return {};
 }
@@ -426,8 +489,8 @@ Status check_channel(const Reader& r, const GltfSampler& s, GltfChannel::Path pa
 // section 2.8), so only paths under the model's folder exist to it. A URI may climb out with
 // "../", as tinygltf allows; what it names is read with the same checks.
 struct ExternalFiles {
-    std::string base;     // the model's folder, never empty ("." for the current one)
-    std::string error;    // the first file there that exists but could not be read
+    std::string base;  // the model's folder, never empty ("." for the current one)
+    std::string error;  // the first file there that exists but could not be read
     std::string missing;  // the first file that is not there
 };
 
@@ -487,16 +550,21 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
         g.mesh = tn.mesh;
         g.skin = tn.skin;
         const std::string where = node_name(m, i);
-        if (g.mesh >= static_cast<int>(m.meshes.size())) return r.error(where + " names mesh " + std::to_string(g.mesh) + ", which does not exist");
-        if (g.skin >= static_cast<int>(m.skins.size())) return r.error(where + " names skin " + std::to_string(g.skin) + ", which does not exist");
+        if (g.mesh >= static_cast<int>(m.meshes.size()))
+            return r.error(where + " names mesh " + std::to_string(g.mesh) + ", which does not exist");
+        if (g.skin >= static_cast<int>(m.skins.size()))
+            return r.error(where + " names skin " + std::to_string(g.skin) + ", which does not exist");
         if (Status s = read_transform(r, tn, where, g); !s) return s.error();
         for (int c : tn.children) {
-            if (c == i) return r.error(where + " is its own child (glTF nodes form trees: no node is its own descendant)");
-            if (c < 0 || c >= n_nodes) return r.error(where + " has child " + std::to_string(c) + ", which does not exist");
+            if (c == i)
+                return r.error(where + " is its own child (glTF nodes form trees: no node is its own descendant)");
+            if (c < 0 || c >= n_nodes)
+                return r.error(where + " has child " + std::to_string(c) + ", which does not exist");
             GltfNode& child = out.nodes[static_cast<std::size_t>(c)];
             if (child.parent == i) return r.error(where + " lists child " + std::to_string(c) + " twice");
             if (child.parent >= 0)
-                return r.error(node_name(m, c) + " has two parents, node " + std::to_string(child.parent) + " and node " + std::to_string(i) +
+                return r.error(node_name(m, c) + " has two parents, node " + std::to_string(child.parent) +
+                               " and node " + std::to_string(i) +
                                " (glTF nodes form disjoint trees: a node has one parent at most)");
             child.parent = i;
             g.children.push_back(c);
@@ -504,17 +572,19 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
     }
     if (Status s = check_hierarchy(r, m, out.nodes); !s) return s.error();
     if (m.defaultScene >= static_cast<int>(m.scenes.size()))
-        return r.error("the default scene " + std::to_string(m.defaultScene) + " does not exist (the file has " + std::to_string(m.scenes.size()) + ")");
+        return r.error("the default scene " + std::to_string(m.defaultScene) + " does not exist (the file has " +
+                       std::to_string(m.scenes.size()) + ")");
     const int scene = m.defaultScene >= 0 ? m.defaultScene : (m.scenes.empty() ? -1 : 0);
     if (scene >= 0) {
         std::vector<char> listed(m.nodes.size(), 0);
         const std::string where = "scene " + std::to_string(scene);
         for (int n : m.scenes[static_cast<std::size_t>(scene)].nodes) {
-            if (n < 0 || n >= n_nodes) return r.error(where + " names node " + std::to_string(n) + ", which does not exist");
+            if (n < 0 || n >= n_nodes)
+                return r.error(where + " names node " + std::to_string(n) + ", which does not exist");
             const auto u = static_cast<std::size_t>(n);
             if (out.nodes[u].parent >= 0)
-                return r.error(where + " lists node " + std::to_string(n) + ", a child of node " + std::to_string(out.nodes[u].parent) +
-                               " (a scene lists the roots of its trees)");
+                return r.error(where + " lists node " + std::to_string(n) + ", a child of node " +
+                               std::to_string(out.nodes[u].parent) + " (a scene lists the roots of its trees)");
             if (listed[u]) return r.error(where + " lists node " + std::to_string(n) + " twice");
             listed[u] = 1;
             out.roots.push_back(n);
@@ -527,14 +597,18 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
         const tg::Image& im = m.images[i];
         GltfImage g;
         if (im.width > 0 && im.height > 0 && im.bits == 8 && (im.component == 3 || im.component == 4) &&
-            im.image.size() == static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * static_cast<std::size_t>(im.component)) {
+            im.image.size() == static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) *
+                                   static_cast<std::size_t>(im.component)) {
             g.width = im.width;
             g.height = im.height;
             g.rgba.resize(static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4, 255);
             for (std::size_t p = 0; p < static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height); ++p)
-                for (int c = 0; c < im.component; ++c) g.rgba[p * 4 + static_cast<std::size_t>(c)] = im.image[p * static_cast<std::size_t>(im.component) + static_cast<std::size_t>(c)];
+                for (int c = 0; c < im.component; ++c)
+                    g.rgba[p * 4 + static_cast<std::size_t>(c)] =
+                        im.image[p * static_cast<std::size_t>(im.component) + static_cast<std::size_t>(c)];
         } else {
-            out.warnings.push_back(origin + ": image " + std::to_string(i) + " could not be read; its materials use their colour factor");
+            out.warnings.push_back(origin + ": image " + std::to_string(i) +
+                                   " could not be read; its materials use their colour factor");
         }
         out.images.push_back(std::move(g));
     }
@@ -547,11 +621,16 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
         g.double_sided = tm.doubleSided;
         const int tex = tm.pbrMetallicRoughness.baseColorTexture.index;
         if (tex >= 0) {
-            if (tex >= static_cast<int>(m.textures.size())) return r.error("material " + std::to_string(i) + " names texture " + std::to_string(tex) + ", which does not exist");
+            if (tex >= static_cast<int>(m.textures.size()))
+                return r.error("material " + std::to_string(i) + " names texture " + std::to_string(tex) +
+                               ", which does not exist");
             const int src = m.textures[static_cast<std::size_t>(tex)].source;
             if (src >= static_cast<int>(out.images.size()))
-                return r.error("texture " + std::to_string(tex) + " names image " + std::to_string(src) + ", which does not exist");
-            if (src >= 0 && src < static_cast<int>(out.images.size()) && !out.images[static_cast<std::size_t>(src)].rgba.empty()) g.base_color_image = src;
+                return r.error("texture " + std::to_string(tex) + " names image " + std::to_string(src) +
+                               ", which does not exist");
+            if (src >= 0 && src < static_cast<int>(out.images.size()) &&
+                !out.images[static_cast<std::size_t>(src)].rgba.empty())
+                g.base_color_image = src;
         }
         out.materials.push_back(g);
     }
@@ -560,8 +639,10 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
         g.name = m.meshes[i].name;
         for (std::size_t k = 0; k < m.meshes[i].primitives.size(); ++k) {
             GltfPrimitive p;
-            const std::string where = "mesh " + std::to_string(i) + (g.name.empty() ? "" : " (" + g.name + ")") + " primitive " + std::to_string(k);
-            if (Status s = load_primitive(r, m, m.meshes[i].primitives[k], where, p, out.warnings); !s) return s.error();
+            const std::string where = "mesh " + std::to_string(i) + (g.name.empty() ? "" : " (" + g.name + ")") +
+                                      " primitive " + std::to_string(k);
+            if (Status s = load_primitive(r, m, m.meshes[i].primitives[k], where, p, out.warnings); !s)
+                return s.error();
             g.primitives.push_back(std::move(p));
         }
         out.meshes.push_back(std::move(g));
@@ -572,7 +653,8 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
         g.name = ts.name;
         const std::string where = "skin " + std::to_string(i) + (ts.name.empty() ? "" : " (" + ts.name + ")");
         for (int j : ts.joints) {
-            if (j < 0 || j >= n_nodes) return r.error(where + " has joint node " + std::to_string(j) + ", which does not exist");
+            if (j < 0 || j >= n_nodes)
+                return r.error(where + " has joint node " + std::to_string(j) + ", which does not exist");
             g.joints.push_back(j);
         }
         g.inverse_bind.assign(g.joints.size(), glm::mat4(1.0f));
@@ -596,7 +678,8 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
             const GltfPrimitive& p = mesh.primitives[k];
             if (!p.skinned()) continue;
             if (n.skin < 0) {
-                out.warnings.push_back("node " + std::to_string(i) + ": mesh " + std::to_string(n.mesh) + " has joints but the node has no skin; drawn at rest");
+                out.warnings.push_back("node " + std::to_string(i) + ": mesh " + std::to_string(n.mesh) +
+                                       " has joints but the node has no skin; drawn at rest");
                 continue;
             }
             const std::size_t joints = out.skins[static_cast<std::size_t>(n.skin)].joints.size();
@@ -604,8 +687,9 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
                 for (std::size_t v = 0; v < set.size(); ++v)
                     for (int c = 0; c < 4; ++c)
                         if (set[v][c] >= joints)
-                            return r.error("node " + std::to_string(i) + " mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(k) +
-                                           ": vertex " + std::to_string(v) + " names joint " + std::to_string(set[v][c]) + " of skin " +
+                            return r.error("node " + std::to_string(i) + " mesh " + std::to_string(n.mesh) +
+                                           " primitive " + std::to_string(k) + ": vertex " + std::to_string(v) +
+                                           " names joint " + std::to_string(set[v][c]) + " of skin " +
                                            std::to_string(n.skin) + ", which has " + std::to_string(joints));
         }
     }
@@ -630,14 +714,18 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
                 return r.error(cw + " names sampler " + std::to_string(c.sampler) + ", which does not exist");
             // Without a node the target is an extension's (glTF 2.0 section 5.6): not animated here.
             if (c.node < 0) continue;
-            if (c.node >= n_nodes) return r.error(cw + " animates node " + std::to_string(c.node) + ", which does not exist");
+            if (c.node >= n_nodes)
+                return r.error(cw + " animates node " + std::to_string(c.node) + ", which does not exist");
             if (tc.target_path == "translation") c.path = GltfChannel::Path::translation;
             else if (tc.target_path == "rotation") c.path = GltfChannel::Path::rotation;
             else if (tc.target_path == "scale") c.path = GltfChannel::Path::scale;
             else if (tc.target_path == "weights") c.path = GltfChannel::Path::weights;
             else return r.error(cw + " animates path " + tc.target_path);
             if (c.path != GltfChannel::Path::weights) {
-                if (Status st = check_channel(r, g.samplers[static_cast<std::size_t>(c.sampler)], c.path, cw + " (" + tc.target_path + ", sampler " + std::to_string(c.sampler) + ")"); !st)
+                if (Status st =
+                        check_channel(r, g.samplers[static_cast<std::size_t>(c.sampler)], c.path,
+                                      cw + " (" + tc.target_path + ", sampler " + std::to_string(c.sampler) + ")");
+                    !st)
                     return st.error();
             }
             g.channels.push_back(c);
@@ -650,7 +738,7 @@ Result<GltfModel> convert(const tg::Model& m, const std::string& origin, std::ve
 }  // namespace
 
 Result<GltfModel> GltfModel::load_from_memory(std::span<const std::uint8_t> bytes, const std::string& base_dir,
-                                             const std::string& origin) {
+                                              const std::string& origin) {
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     if (bytes.size() > 0x7fffffff) return Error{origin + ": too large"};
     // The JSON is checked before any parse: tinygltf's recursive parser overflows the stack
@@ -663,7 +751,8 @@ Result<GltfModel> GltfModel::load_from_memory(std::span<const std::uint8_t> byte
     ExternalFiles files{base_dir.empty() ? "." : base_dir, {}, {}};
     loader.SetFsCallbacks({external_exists, expand_nothing, read_external, write_nothing, &files});
     std::string err, warn;
-    const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), files.base)
+    const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes.data(),
+                                                         static_cast<unsigned>(bytes.size()), files.base)
                            : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                                         static_cast<unsigned>(bytes.size()), files.base);
     if (!files.error.empty()) return Error{origin + ": " + files.error};

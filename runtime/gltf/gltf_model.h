@@ -37,9 +37,9 @@ struct GltfNode {
 };
 
 struct GltfPrimitive {
-    SkinData skin;                    // positions, normals; joints and weights when skinned
-    std::vector<glm::vec2> uvs;       // TEXCOORD_0, or empty
-    std::vector<glm::vec4> colors;    // COLOR_0, or empty
+    SkinData skin;  // positions, normals; joints and weights when skinned
+    std::vector<glm::vec2> uvs;  // TEXCOORD_0, or empty
+    std::vector<glm::vec4> colors;  // COLOR_0, or empty
     std::vector<std::uint32_t> indices;  // triangles
     int material = -1;
     bool skinned() const { return !skin.joints.empty(); }
@@ -52,8 +52,8 @@ struct GltfMesh {
 
 struct GltfSkin {
     std::string name;
-    std::vector<int> joints;               // node indices
-    std::vector<glm::mat4> inverse_bind;   // one per joint (identity when the file has none)
+    std::vector<int> joints;  // node indices
+    std::vector<glm::mat4> inverse_bind;  // one per joint (identity when the file has none)
 };
 
 struct GltfImage {
@@ -64,7 +64,7 @@ struct GltfImage {
 struct GltfMaterial {
     std::string name;
     glm::vec4 base_color{1.0f};  // linear RGBA factor
-    int base_color_image = -1;   // index into images, or -1
+    int base_color_image = -1;  // index into images, or -1
     bool double_sided = false;
 };
 
@@ -72,7 +72,7 @@ struct GltfSampler {
     enum class Interpolation { linear, step, cubicspline } interpolation = Interpolation::linear;
     std::vector<float> times;
     std::vector<glm::vec4> values;  // cubicspline: in-tangent, value, out-tangent per key
-    int components = 4;             // of each output value in the file (3: translation, scale)
+    int components = 4;  // of each output value in the file (3: translation, scale)
 };
 
 struct GltfChannel {

@@ -50,7 +50,8 @@ glm::dvec4 sample(const GltfSampler& s, double t, bool rotation) {
             const glm::dvec4 vk(s.values[3 * k + 1]), bk(s.values[3 * k + 2]), vk1(s.values[3 * (k + 1) + 1]),
                 ak1(s.values[3 * (k + 1)]);
             const double u2 = u * u, u3 = u2 * u;
-            return finish((2 * u3 - 3 * u2 + 1) * vk + (u3 - 2 * u2 + u) * d * bk + (-2 * u3 + 3 * u2) * vk1 + (u3 - u2) * d * ak1);
+            return finish((2 * u3 - 3 * u2 + 1) * vk + (u3 - 2 * u2 + u) * d * bk + (-2 * u3 + 3 * u2) * vk1 +
+                          (u3 - u2) * d * ak1);
         }
     }
     return finish(value(k));
@@ -114,7 +115,8 @@ std::vector<glm::dmat4> GltfModel::local_matrices(int animation, double t) const
         if (nodes[i].matrix && !animated[i]) {
             local[i] = *nodes[i].matrix;
         } else {
-            local[i] = glm::translate(glm::dmat4(1.0), tr[i]) * glm::mat4_cast(rot[i]) * glm::scale(glm::dmat4(1.0), sc[i]);
+            local[i] =
+                glm::translate(glm::dmat4(1.0), tr[i]) * glm::mat4_cast(rot[i]) * glm::scale(glm::dmat4(1.0), sc[i]);
         }
     }
     return local;

@@ -17,7 +17,8 @@ std::shared_ptr<Mesh> gltf_mesh(const GltfPrimitive& p) {
         normals.assign(n, glm::vec3(0.0f));
         for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) {
             const auto a = p.indices[i], b = p.indices[i + 1], c = p.indices[i + 2];
-            const glm::vec3 f = glm::cross(p.skin.positions[b] - p.skin.positions[a], p.skin.positions[c] - p.skin.positions[a]);
+            const glm::vec3 f =
+                glm::cross(p.skin.positions[b] - p.skin.positions[a], p.skin.positions[c] - p.skin.positions[a]);
             normals[a] += f;
             normals[b] += f;
             normals[c] += f;
@@ -77,14 +78,17 @@ GltfAnimator* GltfAnimator::add(Scene& scene, Group& parent, std::shared_ptr<con
         const auto u = static_cast<std::size_t>(i);
         if (a->node_transforms_[u]) continue;
         const GltfNode& n = m.nodes[u];
-        Transform* t = parent_of[u]->add(std::make_unique<Transform>(n.name.empty() ? "node " + std::to_string(i) : n.name));
+        Transform* t =
+            parent_of[u]->add(std::make_unique<Transform>(n.name.empty() ? "node " + std::to_string(i) : n.name));
         a->node_transforms_[u] = t;
         if (n.mesh >= 0) {
             const GltfMesh& mesh = m.meshes[static_cast<std::size_t>(n.mesh)];
             for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
                 const GltfPrimitive& p = mesh.primitives[k];
                 // Shapes are named after their glTF node (what a pick reports), else the mesh.
-                const std::string name = (!n.name.empty() ? n.name : mesh.name.empty() ? "mesh " + std::to_string(n.mesh) : mesh.name) +
+                const std::string name = (!n.name.empty()     ? n.name
+                                          : mesh.name.empty() ? "mesh " + std::to_string(n.mesh)
+                                                              : mesh.name) +
                                          (mesh.primitives.size() > 1 ? "#" + std::to_string(k) : "");
                 auto data = gltf_mesh(p);
                 const Material mat = gltf_material(m, p.material, !p.colors.empty());

@@ -36,11 +36,11 @@ public:
     struct SkinnedPart {
         int node = -1, mesh = -1, primitive = -1;
         Shape* shape = nullptr;
-        std::shared_ptr<Mesh> mesh_data;                       // what the shape draws
-        std::shared_ptr<std::vector<glm::mat4>> joints;        // GPU path: the joint matrices
+        std::shared_ptr<Mesh> mesh_data;  // what the shape draws
+        std::shared_ptr<std::vector<glm::mat4>> joints;  // GPU path: the joint matrices
         bool gpu = false;
-        SkinData rest;                                         // the primitive at rest, with the normals drawn
-        SkinnedVertices deformed;                              // CPU-skinned, world (model) space
+        SkinData rest;  // the primitive at rest, with the normals drawn
+        SkinnedVertices deformed;  // CPU-skinned, world (model) space
     };
     // Every skinned primitive with its vertices in the current pose.
     const std::vector<SkinnedPart>& skinned() const { return skinned_; }

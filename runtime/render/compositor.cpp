@@ -86,8 +86,7 @@ Compositor::Layout layout_of(stereo::OutputMode m) {
 Result<std::unique_ptr<Compositor>> Compositor::create() {
     std::unique_ptr<Compositor> c(new Compositor());
     for (int i = 0; i < kLayoutCount; ++i) {
-        const std::string src =
-            "#version 330 core\n#define LAYOUT " + std::to_string(i) + "\n" + kFragmentShader;
+        const std::string src = "#version 330 core\n#define LAYOUT " + std::to_string(i) + "\n" + kFragmentShader;
         auto program = GlProgram::build("compose", kVertexShader, src.c_str());
         if (!program) return program.error();
         Program& p = c->programs_[i];
@@ -104,9 +103,7 @@ Result<std::unique_ptr<Compositor>> Compositor::create() {
     return c;
 }
 
-Compositor::~Compositor() {
-    glDeleteVertexArrays(1, &vao_);
-}
+Compositor::~Compositor() { glDeleteVertexArrays(1, &vao_); }
 
 void Compositor::compose(stereo::OutputMode mode, const RenderTarget* left, const RenderTarget* right,
                          GLuint framebuffer, stereo::Extent out, GLenum draw_buffer) {

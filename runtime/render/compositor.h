@@ -21,11 +21,20 @@ public:
     // Composes into `framebuffer` (0: the window's) of size `out`. `left` and `right` are
     // the eye images the mode needs (for left, right and mono only `left` is read).
     // draw_buffer selects GL_BACK_LEFT or GL_BACK_RIGHT for quad-buffer; GL_NONE otherwise.
-    void compose(stereo::OutputMode mode, const RenderTarget* left, const RenderTarget* right,
-                 GLuint framebuffer, stereo::Extent out, GLenum draw_buffer = GL_NONE);
+    void compose(stereo::OutputMode mode, const RenderTarget* left, const RenderTarget* right, GLuint framebuffer,
+                 stereo::Extent out, GLenum draw_buffer = GL_NONE);
 
-    enum class Layout { single, side_by_side, top_bottom, matrix, rows, columns, checkerboard,
-                        side_by_side_half, top_bottom_half };
+    enum class Layout {
+        single,
+        side_by_side,
+        top_bottom,
+        matrix,
+        rows,
+        columns,
+        checkerboard,
+        side_by_side_half,
+        top_bottom_half
+    };
 
 private:
     static constexpr int kLayoutCount = 9;
@@ -41,7 +50,6 @@ private:
 // Reads back the bound read framebuffer (rows flipped so that the top row comes first).
 Image read_pixels(GLuint framebuffer, stereo::Extent size, GLenum read_buffer = GL_COLOR_ATTACHMENT0);
 // The same into an image whose storage is reused from frame to frame.
-void read_pixels(GLuint framebuffer, stereo::Extent size, Image& into,
-                 GLenum read_buffer = GL_COLOR_ATTACHMENT0);
+void read_pixels(GLuint framebuffer, stereo::Extent size, Image& into, GLenum read_buffer = GL_COLOR_ATTACHMENT0);
 
 }  // namespace vergence::runtime

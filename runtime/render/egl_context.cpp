@@ -26,9 +26,7 @@ public:
         eglDestroyContext(display_, context_);
     }
     bool has_window() const override { return false; }
-    std::string description() const override {
-        return "EGL surfaceless: " + current_gl_description();
-    }
+    std::string description() const override { return "EGL surfaceless: " + current_gl_description(); }
 
 private:
     EGLDisplay display_;
@@ -50,14 +48,13 @@ Result<std::unique_ptr<GlContext>> create_headless_context() {
     // EGL version before a display exists, and EGL_EXT_platform_base is a client extension.
     const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     if (!client_ext || std::string(client_ext).find("EGL_MESA_platform_surfaceless") == std::string::npos)
-        return Error{"no OpenGL context: EGL has no Mesa surfaceless platform "
-                     "(install libegl-mesa0 and libgl1-mesa-dri)"};
-    EGLDisplay display =
-        eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        return Error{
+            "no OpenGL context: EGL has no Mesa surfaceless platform "
+            "(install libegl-mesa0 and libgl1-mesa-dri)"};
+    EGLDisplay display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display == EGL_NO_DISPLAY) return Error{egl_error("no OpenGL context: no EGL display")};
     EGLint major = 0, minor = 0;
-    if (!eglInitialize(display, &major, &minor))
-        return Error{egl_error("no OpenGL context: eglInitialize failed")};
+    if (!eglInitialize(display, &major, &minor)) return Error{egl_error("no OpenGL context: eglInitialize failed")};
     const std::string ext = eglQueryString(display, EGL_EXTENSIONS);
     if (ext.find("EGL_KHR_surfaceless_context") == std::string::npos) {
         eglTerminate(display);
@@ -67,9 +64,9 @@ Result<std::unique_ptr<GlContext>> create_headless_context() {
         eglTerminate(display);
         return Error{egl_error("no OpenGL context: desktop OpenGL is not available through EGL")};
     }
-    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                              EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint attribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     EGLContext context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
     if (context == EGL_NO_CONTEXT) {
         eglTerminate(display);

@@ -90,21 +90,20 @@ Result<std::unique_ptr<GlContext>> create_window_context(const WindowOptions& op
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
     glfwWindowHint(GLFW_STEREO, options.quad_buffer ? GLFW_TRUE : GLFW_FALSE);
-    GLFWwindow* w = glfwCreateWindow(options.size.width, options.size.height,
-                                     options.title.c_str(), nullptr, nullptr);
+    GLFWwindow* w = glfwCreateWindow(options.size.width, options.size.height, options.title.c_str(), nullptr, nullptr);
     if (!w) {
         const std::string why = glfw_error();
         glfwTerminate();
         if (options.quad_buffer)
-            return Error{"quad-buffer stereo is not available: this display offers no stereo "
-                         "OpenGL visual (" + why + "); use one of: " +
-                         stereo::output_mode_list(false)};
+            return Error{
+                "quad-buffer stereo is not available: this display offers no stereo "
+                "OpenGL visual (" +
+                why + "); use one of: " + stereo::output_mode_list(false)};
         return Error{"cannot open a window: " + why};
     }
     glfwMakeContextCurrent(w);
     glfwSwapInterval(0);  // the frame loop paces frames itself
-    return std::unique_ptr<GlContext>(
-        std::make_unique<GlfwContext>(w, options.on_key, options.quad_buffer));
+    return std::unique_ptr<GlContext>(std::make_unique<GlfwContext>(w, options.on_key, options.quad_buffer));
 }
 
 }  // namespace vergence::runtime

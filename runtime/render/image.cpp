@@ -39,8 +39,7 @@ Status write_png(const std::string& path, const Image& img) {
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 3);  // fast; the images are deterministic at any level
     png_write_info(png, info);
-    for (int y = 0; y < img.height; ++y)
-        png_write_row(png, const_cast<png_bytep>(img.pixel(0, y)));
+    for (int y = 0; y < img.height; ++y) png_write_row(png, const_cast<png_bytep>(img.pixel(0, y)));
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
     return write_whole_file(path, bytes);
@@ -50,8 +49,7 @@ Result<Image> read_png(const std::string& path) {
     png_image pi;
     std::memset(&pi, 0, sizeof pi);
     pi.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&pi, path.c_str()))
-        return Error{"cannot read " + path + ": " + pi.message};
+    if (!png_image_begin_read_from_file(&pi, path.c_str())) return Error{"cannot read " + path + ": " + pi.message};
     pi.format = PNG_FORMAT_RGBA;
     Image img;
     img.width = static_cast<int>(pi.width);

@@ -14,9 +14,7 @@ struct Image {
     std::vector<std::uint8_t> rgba;  // width * height * 4 bytes, top row first
 
     std::uint8_t* pixel(int x, int y) { return &rgba[(static_cast<std::size_t>(y) * width + x) * 4]; }
-    const std::uint8_t* pixel(int x, int y) const {
-        return &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
-    }
+    const std::uint8_t* pixel(int x, int y) const { return &rgba[(static_cast<std::size_t>(y) * width + x) * 4]; }
 };
 
 std::uint64_t image_hash(const Image& img);

@@ -8,11 +8,8 @@ RenderTarget::RenderTarget(stereo::Extent size, Format format) : size_(size) {
     glGenTextures(1, &color_);
     glBindTexture(GL_TEXTURE_2D, color_);
     if (format == Format::linear_with_depth)
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, size.width, size.height, 0, GL_RGBA, GL_HALF_FLOAT,
-                     nullptr);
-    else
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, size.width, size.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                     nullptr);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, size.width, size.height, 0, GL_RGBA, GL_HALF_FLOAT, nullptr);
+    else glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, size.width, size.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     // Linear filtering: the half-width and half-height modes sample between texels.
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -29,8 +26,7 @@ RenderTarget::RenderTarget(stereo::Extent size, Format format) : size_(size) {
     }
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (status != GL_FRAMEBUFFER_COMPLETE)
-        throw std::runtime_error("RenderTarget: framebuffer incomplete");
+    if (status != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("RenderTarget: framebuffer incomplete");
 }
 
 RenderTarget::~RenderTarget() {

@@ -150,8 +150,8 @@ bool gpu_skinned(const Shape& shape) {
 
 std::uint32_t variant_key(const Scene& scene, const Shape& shape) {
     const Material& m = shape.material();
-    const auto nd = static_cast<std::uint32_t>(std::min<std::size_t>(scene.directional_lights.size(),
-                                                                     kMaxDirectionalLights));
+    const auto nd =
+        static_cast<std::uint32_t>(std::min<std::size_t>(scene.directional_lights.size(), kMaxDirectionalLights));
     const auto np = static_cast<std::uint32_t>(std::min<std::size_t>(scene.point_lights.size(), kMaxPointLights));
     const bool specular = m.specular != glm::vec3(0.0f);
     return nd | np << 3 | static_cast<std::uint32_t>(scene.fog.mode) << 6 | (specular ? 1u : 0u) << 8 |
@@ -166,10 +166,10 @@ std::string vertex_source(std::uint32_t key) {
 
 std::string variant_source(std::uint32_t key) {
     return "#version 330 core\n#define N_DIR " + std::to_string(key & 7) + "\n#define N_POINT " +
-           std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) +
-           "\n#define SPECULAR " + std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " +
-           std::to_string(key >> 9 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n#define UNLIT " +
-           std::to_string(key >> 12 & 1) + "\n" + kFragmentShader;
+           std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) + "\n#define SPECULAR " +
+           std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " + std::to_string(key >> 9 & 1) +
+           "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n#define UNLIT " + std::to_string(key >> 12 & 1) +
+           "\n" + kFragmentShader;
 }
 
 using Plane = glm::dvec4;
@@ -195,7 +195,8 @@ bool outside(const std::array<Plane, 6>& planes, const BoundingSphere& s) {
 Result<std::unique_ptr<Renderer>> Renderer::create() {
     std::unique_ptr<Renderer> r(new Renderer());
     // Compile the richest variant now, so that a shader error shows at start-up.
-    auto p = r->program_for(kMaxDirectionalLights | kMaxPointLights << 3 | 3u << 6 | 1u << 8 | 1u << 9 | kSkinnedBit | kTexturedBit);
+    auto p = r->program_for(kMaxDirectionalLights | kMaxPointLights << 3 | 3u << 6 | 1u << 8 | 1u << 9 | kSkinnedBit |
+                            kTexturedBit);
     if (!p) return p.error();
     return r;
 }
@@ -215,13 +216,26 @@ Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
     auto p = std::make_unique<Program>();
     p->program = std::move(*program);
     const auto u = [&](const char* n) { return p->program.uniform(n); };
-    p->u = {u("u_model"),           u("u_normal_matrix"),     u("u_view_projection"),
-            u("u_eye"),             u("u_ambient_light"),     u("u_directional_dir"),
-            u("u_directional_color"), u("u_point_position"),  u("u_point_color"),
-            u("u_point_attenuation"), u("u_ambient"),         u("u_diffuse"),
-            u("u_specular"),        u("u_emissive"),          u("u_shininess"),
-            u("u_fog_color"),       u("u_fog_params"),        u("u_joints"),
-            u("u_base_color"),      u("u_opacity")};
+    p->u = {u("u_model"),
+            u("u_normal_matrix"),
+            u("u_view_projection"),
+            u("u_eye"),
+            u("u_ambient_light"),
+            u("u_directional_dir"),
+            u("u_directional_color"),
+            u("u_point_position"),
+            u("u_point_color"),
+            u("u_point_attenuation"),
+            u("u_ambient"),
+            u("u_diffuse"),
+            u("u_specular"),
+            u("u_emissive"),
+            u("u_shininess"),
+            u("u_fog_color"),
+            u("u_fog_params"),
+            u("u_joints"),
+            u("u_base_color"),
+            u("u_opacity")};
     return programs_.emplace(key, std::move(p)).first->second.get();
 }
 
@@ -266,7 +280,8 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
             if (static_cast<std::size_t>(g.index_count) != mesh->indices.size()) {
                 glBindVertexArray(g.vao);
                 glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-                glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
+                glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                             static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
                              mesh->indices.data(), GL_DYNAMIC_DRAW);
                 glBindVertexArray(0);
                 g.index_count = static_cast<GLsizei>(mesh->indices.size());
@@ -287,22 +302,19 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
                  mesh->vertices.data(), GL_STATIC_DRAW);
     glGenBuffers(1, &g.ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(std::uint32_t)),
                  mesh->indices.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(sizeof(Vertex));
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(offsetof(Vertex, position)));
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, position)));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, normal)));
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(offsetof(Vertex, color)));
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
-    if (!mesh->joints.empty() && mesh->joints.size() == mesh->vertices.size() && mesh->weights.size() == mesh->vertices.size()) {
+    if (!mesh->joints.empty() && mesh->joints.size() == mesh->vertices.size() &&
+        mesh->weights.size() == mesh->vertices.size()) {
         // Joints (four unsigned shorts) and weights (four floats) side by side per vertex.
         struct SkinAttr {
             glm::u16vec4 joints;
@@ -312,11 +324,14 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
         for (std::size_t i = 0; i < attrs.size(); ++i) attrs[i] = {mesh->joints[i], mesh->weights[i]};
         glGenBuffers(1, &g.skin_vbo);
         glBindBuffer(GL_ARRAY_BUFFER, g.skin_vbo);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(attrs.size() * sizeof(SkinAttr)), attrs.data(), GL_STATIC_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(attrs.size() * sizeof(SkinAttr)), attrs.data(),
+                     GL_STATIC_DRAW);
         glEnableVertexAttribArray(4);
-        glVertexAttribIPointer(4, 4, GL_UNSIGNED_SHORT, sizeof(SkinAttr), reinterpret_cast<void*>(offsetof(SkinAttr, joints)));
+        glVertexAttribIPointer(4, 4, GL_UNSIGNED_SHORT, sizeof(SkinAttr),
+                               reinterpret_cast<void*>(offsetof(SkinAttr, joints)));
         glEnableVertexAttribArray(5);
-        glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(SkinAttr), reinterpret_cast<void*>(offsetof(SkinAttr, weights)));
+        glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(SkinAttr),
+                              reinterpret_cast<void*>(offsetof(SkinAttr, weights)));
     }
     glBindVertexArray(0);
     return meshes_.emplace(mesh.get(), std::move(g)).first->second;

@@ -29,7 +29,7 @@ namespace vergence::runtime {
 struct EyeCamera {
     glm::dmat4 view_from_world{1.0};  // world (scene units) -> eye space (metres)
     glm::dmat4 projection{1.0};
-    glm::dvec3 eye_world{0.0};        // the eye in world coordinates, for lighting and fog
+    glm::dvec3 eye_world{0.0};  // the eye in world coordinates, for lighting and fog
 };
 
 struct DrawCounts {

@@ -20,9 +20,9 @@ public:
 // What view-dependent behaviours (billboards, level of detail, particle quads) are given once
 // per frame, before the scene is collected: the centre eye, so both eyes see the same choice.
 struct Viewer {
-    glm::dvec3 eye{0.0};                 // the centre eye, world
+    glm::dvec3 eye{0.0};  // the centre eye, world
     glm::dvec3 right{1, 0, 0}, up{0, 1, 0};  // the centre view's axes, world, unit
-    double pixels_per_radian = 1000;     // an eye image's pixels per radian of view, at its centre
+    double pixels_per_radian = 1000;  // an eye image's pixels per radian of view, at its centre
 };
 
 class ViewBehavior {

@@ -14,12 +14,9 @@ using Plane = glm::dvec4;  // inside when dot(xyz, p) + w >= 0
 std::array<Plane, 6> eye_space_planes(const stereo::Frustum& f) {
     // Side planes pass through the eye and the window's edges on the near plane.
     const double n = f.near;
-    auto through_origin = [](glm::dvec3 a, glm::dvec3 b) {
-        return Plane(glm::normalize(glm::cross(a, b)), 0.0);
-    };
-    const glm::dvec3 bl{f.left, f.bottom, -n}, br{f.right, f.bottom, -n}, tl{f.left, f.top, -n},
-        tr{f.right, f.top, -n};
-    return {through_origin(bl, tl), through_origin(tr, br), through_origin(br, bl),
+    auto through_origin = [](glm::dvec3 a, glm::dvec3 b) { return Plane(glm::normalize(glm::cross(a, b)), 0.0); };
+    const glm::dvec3 bl{f.left, f.bottom, -n}, br{f.right, f.bottom, -n}, tl{f.left, f.top, -n}, tr{f.right, f.top, -n};
+    return {through_origin(bl, tl), through_origin(tr, br),   through_origin(br, bl),
             through_origin(tl, tr), Plane(0, 0, -1, -f.near), Plane(0, 0, 1, f.far)};
 }
 
@@ -39,8 +36,7 @@ void clip(std::vector<glm::dvec3>& poly, const Plane& p, std::vector<glm::dvec3>
 
 }  // namespace
 
-std::optional<DepthRange> visible_depth_range(std::span<const DrawItem> items,
-                                              const glm::dmat4& view_from_world,
+std::optional<DepthRange> visible_depth_range(std::span<const DrawItem> items, const glm::dmat4& view_from_world,
                                               const stereo::Frustum& frustum) {
     const auto planes = eye_space_planes(frustum);
     const double fscale = frustum.far / frustum.near;
@@ -84,8 +80,7 @@ std::optional<DepthRange> visible_depth_range(std::span<const DrawItem> items,
         // Frustum corners inside the box: the viewer's frustum may end inside a large box.
         for (const auto& fc : frustum_corners) {
             const glm::dvec3 w(world_from_view * glm::dvec4(fc, 1.0));
-            if (glm::all(glm::greaterThanEqual(w, box.min)) && glm::all(glm::lessThanEqual(w, box.max)))
-                take(fc);
+            if (glm::all(glm::greaterThanEqual(w, box.min)) && glm::all(glm::lessThanEqual(w, box.max))) take(fc);
         }
     }
     if (lo > hi) return std::nullopt;

@@ -20,8 +20,7 @@ struct DepthRange {
 
 // view_from_world maps world coordinates to the eye space of `frustum` (metres, looking
 // down -z). Empty when no box reaches into the frustum.
-std::optional<DepthRange> visible_depth_range(std::span<const DrawItem> items,
-                                              const glm::dmat4& view_from_world,
+std::optional<DepthRange> visible_depth_range(std::span<const DrawItem> items, const glm::dmat4& view_from_world,
                                               const stereo::Frustum& frustum);
 
 }  // namespace vergence::runtime

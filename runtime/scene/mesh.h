@@ -16,8 +16,8 @@ namespace vergence::runtime {
 struct Vertex {
     glm::vec3 position{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // unit length
-    glm::vec4 color{1.0f};               // linear RGBA, used when the material asks for it
-    glm::vec2 uv{0.0f};                  // texture coordinates (glTF's: v down the image)
+    glm::vec4 color{1.0f};  // linear RGBA, used when the material asks for it
+    glm::vec2 uv{0.0f};  // texture coordinates (glTF's: v down the image)
 };
 
 struct Mesh {

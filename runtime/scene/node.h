@@ -29,12 +29,12 @@ struct Material {
     glm::vec3 diffuse{0.8f};
     glm::vec3 specular{0.0f};
     glm::vec3 emissive{0.0f};
-    float shininess = 32.0f;       // Blinn-Phong exponent
-    bool vertex_color = false;     // use the mesh's vertex colours for ambient and diffuse
-    bool two_sided = false;        // light and draw back faces (open surfaces)
-    bool unlit = false;            // the colour as is (vertex colour or diffuse, times the texture), no lights
+    float shininess = 32.0f;  // Blinn-Phong exponent
+    bool vertex_color = false;  // use the mesh's vertex colours for ambient and diffuse
+    bool two_sided = false;  // light and draw back faces (open surfaces)
+    bool unlit = false;  // the colour as is (vertex colour or diffuse, times the texture), no lights
     Blend blend = Blend::opaque;
-    float opacity = 1.0f;          // times the vertex colour's and the texture's alpha, when blended
+    float opacity = 1.0f;  // times the vertex colour's and the texture's alpha, when blended
     // Base colour texture (sRGB RGBA8, top row first), multiplying the diffuse and ambient
     // colours; sampled at the mesh's uv.
     std::shared_ptr<const TextureImage> texture;
@@ -147,7 +147,10 @@ public:
     // A deforming shape's vertices as they are now (CPU-skinned, in the shape's space; the
     // mesh's triangles), for picking and collision; nullptr: the mesh's own vertices.
     // `deformed_revision` changes whenever they do.
-    void set_deformed(const std::vector<glm::vec3>* positions) { deformed_ = positions; ++deformed_revision_; }
+    void set_deformed(const std::vector<glm::vec3>* positions) {
+        deformed_ = positions;
+        ++deformed_revision_;
+    }
     const std::vector<glm::vec3>* deformed() const { return deformed_; }
     std::uint64_t deformed_revision() const { return deformed_revision_; }
     // Which pick layers the shape is on (a bit mask; default layer 1; 0: not in the pick

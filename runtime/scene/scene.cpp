@@ -62,9 +62,8 @@ Bounds Scene::visit(Node& n, const glm::dmat4& parent_world, std::vector<DrawIte
         out.push_back({&shape, parent_world, b});
     } else {
         auto& group = static_cast<Group&>(n);
-        const glm::dmat4 world = n.kind() == Node::Kind::transform
-                                     ? parent_world * static_cast<Transform&>(n).matrix()
-                                     : parent_world;
+        const glm::dmat4 world =
+            n.kind() == Node::Kind::transform ? parent_world * static_cast<Transform&>(n).matrix() : parent_world;
         const auto* sw = n.kind() == Node::Kind::switch_group ? static_cast<Switch*>(&n) : nullptr;
         const auto& children = group.children();
         for (std::size_t i = 0; i < children.size(); ++i) {

@@ -35,7 +35,7 @@ struct Fog {
     FogMode mode = FogMode::none;
     glm::vec3 color{0.7f};
     float start = 0, end = 100;  // linear
-    float density = 0.05f;       // exp, exp2
+    float density = 0.05f;  // exp, exp2
 };
 
 std::string_view fog_mode_name(FogMode m);  // none, linear, exp, exp2

@@ -46,9 +46,8 @@ Mesh make_box(double hx, double hy, double hz) {
     Mesh m;
     // Each face: normal, and the two in-plane axes u, v with u x v = normal.
     const glm::dvec3 faces[6][3] = {
-        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-        {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-        {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},   {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
+        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},
+        {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}}, {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
     };
     const glm::dvec3 h{hx, hy, hz};
     for (const auto& f : faces) {
@@ -68,8 +67,7 @@ Mesh make_sphere(double radius, int slices, int stacks) {
         const double theta = std::numbers::pi * j / stacks;  // from +y down
         for (int i = 0; i <= slices; ++i) {
             const double phi = kTau * i / slices;
-            const glm::dvec3 n{std::sin(theta) * std::sin(phi), std::cos(theta),
-                               std::sin(theta) * std::cos(phi)};
+            const glm::dvec3 n{std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)};
             add_vertex(m, n * radius, n);
         }
     }
@@ -108,10 +106,10 @@ Mesh make_cone(double radius, double height, int slices) {
     const double ny = radius / height;
     for (int i = 0; i < slices; ++i) {
         const double a0 = kTau * i / slices, a1 = kTau * (i + 1) / slices, am = (a0 + a1) / 2;
-        const std::uint32_t p = add_vertex(m, {radius * std::sin(a0), -h, radius * std::cos(a0)},
-                                           {std::sin(a0), ny, std::cos(a0)});
-        const std::uint32_t q = add_vertex(m, {radius * std::sin(a1), -h, radius * std::cos(a1)},
-                                           {std::sin(a1), ny, std::cos(a1)});
+        const std::uint32_t p =
+            add_vertex(m, {radius * std::sin(a0), -h, radius * std::cos(a0)}, {std::sin(a0), ny, std::cos(a0)});
+        const std::uint32_t q =
+            add_vertex(m, {radius * std::sin(a1), -h, radius * std::cos(a1)}, {std::sin(a1), ny, std::cos(a1)});
         const std::uint32_t apex = add_vertex(m, {0, h, 0}, {std::sin(am), ny, std::cos(am)});
         add_triangle(m, p, q, apex);
     }
@@ -150,8 +148,7 @@ Mesh make_function_surface(const FunctionSurface& s) {
             const double z = s.f(x, y);
             glm::dvec2 g;
             if (s.gradient) g = s.gradient(x, y);
-            else g = {(s.f(x + hx, y) - s.f(x - hx, y)) / (2 * hx),
-                      (s.f(x, y + hy) - s.f(x, y - hy)) / (2 * hy)};
+            else g = {(s.f(x + hx, y) - s.f(x - hx, y)) / (2 * hx), (s.f(x, y + hy) - s.f(x, y - hy)) / (2 * hy)};
             const std::uint32_t k = add_vertex(m, {x, y, z}, {-g.x, -g.y, 1.0});
             if (s.color) m.vertices[k].color = s.color(z);
         }

@@ -14,36 +14,36 @@ using devices::hid::usage;
 
 const std::vector<std::uint8_t>& controller_descriptor() {
     static const std::vector<std::uint8_t> d = {
-        0x05, 0x01,              // Usage Page (Generic Desktop)
-        0x09, 0x05,              // Usage (Gamepad)
-        0xa1, 0x01,              // Collection (Application)
-        0x16, 0x01, 0x80,        //   Logical Minimum (-32767)
-        0x26, 0xff, 0x7f,        //   Logical Maximum (32767)
-        0x75, 0x10,              //   Report Size (16)
-        0x95, 0x04,              //   Report Count (4)
+        0x05, 0x01,  // Usage Page (Generic Desktop)
+        0x09, 0x05,  // Usage (Gamepad)
+        0xa1, 0x01,  // Collection (Application)
+        0x16, 0x01, 0x80,  //   Logical Minimum (-32767)
+        0x26, 0xff, 0x7f,  //   Logical Maximum (32767)
+        0x75, 0x10,  //   Report Size (16)
+        0x95, 0x04,  //   Report Count (4)
         0x09, 0x30, 0x09, 0x31,  //   Usage (X), Usage (Y)
         0x09, 0x32, 0x09, 0x35,  //   Usage (Z), Usage (Rz)
-        0x81, 0x02,              //   Input (Data, Variable, Absolute)
-        0x15, 0x00,              //   Logical Minimum (0)
-        0x25, 0x07,              //   Logical Maximum (7)
-        0x35, 0x00,              //   Physical Minimum (0)
-        0x46, 0x3b, 0x01,        //   Physical Maximum (315)
-        0x65, 0x14,              //   Unit (English Rotation: degrees)
-        0x75, 0x04,              //   Report Size (4)
-        0x95, 0x01,              //   Report Count (1)
-        0x09, 0x39,              //   Usage (Hat switch)
-        0x81, 0x42,              //   Input (Data, Variable, Absolute, Null State)
-        0x65, 0x00,              //   Unit (None)
-        0x81, 0x03,              //   Input (Constant, Variable): 4 bits of padding
-        0x05, 0x09,              //   Usage Page (Button)
-        0x19, 0x01,              //   Usage Minimum (1)
-        0x29, 0x10,              //   Usage Maximum (16)
-        0x15, 0x00,              //   Logical Minimum (0)
-        0x25, 0x01,              //   Logical Maximum (1)
-        0x75, 0x01,              //   Report Size (1)
-        0x95, 0x10,              //   Report Count (16)
-        0x81, 0x02,              //   Input (Data, Variable, Absolute)
-        0xc0,                    // End Collection
+        0x81, 0x02,  //   Input (Data, Variable, Absolute)
+        0x15, 0x00,  //   Logical Minimum (0)
+        0x25, 0x07,  //   Logical Maximum (7)
+        0x35, 0x00,  //   Physical Minimum (0)
+        0x46, 0x3b, 0x01,  //   Physical Maximum (315)
+        0x65, 0x14,  //   Unit (English Rotation: degrees)
+        0x75, 0x04,  //   Report Size (4)
+        0x95, 0x01,  //   Report Count (1)
+        0x09, 0x39,  //   Usage (Hat switch)
+        0x81, 0x42,  //   Input (Data, Variable, Absolute, Null State)
+        0x65, 0x00,  //   Unit (None)
+        0x81, 0x03,  //   Input (Constant, Variable): 4 bits of padding
+        0x05, 0x09,  //   Usage Page (Button)
+        0x19, 0x01,  //   Usage Minimum (1)
+        0x29, 0x10,  //   Usage Maximum (16)
+        0x15, 0x00,  //   Logical Minimum (0)
+        0x25, 0x01,  //   Logical Maximum (1)
+        0x75, 0x01,  //   Report Size (1)
+        0x95, 0x10,  //   Report Count (16)
+        0x81, 0x02,  //   Input (Data, Variable, Absolute)
+        0xc0,  // End Collection
     };
     return d;
 }
@@ -75,7 +75,8 @@ Result<std::vector<HidStep>> parse_controller_script(const std::string& text, co
     std::vector<HidStep> steps;
     for (const Line& line : split_lines(text)) {
         std::string_view text_line = line.text;
-        if (const auto hash = text_line.find('#'); hash != std::string_view::npos) text_line = text_line.substr(0, hash);
+        if (const auto hash = text_line.find('#'); hash != std::string_view::npos)
+            text_line = text_line.substr(0, hash);
         ScriptLine l;
         l.where = where(origin, line.number);
         for (const std::string_view w : split_words(text_line, kScriptSpace)) l.words.emplace_back(w);

@@ -92,7 +92,8 @@ void SimulatedHidTransport::apply_due(Time now) {
             for (const Report& r : desc_.reports)
                 if (r.type == ReportType::input)
                     for (const Field& f : r.fields)
-                        if (std::find(f.usages.begin(), f.usages.end(), s.usage) != f.usages.end()) touched.insert(r.id);
+                        if (std::find(f.usages.begin(), f.usages.end(), s.usage) != f.usages.end())
+                            touched.insert(r.id);
         }
         for (std::uint8_t id : touched) queue_.push_back({t, current_report(id)});
     }

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "base/clock.h"
-#include "devices/hid_transport.h"
 #include "devices/hid/report_descriptor.h"
+#include "devices/hid_transport.h"
 
 namespace vergence::sims {
 
@@ -35,7 +35,7 @@ struct SimulatedHidConfig {
     devices::HidDeviceInfo info;
     std::vector<std::uint8_t> descriptor;
     std::vector<HidStep> script;  // in time order
-    Duration report_interval = 0; // 0: only when something changes
+    Duration report_interval = 0;  // 0: only when something changes
     std::vector<RawHidReport> raw_reports;  // in time order, besides the scripted ones
     // Answers to feature report requests by report ID (byte 0 is the ID); IDs not here get
     // the descriptor's blank report.

@@ -93,26 +93,21 @@ devices::Pose SimulatedTracker::wobble_pose(double t) const {
     const double pitch = m.pitch_rad * std::sin(1.5 * w * t);
     const double pitch_rate = m.pitch_rad * 1.5 * w * std::cos(1.5 * w * t);
     devices::Pose p;
-    p.position = m.base + glm::dvec3(m.amplitude_m * std::sin(w * t),
-                                     0.5 * m.amplitude_m * std::sin(2 * w * t), 0);
-    p.linear_velocity = {m.amplitude_m * w * std::cos(w * t),
-                         m.amplitude_m * w * std::cos(2 * w * t), 0};
+    p.position = m.base + glm::dvec3(m.amplitude_m * std::sin(w * t), 0.5 * m.amplitude_m * std::sin(2 * w * t), 0);
+    p.linear_velocity = {m.amplitude_m * w * std::cos(w * t), m.amplitude_m * w * std::cos(2 * w * t), 0};
     set_yaw_pitch(yaw, pitch, yaw_rate, pitch_rate, p);
     return p;
 }
 
 devices::Pose SimulatedTracker::path_pose(Time t) const {
     devices::Pose p;
-    const Keyframe* hold = t <= keys_.front().t ? &keys_.front()
-                           : t >= keys_.back().t ? &keys_.back()
-                                                 : nullptr;
+    const Keyframe* hold = t <= keys_.front().t ? &keys_.front() : t >= keys_.back().t ? &keys_.back() : nullptr;
     if (hold) {
         p.position = hold->position;
         p.orientation = hold->orientation;
         return p;
     }
-    const auto it = std::upper_bound(keys_.begin(), keys_.end(), t,
-                                     [](Time v, const Keyframe& k) { return v < k.t; });
+    const auto it = std::upper_bound(keys_.begin(), keys_.end(), t, [](Time v, const Keyframe& k) { return v < k.t; });
     const Keyframe& b = *it;
     const Keyframe& a = *(it - 1);
     const double span = to_seconds(b.t - a.t);

@@ -46,8 +46,7 @@ struct Keyframe {
 
 class SimulatedTracker final : public devices::PoseSource {
 public:
-    static SimulatedTracker still(const glm::dvec3& position,
-                                  const glm::dquat& orientation = glm::dquat(1, 0, 0, 0));
+    static SimulatedTracker still(const glm::dvec3& position, const glm::dquat& orientation = glm::dquat(1, 0, 0, 0));
     static SimulatedTracker orbit(const OrbitMotion& m);
     static SimulatedTracker wobble(const WobbleMotion& m);
     // A keyframed path: positions interpolate linearly, orientations by slerp; before the

@@ -24,7 +24,8 @@ Status write_file(const std::string& path, std::string_view text) {
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
     // configfs reports a rejected value when the file is closed.
     const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) return Error{path + ": writing '" + std::string(text.substr(0, 32)) + "': " + std::strerror(errno)};
+    if (!ok || !closed)
+        return Error{path + ": writing '" + std::string(text.substr(0, 32)) + "': " + std::strerror(errno)};
     return {};
 }
 
@@ -55,20 +56,21 @@ Result<std::unique_ptr<UsbGadget>> UsbGadget::create(const UsbGadgetConfig& c) {
     const std::string dir = std::string(kGadgets) + "/" + c.name;
     if (fs::exists(dir)) return Error{dir + " exists already: another gadget of that name"};
     std::unique_ptr<UsbGadget> g(new UsbGadget(dir));
-    for (auto s : {make_dir(dir), write_file(dir + "/idVendor", hex4(c.vendor)),
-                   write_file(dir + "/idProduct", hex4(c.product)), write_file(dir + "/bcdDevice", hex4(c.bcd_device)),
-                   write_file(dir + "/bcdUSB", "0x0200"), make_dir(dir + "/strings/0x409"),
-                   write_file(dir + "/strings/0x409/manufacturer", c.manufacturer),
-                   write_file(dir + "/strings/0x409/product", c.product_name),
-                   write_file(dir + "/strings/0x409/serialnumber", c.serial), make_dir(dir + "/configs/c.1"),
-                   make_dir(dir + "/configs/c.1/strings/0x409"),
-                   write_file(dir + "/configs/c.1/strings/0x409/configuration", "vergence"),
-                   write_file(dir + "/configs/c.1/MaxPower", "100")})
+    for (auto s :
+         {make_dir(dir), write_file(dir + "/idVendor", hex4(c.vendor)), write_file(dir + "/idProduct", hex4(c.product)),
+          write_file(dir + "/bcdDevice", hex4(c.bcd_device)), write_file(dir + "/bcdUSB", "0x0200"),
+          make_dir(dir + "/strings/0x409"), write_file(dir + "/strings/0x409/manufacturer", c.manufacturer),
+          write_file(dir + "/strings/0x409/product", c.product_name),
+          write_file(dir + "/strings/0x409/serialnumber", c.serial), make_dir(dir + "/configs/c.1"),
+          make_dir(dir + "/configs/c.1/strings/0x409"),
+          write_file(dir + "/configs/c.1/strings/0x409/configuration", "vergence"),
+          write_file(dir + "/configs/c.1/MaxPower", "100")})
         if (!s) return s.error();
     return g;
 }
 
-Status UsbGadget::add_hid(const std::string& instance, std::span<const std::uint8_t> descriptor, unsigned report_length) {
+Status UsbGadget::add_hid(const std::string& instance, std::span<const std::uint8_t> descriptor,
+                          unsigned report_length) {
     const std::string fn = "hid." + instance, f = dir_ + "/functions/" + fn;
     if (auto s = make_dir(f); !s) return s;
     for (auto s : {write_file(f + "/protocol", "0"), write_file(f + "/subclass", "0"),

@@ -66,7 +66,7 @@ void no_op(int) {}
 
 // A signal that interrupts blocking endpoint I/O (no SA_RESTART), to stop the threads.
 void install_interrupt_signal() {
-    struct sigaction sa{};
+    struct sigaction sa {};
     sa.sa_handler = no_op;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGUSR2, &sa, nullptr);

@@ -12,8 +12,7 @@ constexpr std::array<DemoInfo, 8> kDemos = {{
      "the textbook's scene of elementary objects: a helicopter with spinning rotors "
      "hovering over a helipad among trees",
      &build_helicopter},
-    {"landscape", "the function surface z = x sin(7x) cos(4y) under exponential-squared fog",
-     &build_landscape},
+    {"landscape", "the function surface z = x sin(7x) cos(4y) under exponential-squared fog", &build_landscape},
     {"morph", "a sphere morphing into a cube and back (Morph weights driven by an Alpha)", &build_morph},
     {"skinned", "the textbook's arm: a skeleton of three bones bending a cylinder skin", &build_skinned},
     {"collision", "a sphere and a box moving toward each other, red while they touch (collision entry and exit)",

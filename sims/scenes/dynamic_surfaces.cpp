@@ -33,8 +33,8 @@ std::pair<runtime::Mesh, runtime::Mesh> sphere_and_cube() {
         v.position = m > 0 ? p / m * 0.8f : p;
         // The face normal of the cube face the point lands on.
         v.normal = a.x >= a.y && a.x >= a.z ? glm::vec3(p.x > 0 ? 1 : -1, 0, 0)
-                   : a.y >= a.z            ? glm::vec3(0, p.y > 0 ? 1 : -1, 0)
-                                           : glm::vec3(0, 0, p.z > 0 ? 1 : -1);
+                   : a.y >= a.z             ? glm::vec3(0, p.y > 0 ? 1 : -1, 0)
+                                            : glm::vec3(0, 0, p.z > 0 ? 1 : -1);
         v.color = {0.95f, 0.55f, 0.15f, 1.0f};
         sphere.vertices[i].color = {0.20f, 0.45f, 0.95f, 1.0f};
     }
@@ -79,13 +79,15 @@ std::shared_ptr<runtime::GltfModel> arm_model() {
             p.skin.positions.push_back({0.18f * std::cos(th), y, 0.18f * std::sin(th)});
             p.skin.normals.push_back({std::cos(th), 0, std::sin(th)});
             const float w1 = y >= 2.0f ? 1.0f : f;
-            p.skin.joints[0].push_back({static_cast<std::uint16_t>(y >= 2.0f ? 2 : j), static_cast<std::uint16_t>(y >= 2.0f ? 2 : j + 1), 0, 0});
+            p.skin.joints[0].push_back({static_cast<std::uint16_t>(y >= 2.0f ? 2 : j),
+                                        static_cast<std::uint16_t>(y >= 2.0f ? 2 : j + 1), 0, 0});
             p.skin.weights[0].push_back({1 - w1, w1, 0, 0});
         }
     }
     for (int r = 0; r + 1 < rings; ++r)
         for (int a = 0; a < around; ++a) {
-            const auto i0 = static_cast<std::uint32_t>(r * around + a), i1 = static_cast<std::uint32_t>(r * around + (a + 1) % around);
+            const auto i0 = static_cast<std::uint32_t>(r * around + a),
+                       i1 = static_cast<std::uint32_t>(r * around + (a + 1) % around);
             const auto i2 = i0 + around, i3 = i1 + around;
             p.indices.insert(p.indices.end(), {i0, i2, i1, i1, i2, i3});
         }
@@ -105,7 +107,8 @@ std::shared_ptr<runtime::GltfModel> arm_model() {
         runtime::GltfSampler s;
         for (int k = 0; k <= 8; ++k) {
             const double t = 0.5 * k;
-            const double deg = joint == 1 ? 50 - 50 * std::cos(2 * kPi * t / 4) : 5 - 25 * std::cos(2 * kPi * t / 4 + 1);
+            const double deg =
+                joint == 1 ? 50 - 50 * std::cos(2 * kPi * t / 4) : 5 - 25 * std::cos(2 * kPi * t / 4 + 1);
             const glm::dquat q = glm::angleAxis(glm::radians(deg), glm::dvec3(0, 0, 1));
             s.times.push_back(static_cast<float>(t));
             s.values.push_back(glm::vec4(q.x, q.y, q.z, q.w));
@@ -149,7 +152,8 @@ DemoScene build_morph() {
     struct Owning final : runtime::Behavior {
         std::shared_ptr<runtime::Morph> morph;
         runtime::MorphInterpolator interp;
-        Owning(std::shared_ptr<runtime::Morph> m, const runtime::Alpha& al) : morph(std::move(m)), interp(al, morph.get()) {}
+        Owning(std::shared_ptr<runtime::Morph> m, const runtime::Alpha& al)
+            : morph(std::move(m)), interp(al, morph.get()) {}
         void update(Time t) override { interp.update(t); }
     };
     scene->add_behavior(std::make_unique<Owning>(owned, runtime::Alpha(a)));

@@ -47,7 +47,8 @@ DemoScene build_sparkler_with(std::size_t particles) {
     auto& root = scene->root();
     // The stick: a thin grey cylinder 1.4 long, its middle at (0, -0.1, -0.3) behind the
     // screen, leaning 0.15 rad to the left; the sparks come from its tip.
-    runtime::Transform* stick = place(root, "stick", glm::rotate(translation(0, -0.1, -0.3), 0.15, glm::dvec3(0, 0, 1)));
+    runtime::Transform* stick =
+        place(root, "stick", glm::rotate(translation(0, -0.1, -0.3), 0.15, glm::dvec3(0, 0, 1)));
     add_shape(*stick, "wire", std::make_shared<const runtime::Mesh>(runtime::make_cylinder(0.025, 1.4, 12)),
               matte({0.35f, 0.35f, 0.38f}));
     runtime::Transform* tip = place(root, "sparks", glm::dmat4(1.0));  // the sparks fly in the world frame
@@ -97,7 +98,8 @@ DemoScene build_lod() {
         auto* sw = at->add(std::make_unique<runtime::Switch>("lod " + std::to_string(k + 1), 0));
         for (int level = 0; level < 4; ++level)
             add_shape(*sw, "level " + std::to_string(level),
-                      std::make_shared<const runtime::Mesh>(runtime::make_sphere(0.8, tessellation[level][0], tessellation[level][1])),
+                      std::make_shared<const runtime::Mesh>(
+                          runtime::make_sphere(0.8, tessellation[level][0], tessellation[level][1])),
                       shiny(colours[level]));
         scene->add_view_behavior(std::make_unique<runtime::DistanceLod>(sw, std::vector<double>{12, 20, 30}, 0.05));
     }
@@ -110,8 +112,8 @@ DemoScene build_lod() {
     const char* names[3] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) {
         runtime::Transform* t = place(*axes, std::string(names[i]) + " axis", along[i] * translation(0, 0.4, 0));
-        add_shape(*t, std::string(names[i]) + " axis", std::make_shared<const runtime::Mesh>(runtime::make_cylinder(0.02, 0.8, 8)),
-                  matte(axis_colour[i]));
+        add_shape(*t, std::string(names[i]) + " axis",
+                  std::make_shared<const runtime::Mesh>(runtime::make_cylinder(0.02, 0.8, 8)), matte(axis_colour[i]));
         runtime::LabelStyle style;
         style.color = axis_colour[i];
         style.em = 1.0;

@@ -40,8 +40,9 @@ public:
                 c.contacts += entry ? 1 : -1;
                 c.shape->set_material(c.contacts > 0 ? matte({0.9f, 0.1f, 0.1f}) : c.own);
             }
-            std::printf("collision %s: %s and %s at step %lld (t = %.4f s)\n", std::string(interaction::collision_kind_name(e.kind)).c_str(),
-                        e.a.c_str(), e.b.c_str(), static_cast<long long>(e.step), to_seconds(t));
+            std::printf("collision %s: %s and %s at step %lld (t = %.4f s)\n",
+                        std::string(interaction::collision_kind_name(e.kind)).c_str(), e.a.c_str(), e.b.c_str(),
+                        static_cast<long long>(e.step), to_seconds(t));
         }
     }
 
@@ -74,10 +75,12 @@ DemoScene build_collision() {
     // every 4 s: they meet in the middle for a while each cycle.
     runtime::Transform* left = place(root, "left", glm::dmat4(1.0));
     runtime::Transform* right = place(root, "right", glm::dmat4(1.0));
-    runtime::Shape* sphere = add_shape(*left, "sphere", std::make_shared<const runtime::Mesh>(runtime::make_sphere(0.5, 32, 16)),
-                                       shiny({0.2f, 0.5f, 0.95f}));
-    runtime::Shape* box = add_shape(*right, "box", std::make_shared<const runtime::Mesh>(runtime::make_box(0.4, 0.4, 0.4)),
-                                    shiny({0.95f, 0.75f, 0.2f}));
+    runtime::Shape* sphere =
+        add_shape(*left, "sphere", std::make_shared<const runtime::Mesh>(runtime::make_sphere(0.5, 32, 16)),
+                  shiny({0.2f, 0.5f, 0.95f}));
+    runtime::Shape* box =
+        add_shape(*right, "box", std::make_shared<const runtime::Mesh>(runtime::make_box(0.4, 0.4, 0.4)),
+                  shiny({0.95f, 0.75f, 0.2f}));
     runtime::Alpha::Params a;
     a.mode = runtime::Alpha::kIncreasing | runtime::Alpha::kDecreasing;
     a.increasing = a.decreasing = 2 * kNanosPerSecond;
@@ -85,7 +88,8 @@ DemoScene build_collision() {
     scene->add_behavior(std::make_unique<runtime::PositionInterpolator>(runtime::Alpha(a), left, -2.0, -0.35));
     scene->add_behavior(std::make_unique<runtime::PositionInterpolator>(runtime::Alpha(a), right, 2.0, 0.35));
     using P = interaction::CollisionPrecision;
-    scene->add_behavior(std::make_unique<CollisionColours>(*scene, std::vector<CollisionColours::Armed>{{sphere, P::geometry}, {box, P::box}}));
+    scene->add_behavior(std::make_unique<CollisionColours>(
+        *scene, std::vector<CollisionColours::Armed>{{sphere, P::geometry}, {box, P::box}}));
     DemoScene demo;
     demo.scene = std::move(scene);
     demo.platform.world_units_per_metre = 5.0 / 0.3;
@@ -100,8 +104,9 @@ DemoScene build_pick() {
     // sphere of radius 0.5 at x = 1.5; a cone stands at the back. The three are on writable
     // transforms ("cube place", "sphere place", "cone place"); the table is not.
     runtime::Transform* table = place(root, "table place", translation(0, -1.3, -0.4));
-    runtime::Shape* top = add_shape(*table, "table", std::make_shared<const runtime::Mesh>(runtime::make_box(3.0, 0.1, 0.9)),
-                                    matte({0.45f, 0.32f, 0.22f}));
+    runtime::Shape* top =
+        add_shape(*table, "table", std::make_shared<const runtime::Mesh>(runtime::make_box(3.0, 0.1, 0.9)),
+                  matte({0.45f, 0.32f, 0.22f}));
     struct Item {
         const char* place;
         const char* name;
@@ -116,11 +121,13 @@ DemoScene build_pick() {
     for (Item& it : items) {
         runtime::Transform* t = place(root, it.place, translation(it.at.x, it.at.y, it.at.z));
         t->set_writable(true);
-        shapes.push_back(add_shape(*t, it.name, std::make_shared<const runtime::Mesh>(std::move(it.mesh)), shiny(it.colour)));
+        shapes.push_back(
+            add_shape(*t, it.name, std::make_shared<const runtime::Mesh>(std::move(it.mesh)), shiny(it.colour)));
     }
     using P = interaction::CollisionPrecision;
     scene->add_behavior(std::make_unique<CollisionColours>(
-        *scene, std::vector<CollisionColours::Armed>{{top, P::box}, {shapes[0], P::box}, {shapes[1], P::sphere}, {shapes[2], P::geometry}}));
+        *scene, std::vector<CollisionColours::Armed>{
+                    {top, P::box}, {shapes[0], P::box}, {shapes[1], P::sphere}, {shapes[2], P::geometry}}));
     DemoScene demo;
     demo.scene = std::move(scene);
     demo.platform.world_units_per_metre = 10.0;

@@ -15,8 +15,8 @@ namespace {
 glm::vec4 height_color(double z) {
     // z in [-1, 1]: deep blue through green and brown to snow.
     const float t = static_cast<float>(std::clamp((z + 1.0) / 2.0, 0.0, 1.0));
-    const glm::vec3 stops[4] = {{0.02f, 0.08f, 0.30f}, {0.08f, 0.35f, 0.08f},
-                                {0.35f, 0.20f, 0.08f}, {0.90f, 0.90f, 0.92f}};
+    const glm::vec3 stops[4] = {
+        {0.02f, 0.08f, 0.30f}, {0.08f, 0.35f, 0.08f}, {0.35f, 0.20f, 0.08f}, {0.90f, 0.90f, 0.92f}};
     const float s = t * 3.0f;
     const int i = std::min(2, static_cast<int>(s));
     return glm::vec4(glm::mix(stops[i], stops[i + 1], s - static_cast<float>(i)), 1.0f);
@@ -51,9 +51,8 @@ DemoScene build_landscape() {
     m.shininess = 16.0f;
     // The surface has z up; the scene has y up: rotate -90 degrees about x, so that
     // (x, y, z) -> (x, z, -y), after scaling the unit square to 12 m and heights to 2 m.
-    const glm::dmat4 to_world =
-        glm::rotate(glm::dmat4(1.0), -std::numbers::pi / 2, glm::dvec3(1, 0, 0)) *
-        glm::scale(glm::dmat4(1.0), glm::dvec3(6.0, 6.0, 2.0));
+    const glm::dmat4 to_world = glm::rotate(glm::dmat4(1.0), -std::numbers::pi / 2, glm::dvec3(1, 0, 0)) *
+                                glm::scale(glm::dmat4(1.0), glm::dvec3(6.0, 6.0, 2.0));
     add_shape(*place(scene->root(), "surface", to_world), "surface",
               std::make_shared<const runtime::Mesh>(runtime::make_function_surface(s)), m);
 

@@ -30,8 +30,7 @@ inline runtime::Transform* place(runtime::Group& parent, std::string name, const
     return parent.add(std::make_unique<runtime::Transform>(std::move(name), m));
 }
 
-inline runtime::Shape* add_shape(runtime::Group& parent, std::string name,
-                                 std::shared_ptr<const runtime::Mesh> mesh,
+inline runtime::Shape* add_shape(runtime::Group& parent, std::string name, std::shared_ptr<const runtime::Mesh> mesh,
                                  const runtime::Material& material) {
     return parent.add(std::make_unique<runtime::Shape>(std::move(name), std::move(mesh), material));
 }

@@ -81,15 +81,17 @@ void decode() {
         slow_rates.push_back(kSlow / to_seconds(clock.now() - t1));
     }
     const auto p = runtime::percentiles(rates), q = runtime::percentiles(slow_rates);
-    std::printf("decode: %zu signals, CompiledMessage %.1f M frames/s (median of 5 x 20 M); decode_frame %.2f M frames/s "
-                "(median of 5 x 2 M)  [%g]\n",
-                c.size(), p.median / 1e6, q.median / 1e6, sink > 0 ? 0.0 : 1.0);
+    std::printf(
+        "decode: %zu signals, CompiledMessage %.1f M frames/s (median of 5 x 20 M); decode_frame %.2f M frames/s "
+        "(median of 5 x 2 M)  [%g]\n",
+        c.size(), p.median / 1e6, q.median / 1e6, sink > 0 ? 0.0 : 1.0);
 }
 
 int sh(const std::string& c) { return std::system(c.c_str()); }
 
 void lane(double seconds) {
-    sh("ip link del dev vcan0 2>/dev/null; ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set up vcan0");
+    sh("ip link del dev vcan0 2>/dev/null; ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set "
+       "up vcan0");
     SteadyClock clock;
     {
         can::SocketCanOptions o;
@@ -121,10 +123,12 @@ void lane(double seconds) {
         std::size_t lost = 0;
         for (std::size_t i = 1; i < got.size(); ++i)
             lost += static_cast<std::uint8_t>(got[i].data[0] - got[i - 1].data[0] - 1);
-        const double span = got.size() > 1 ? static_cast<double>(got.back().kernel_ns - got.front().kernel_ns) / 1e9 : 0;
-        std::printf("lane read: %zu frames in %.2f s, %.0f frames/s, %zu lost (sequence gaps), %llu dropped by the socket\n",
-                    got.size(), span, span > 0 ? static_cast<double>(got.size() - 1) / span : 0.0, lost,
-                    static_cast<unsigned long long>((*t)->counters().kernel_drops));
+        const double span =
+            got.size() > 1 ? static_cast<double>(got.back().kernel_ns - got.front().kernel_ns) / 1e9 : 0;
+        std::printf(
+            "lane read: %zu frames in %.2f s, %.0f frames/s, %zu lost (sequence gaps), %llu dropped by the socket\n",
+            got.size(), span, span > 0 ? static_cast<double>(got.size() - 1) / span : 0.0, lost,
+            static_cast<unsigned long long>((*t)->counters().kernel_drops));
     }
     // Latency: the example wheel on the hub, a steering frame every 10 ms from cansend.
     auto config = can::load_can_device(test::source_dir() + "/examples/can/wheel.json");
@@ -138,7 +142,8 @@ void lane(double seconds) {
     hub.add_source(std::make_unique<can::SocketCanSource>(std::vector{d}, clock));
     std::vector<double> latency_us;
     hub.set_sample_listener([&](DeviceHandle, const Sample& s) {
-        if (s.kind == ChannelKind::axis && s.channel == 0) latency_us.push_back(to_seconds(clock.now() - s.arrival) * 1e6);
+        if (s.kind == ChannelKind::axis && s.channel == 0)
+            latency_us.push_back(to_seconds(clock.now() - s.arrival) * 1e6);
     });
     DeviceProxy& wheel = hub.proxy({"", "", "controller"});
     while (!wheel.connected()) {
@@ -156,11 +161,14 @@ void lane(double seconds) {
         }
     });
     const Time end = clock.now() + 60 * kNanosPerSecond;
-    while (latency_us.size() < kSends && clock.now() < end) hub.update(clock.now());  // the frame loop, as fast as it goes
+    while (latency_us.size() < kSends && clock.now() < end)
+        hub.update(clock.now());  // the frame loop, as fast as it goes
     sender.join();
     const auto p = runtime::percentiles(latency_us);
-    std::printf("lane latency: %zu steering frames from cansend, kernel receive to channel update: median %.0f us, p99 %.0f us\n",
-                latency_us.size(), p.median, p.p99);
+    std::printf(
+        "lane latency: %zu steering frames from cansend, kernel receive to channel update: median %.0f us, p99 %.0f "
+        "us\n",
+        latency_us.size(), p.median, p.p99);
     sh("ip link del dev vcan0");
 }
 

@@ -93,11 +93,13 @@ void staleness() {
     cfg.frame_count = 900;  // 10 s at 90 Hz
     runtime::FrameLoop loop(clock, cfg);
     loop.run(client);
-    client.ages_ms.erase(client.ages_ms.begin(), client.ages_ms.begin() + std::min<std::size_t>(10, client.ages_ms.size()));
+    client.ages_ms.erase(client.ages_ms.begin(),
+                         client.ages_ms.begin() + std::min<std::size_t>(10, client.ages_ms.size()));
     const auto p = runtime::percentiles(client.ages_ms);
-    std::printf("staleness: newest head sample at latch, 1 kHz tracker thread, 90 Hz loop, %zu frames: median %.3f ms, "
-                "p99 %.3f ms, max %.3f ms; overflows %llu\n",
-                client.ages_ms.size(), p.median, p.p99, p.max, static_cast<unsigned long long>(hub.overflows()));
+    std::printf(
+        "staleness: newest head sample at latch, 1 kHz tracker thread, 90 Hz loop, %zu frames: median %.3f ms, "
+        "p99 %.3f ms, max %.3f ms; overflows %llu\n",
+        client.ages_ms.size(), p.median, p.p99, p.max, static_cast<unsigned long long>(hub.overflows()));
 }
 
 double wall_of(const std::vector<std::string>& args) {
@@ -128,12 +130,13 @@ void replay() {
     for (int run = 0; run < 3; ++run) {
         rendered.push_back(60.0 / wall_of({v, "replay", dir + "/session", "--max-speed", "--headless", "--size",
                                            "320x180", "--no-frames", "--out", dir + "/r"}));
-        bare.push_back(60.0 / wall_of({v, "replay", dir + "/session", "--max-speed", "--no-render", "--out",
-                                       dir + "/n"}));
+        bare.push_back(60.0 /
+                       wall_of({v, "replay", dir + "/session", "--max-speed", "--no-render", "--out", dir + "/n"}));
     }
-    std::printf("replay: 60 s session (1 kHz head, gamepad), --max-speed: rendering 320x180 stereo %.1fx real "
-                "time, --no-render %.0fx (median of 3 runs)\n",
-                runtime::percentiles(rendered).median, runtime::percentiles(bare).median);
+    std::printf(
+        "replay: 60 s session (1 kHz head, gamepad), --max-speed: rendering 320x180 stereo %.1fx real "
+        "time, --no-render %.0fx (median of 3 runs)\n",
+        runtime::percentiles(rendered).median, runtime::percentiles(bare).median);
 }
 
 }  // namespace

@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
         else if (k == "--warmup") warmup = std::atoi(v.c_str());
         else if (k == "--glthread") glthread = v;
         else {
-            std::fprintf(stderr, "usage: frame_bench [--size WxH] [--frames N] [--rounds R] [--warmup W] "
-                                 "[--glthread on|off]\n");
+            std::fprintf(stderr,
+                         "usage: frame_bench [--size WxH] [--frames N] [--rounds R] [--warmup W] "
+                         "[--glthread on|off]\n");
             return 2;
         }
     }
@@ -64,10 +65,10 @@ int main(int argc, char** argv) {
     for (int r = 0; r < rounds; ++r)
         for (const std::string mode : {"anaglyph", "mono"}) {
             const std::string dir = test::scratch_dir("frame_bench_" + mode);
-            const auto p = test::run_process({test::vergence_binary(), "demo", "helicopter", "--headless",
-                                              "--stereo", mode, "--size", size, "--frames",
-                                              std::to_string(frames), "--no-frames", "--out", dir},
-                                             {{"mesa_glthread", glthread == "on" ? "true" : "false"}});
+            const auto p =
+                test::run_process({test::vergence_binary(), "demo", "helicopter", "--headless", "--stereo", mode,
+                                   "--size", size, "--frames", std::to_string(frames), "--no-frames", "--out", dir},
+                                  {{"mesa_glthread", glthread == "on" ? "true" : "false"}});
             if (p.exit_code != 0) {
                 std::fprintf(stderr, "vergence failed: %s\n", p.err.c_str());
                 return 1;
@@ -77,11 +78,13 @@ int main(int argc, char** argv) {
             context = s["context"].get<std::string>();
             add_run(s, warmup, series[mode]);
         }
-    std::printf("helicopter, %s per eye, %d rounds x %d frames per mode (first %d of each run left out), "
-                "Mesa GL thread %s\n",
-                size.c_str(), rounds, frames, warmup, glthread.c_str());
+    std::printf(
+        "helicopter, %s per eye, %d rounds x %d frames per mode (first %d of each run left out), "
+        "Mesa GL thread %s\n",
+        size.c_str(), rounds, frames, warmup, glthread.c_str());
     std::printf("%s\n\n", context.c_str());
-    std::printf("| mode | CPU median | CPU p99 | GPU median | GPU p99 | CPU+GPU median | CPU+GPU p99 | read-back median |\n");
+    std::printf(
+        "| mode | CPU median | CPU p99 | GPU median | GPU p99 | CPU+GPU median | CPU+GPU p99 | read-back median |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
     std::map<std::string, runtime::Percentiles> total, with_output;
     for (const std::string mode : {"anaglyph", "mono"}) {

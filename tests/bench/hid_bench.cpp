@@ -180,9 +180,10 @@ void latency() {
     writer.join();
     ::close(fds[1]);
     const auto a = runtime::percentiles(from_arrival), w = runtime::percentiles(from_write);
-    std::printf("latency: %zu reports seen; arrival -> channel median %.1f us, p99 %.1f us; "
-                "write -> channel median %.1f us, p99 %.1f us\n",
-                from_arrival.size(), a.median, a.p99, w.median, w.p99);
+    std::printf(
+        "latency: %zu reports seen; arrival -> channel median %.1f us, p99 %.1f us; "
+        "write -> channel median %.1f us, p99 %.1f us\n",
+        from_arrival.size(), a.median, a.p99, w.median, w.p99);
     ::close(fds[0]);
 }
 

@@ -39,10 +39,12 @@ void rays() {
     for (int i = 0; i < 100; ++i)
         for (int j = 0; j < 100; ++j) where.push_back({i * 2.0 - 100, 0, j * 2.0 - 100});
     for (std::size_t k = 0; k < where.size(); ++k)
-        scene.root().add(std::make_unique<Transform>("b", glm::translate(glm::dmat4(1.0), where[k])))
+        scene.root()
+            .add(std::make_unique<Transform>("b", glm::translate(glm::dmat4(1.0), where[k])))
             ->add(std::make_unique<Shape>("box", box, Material{}));
     auto ball = std::make_shared<const Mesh>(make_sphere(10, 224, 112));
-    scene.root().add(std::make_unique<Transform>("s", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 15, 0))))
+    scene.root()
+        .add(std::make_unique<Transform>("s", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 15, 0))))
         ->add(std::make_unique<Shape>("sphere", ball, Material{}));
     // Bullet by hand, the same triangles.
     btDefaultCollisionConfiguration config;
@@ -84,7 +86,8 @@ void rays() {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-100, 100);
     std::vector<interaction::Ray> rs;
-    for (int i = 0; i < 20000; ++i) rs.push_back({{u(rng), 40, u(rng)}, glm::normalize(glm::dvec3(u(rng) * 0.002, -1, u(rng) * 0.002))});
+    for (int i = 0; i < 20000; ++i)
+        rs.push_back({{u(rng), 40, u(rng)}, glm::normalize(glm::dvec3(u(rng) * 0.002, -1, u(rng) * 0.002))});
     interaction::PickOptions opts;
     opts.max_distance = 1e4;  // the same ray length as Bullet's by hand
     SteadyClock clock;
@@ -96,7 +99,8 @@ void rays() {
         ours_rates.push_back(rs.size() / to_seconds(clock.now() - t0));
         t0 = clock.now();
         for (const auto& r : rs) {
-            const btVector3 from(r.origin.x, r.origin.y, r.origin.z), to(from + btVector3(r.direction.x, r.direction.y, r.direction.z) * 1e4f);
+            const btVector3 from(r.origin.x, r.origin.y, r.origin.z),
+                to(from + btVector3(r.direction.x, r.direction.y, r.direction.z) * 1e4f);
             btCollisionWorld::ClosestRayResultCallback cb(from, to);
             world.rayTest(from, to, cb);
             hits_raw += cb.hasHit();
@@ -104,8 +108,8 @@ void rays() {
         raw_rates.push_back(rs.size() / to_seconds(clock.now() - t0));
     }
     const double raw = percentiles(raw_rates).median, ours = percentiles(ours_rates).median;
-    std::printf("rays: Bullet %.0f rays/s, PickWorld %.0f rays/s (overhead %.2fx); hits %zu and %zu of %zu\n", raw, ours, raw / ours,
-                hits_raw / 5, hits_ours / 5, rs.size());
+    std::printf("rays: Bullet %.0f rays/s, PickWorld %.0f rays/s (overhead %.2fx); hits %zu and %zu of %zu\n", raw,
+                ours, raw / ours, hits_raw / 5, hits_ours / 5, rs.size());
 }
 
 void collision() {
@@ -154,7 +158,8 @@ void collision() {
         ours_ms.push_back(ms(clock.now() - t0));
     }
     const double raw = percentiles(raw_ms).median, ours = percentiles(ours_ms).median;
-    std::printf("collision: 1000 moving boxes, Bullet's pass %.3f ms, CollisionWorld::step %.3f ms (ratio %.2f)\n", raw, ours, ours / raw);
+    std::printf("collision: 1000 moving boxes, Bullet's pass %.3f ms, CollisionWorld::step %.3f ms (ratio %.2f)\n", raw,
+                ours, ours / raw);
 }
 
 void skinned() {

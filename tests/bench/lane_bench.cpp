@@ -38,25 +38,28 @@ struct Figures {
 
 void print(const char* what, const Figures& r) {
     const auto p = runtime::percentiles(r.latency_us);
-    std::printf("%s: %zu reports sent, %zu seen, %zu lost; %.1f reports/s sustained (first to last seen; %.1f s in all); "
-                "latency median %.0f us, p99 %.0f us\n",
-                what, r.sent, r.seen, r.lost,
-                r.seen > 1 ? static_cast<double>(r.seen - 1) / to_seconds(r.last_seen - r.first_seen) : 0.0, r.seconds,
-                p.median, p.p99);
+    std::printf(
+        "%s: %zu reports sent, %zu seen, %zu lost; %.1f reports/s sustained (first to last seen; %.1f s in all); "
+        "latency median %.0f us, p99 %.0f us\n",
+        what, r.sent, r.seen, r.lost,
+        r.seen > 1 ? static_cast<double>(r.seen - 1) / to_seconds(r.last_seen - r.first_seen) : 0.0, r.seconds,
+        p.median, p.p99);
 }
 
 // Sequence numbers: HID in the simulated pad's x (low 16 bits) and y (high 16); USB in the
 // Xbox pad's left stick.
 std::uint32_t hid_sequence(const devices::Sample& s) {
-    return static_cast<std::uint32_t>(s.raw.bytes[0] | s.raw.bytes[1] << 8 | s.raw.bytes[2] << 16 | s.raw.bytes[3] << 24);
+    return static_cast<std::uint32_t>(s.raw.bytes[0] | s.raw.bytes[1] << 8 | s.raw.bytes[2] << 16 |
+                                      s.raw.bytes[3] << 24);
 }
 std::uint32_t usb_sequence(const devices::Sample& s) {
-    return static_cast<std::uint32_t>(s.raw.bytes[6] | s.raw.bytes[7] << 8 | s.raw.bytes[8] << 16 | s.raw.bytes[9] << 24);
+    return static_cast<std::uint32_t>(s.raw.bytes[6] | s.raw.bytes[7] << 8 | s.raw.bytes[8] << 16 |
+                                      s.raw.bytes[9] << 24);
 }
 
 template <class Seq>
-Figures measure(devices::DeviceHub& hub, Clock& clock, std::size_t n, Seq seq, const std::function<Time(std::uint32_t)>& sent_at,
-               const std::function<std::size_t()>& sent_count) {
+Figures measure(devices::DeviceHub& hub, Clock& clock, std::size_t n, Seq seq,
+                const std::function<Time(std::uint32_t)>& sent_at, const std::function<std::size_t()>& sent_count) {
     Figures r;
     std::vector<bool> seen(n, false);
     std::uint32_t last = 0;
@@ -138,13 +141,12 @@ void usb(std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
         const auto q = static_cast<std::uint32_t>(i);
         reports.push_back({static_cast<Duration>(i) * kNanosPerMilli,
-                           sims::xbox360_report(static_cast<std::int16_t>(q & 0xFFFF), static_cast<std::int16_t>(q >> 16),
-                                                0, 0, 0, 0, 0, 0)});
+                           sims::xbox360_report(static_cast<std::int16_t>(q & 0xFFFF),
+                                                static_cast<std::int16_t>(q >> 16), 0, 0, 0, 0, 0, 0)});
     }
     (void)(*peer)->start(reports, clock, clock.now() + 100 * kNanosPerMilli);
     const Figures r = measure(
-        hub, clock, n, usb_sequence,
-        [&](std::uint32_t q) { return (*peer)->sent_time(q); },
+        hub, clock, n, usb_sequence, [&](std::uint32_t q) { return (*peer)->sent_time(q); },
         [&] { return (*peer)->reports_sent(); });
     (void)(*g)->unbind();
     peer->reset();

@@ -66,23 +66,26 @@ void update_throughput(std::size_t n) {
             q.v += g * dt;
         }
     });
-    std::printf("update, %zu particles: %.0f M/s (exact gravity + drag step, SoA); plain loop (AoS Euler) %.0f M/s; "
-                "ratio %.2f  [%g %g]\n",
-                s.count(), ours / 1e6, base / 1e6, ours / base, static_cast<double>(s.particles().y[7]),
-                static_cast<double>(plain[7].p.y));
+    std::printf(
+        "update, %zu particles: %.0f M/s (exact gravity + drag step, SoA); plain loop (AoS Euler) %.0f M/s; "
+        "ratio %.2f  [%g %g]\n",
+        s.count(), ours / 1e6, base / 1e6, ours / base, static_cast<double>(s.particles().y[7]),
+        static_cast<double>(plain[7].p.y));
 }
 
 void steady_step(std::size_t n) {
     runtime::ParticleSystem s(sims::sparkler_emitter(n), 1);
     for (int i = 0; i < 240; ++i) s.step(1.0 / 120);  // two seconds: births and deaths balance
     const double rate = median_rate(s.count(), 200, [&] { s.step(1.0 / 120); });
-    std::printf("whole step (update, deaths, births) at steady state, about %zu alive: %.0f M particles/s\n", s.count(), rate / 1e6);
+    std::printf("whole step (update, deaths, births) at steady state, about %zu alive: %.0f M particles/s\n", s.count(),
+                rate / 1e6);
 }
 
 void sparkler_frames(std::size_t n, int frames) {
     const std::string dir = test::scratch_dir("particle_bench_" + std::to_string(n));
-    const auto p = test::run_process({test::vergence_binary(), "demo", "sparkler", "--particles", std::to_string(n), "--headless",
-                                      "--size", "960x540", "--frames", std::to_string(frames), "--no-frames", "--out", dir});
+    const auto p =
+        test::run_process({test::vergence_binary(), "demo", "sparkler", "--particles", std::to_string(n), "--headless",
+                           "--size", "960x540", "--frames", std::to_string(frames), "--no-frames", "--out", dir});
     if (p.exit_code != 0) {
         std::fprintf(stderr, "vergence failed: %s\n", p.err.c_str());
         std::exit(1);
@@ -112,7 +115,9 @@ int main(int argc, char** argv) {
     for (std::size_t n : {100'000u, 1'000'000u}) update_throughput(n);
     steady_step(100'000);
     std::printf("\nsparkler, 960x540 per eye, anaglyph, %d frames (first 30 left out)\n\n", frames);
-    std::printf("| particles | frame median | frame p99 | update median | render CPU median | GPU median | quads in the last frame |\n");
+    std::printf(
+        "| particles | frame median | frame p99 | update median | render CPU median | GPU median | quads in the last "
+        "frame |\n");
     std::printf("|---|---|---|---|---|---|---|\n");
     for (std::size_t n : {10'000u, 100'000u}) sparkler_frames(n, frames);
     return 0;

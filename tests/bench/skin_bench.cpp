@@ -31,13 +31,15 @@ void bench(std::size_t kVertices) {
         glm::vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
         w /= w.x + w.y + w.z + w.w;
         s.joints[0].push_back({static_cast<std::uint16_t>(rng() % kJoints), static_cast<std::uint16_t>(rng() % kJoints),
-                               static_cast<std::uint16_t>(rng() % kJoints), static_cast<std::uint16_t>(rng() % kJoints)});
+                               static_cast<std::uint16_t>(rng() % kJoints),
+                               static_cast<std::uint16_t>(rng() % kJoints)});
         s.weights[0].push_back(w);
     }
     std::vector<glm::mat4> joints;
     for (std::size_t j = 0; j < kJoints; ++j)
-        joints.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(u(rng), u(rng), u(rng))) *
-                         glm::rotate(glm::mat4(1.0f), u(rng) * 3.0f, glm::normalize(glm::vec3(u(rng), u(rng), u(rng) + 2.0f))));
+        joints.push_back(
+            glm::translate(glm::mat4(1.0f), glm::vec3(u(rng), u(rng), u(rng))) *
+            glm::rotate(glm::mat4(1.0f), u(rng) * 3.0f, glm::normalize(glm::vec3(u(rng), u(rng), u(rng) + 2.0f))));
     SteadyClock clock;
     SkinnedVertices out;
     for (SkinningMethod m : {SkinningMethod::lbs, SkinningMethod::dqs}) {
@@ -49,9 +51,10 @@ void bench(std::size_t kVertices) {
             for (int r = 0; r < kRepeats; ++r) skin(s, joints, m, out);
             rates.push_back(static_cast<double>(kVertices) * kRepeats / to_seconds(clock.now() - t0));
         }
-        std::printf("%s, %zu vertices: %.1f M vertices/s (4 influences, positions and normals; median of 7 x 2 M)  [%g]\n",
-                    m == SkinningMethod::lbs ? "LBS" : "DQS", kVertices, runtime::percentiles(rates).median / 1e6,
-                    static_cast<double>(out.positions[123].x));
+        std::printf(
+            "%s, %zu vertices: %.1f M vertices/s (4 influences, positions and normals; median of 7 x 2 M)  [%g]\n",
+            m == SkinningMethod::lbs ? "LBS" : "DQS", kVertices, runtime::percentiles(rates).median / 1e6,
+            static_cast<double>(out.positions[123].x));
     }
 }
 

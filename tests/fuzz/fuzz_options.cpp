@@ -28,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const NumberRange& range : {kRate, kOpen}) {
         const auto v = parse_number("--rate", text, range);
         check_error(v, "--rate", text);
-        if (v && (!std::isfinite(v.value()) || v.value() < range.min || v.value() > range.max || (range.above_min && v.value() == range.min)))
+        if (v && (!std::isfinite(v.value()) || v.value() < range.min || v.value() > range.max ||
+                  (range.above_min && v.value() == range.min)))
             std::abort();
     }
     const auto n = parse_whole_number("--frames", text, 0, kMaxFrames);
@@ -48,7 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (ray)
         for (double c : ray.value())
             if (!std::isfinite(c)) std::abort();
-    const auto frames = frames_for_duration("--duration " + text, n ? static_cast<double>(n.value()) * 1e-3 : std::nan(""), 90);
+    const auto frames =
+        frames_for_duration("--duration " + text, n ? static_cast<double>(n.value()) * 1e-3 : std::nan(""), 90);
     if (frames && (frames.value() < 1 || frames.value() > kMaxFrames)) std::abort();
     return 0;
 }

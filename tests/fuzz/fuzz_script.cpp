@@ -9,7 +9,8 @@
 #include "sims/devices/simulated_controller.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    auto steps = vergence::sims::parse_controller_script(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
+    auto steps =
+        vergence::sims::parse_controller_script(std::string(reinterpret_cast<const char*>(data), size), "fuzz");
     if (!steps) return 0;
     vergence::Time last = 0;
     for (const auto& s : *steps) {

@@ -23,8 +23,9 @@ void check(const record::TumTrajectory& tr) {
         const Pose& p = s.pose;
         const double qn = std::sqrt(p.orientation.w * p.orientation.w + p.orientation.x * p.orientation.x +
                                     p.orientation.y * p.orientation.y + p.orientation.z * p.orientation.z);
-        if (!std::isfinite(p.position.x + p.position.y + p.position.z) || !std::isfinite(p.linear_velocity.x + p.angular_velocity.z) ||
-            std::abs(qn - 1) > 1e-3 || s.time < last || p.validity > kPoseAllValid)
+        if (!std::isfinite(p.position.x + p.position.y + p.position.z) ||
+            !std::isfinite(p.linear_velocity.x + p.angular_velocity.z) || std::abs(qn - 1) > 1e-3 || s.time < last ||
+            p.validity > kPoseAllValid)
             std::abort();
         last = s.time;
     }

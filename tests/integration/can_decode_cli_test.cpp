@@ -29,30 +29,34 @@ ProcessResult can_decode(std::vector<std::string> args) {
 }
 
 TEST(CanDecode, MotohawkAsText) {
-    const std::string log = write_log("motohawk", "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
-                                                  "(1436509052.250000) vcan0 0F0#01\n");
+    const std::string log = write_log("motohawk",
+                                      "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
+                                      "(1436509052.250000) vcan0 0F0#01\n");
     const auto r = can_decode({"--dbc", dbc("motohawk.dbc"), "--log", log});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto l = lines(r.out);
     ASSERT_EQ(l.size(), 2u);
     // Temperature: raw 55 * 0.01 + 250; AverageRadius 32 * 0.1; Enable 1 = "Enabled".
-    EXPECT_EQ(l[0], "(1436509052.249713) vcan0 1F0#C006E00000000000 :: ExampleMessage(Temperature: 250.55 degK, "
-                    "AverageRadius: 3.2 m, Enable: 'Enabled' -)");
+    EXPECT_EQ(l[0],
+              "(1436509052.249713) vcan0 1F0#C006E00000000000 :: ExampleMessage(Temperature: 250.55 degK, "
+              "AverageRadius: 3.2 m, Enable: 'Enabled' -)");
     EXPECT_EQ(l[1], "(1436509052.250000) vcan0 0F0#01");  // not in the DBC: the frame only
 }
 
 TEST(CanDecode, JsonHasExactlyTheDocumentedFields) {
-    const std::string log = write_log("json", "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
-                                              "(1436509053.000000) can1 18FF1234#0000484107000000\n"
-                                              "(1436509053.500000) can1 123#R4\n"
-                                              "(1436509054.000000) can1 20000040#0000000000000000\n"
-                                              "(1436509055.000000) can1 400##3" + std::string(124, '0') + "B0A9\n");
+    const std::string log = write_log("json",
+                                      "(1436509052.249713) vcan0 1F0#C006E00000000000\n"
+                                      "(1436509053.000000) can1 18FF1234#0000484107000000\n"
+                                      "(1436509053.500000) can1 123#R4\n"
+                                      "(1436509054.000000) can1 20000040#0000000000000000\n"
+                                      "(1436509055.000000) can1 400##3" +
+                                          std::string(124, '0') + "B0A9\n");
     const auto r = can_decode({"--dbc", dbc("hard_cases.dbc"), "--log", log, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto l = lines(r.out);
     ASSERT_EQ(l.size(), 5u);
-    const std::vector<std::string> keys{"t", "iface", "id", "extended", "rtr", "fd", "brs", "esi", "error",
-                                        "len", "data", "message", "signals", "labels"};
+    const std::vector<std::string> keys{"t",   "iface", "id",  "extended", "rtr",     "fd",      "brs",
+                                        "esi", "error", "len", "data",     "message", "signals", "labels"};
     std::vector<nlohmann::json> j;
     for (const auto& line : l) {
         const auto ordered = nlohmann::ordered_json::parse(line);
@@ -94,8 +98,9 @@ TEST(CanDecode, JsonHasExactlyTheDocumentedFields) {
 
 TEST(CanDecode, SocialledgeMultiplexedAndSigned) {
     // SENSOR_SONARS mux 0: err_count 1, left 0x064 = 100 * 0.1; MOTOR_CMD 0x3A: steer -6 - 5.
-    const std::string log = write_log("sonars", "(0000000001.000000) vcan0 0C8#1000640000000000\n"
-                                                "(0000000001.010000) vcan0 065#3A\n");
+    const std::string log = write_log("sonars",
+                                      "(0000000001.000000) vcan0 0C8#1000640000000000\n"
+                                      "(0000000001.010000) vcan0 065#3A\n");
     const auto r = can_decode({"--dbc", dbc("socialledge.dbc"), "--log", log, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto l = lines(r.out);
@@ -112,7 +117,8 @@ TEST(CanDecode, SocialledgeMultiplexedAndSigned) {
 
 TEST(CanDecode, TheExampleDriveLogFromStandardInput) {
     const std::string ex = source_dir() + "/examples/can/";
-    const auto r = run_process({"/bin/sh", "-c", vergence_binary() + " can-decode --dbc " + ex + "wheel.dbc --json < " + ex + "drive.log"});
+    const auto r = run_process(
+        {"/bin/sh", "-c", vergence_binary() + " can-decode --dbc " + ex + "wheel.dbc --json < " + ex + "drive.log"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto l = lines(r.out);
     ASSERT_EQ(l.size(), 1600u);
@@ -122,12 +128,14 @@ TEST(CanDecode, TheExampleDriveLogFromStandardInput) {
         const double t = k / 100.0;
         const auto w = nlohmann::json::parse(l[static_cast<std::size_t>(2 * k)]);
         EXPECT_EQ(w["message"], "WheelState");
-        EXPECT_NEAR(w["signals"]["SteeringAngle"].get<double>(), std::round(90 * std::sin(2 * M_PI * t / 8) / 0.1) * 0.1, 1e-9);
+        EXPECT_NEAR(w["signals"]["SteeringAngle"].get<double>(),
+                    std::round(90 * std::sin(2 * M_PI * t / 8) / 0.1) * 0.1, 1e-9);
         EXPECT_EQ(w["signals"]["Counter"], k % 16);
         EXPECT_EQ(w["labels"]["Mode"], "Sport");
         const auto p = nlohmann::json::parse(l[static_cast<std::size_t>(2 * k + 1)]);
         EXPECT_EQ(p["message"], "Pedals");
-        EXPECT_NEAR(p["signals"]["Throttle"].get<double>(), t < 6 ? std::round(std::min(60.0, 30 * t) / 0.1) * 0.1 : 0.0, 1e-9);
+        EXPECT_NEAR(p["signals"]["Throttle"].get<double>(),
+                    t < 6 ? std::round(std::min(60.0, 30 * t) / 0.1) * 0.1 : 0.0, 1e-9);
         EXPECT_NEAR(p["signals"]["Brake"].get<double>(), t >= 6.5 ? 80.0 : 0.0, 1e-9);
     }
 }
@@ -168,12 +176,14 @@ std::string write_dbc(const std::string& name, const std::string& text) {
 // -9223372036854775808, is the exact integer in text and JSON, as cantools prints it; the
 // expected numbers are Python's (0xDEADBEEFDEADBEEF, minus 2^64, 2 v - 5).
 TEST(CanDecode, SixtyFourBitValuesAreExactInTextAndJson) {
-    const std::string dbc_path = write_dbc("wide", "BO_ 100 Big: 8 X\n SG_ U64 : 0|64@1+ (1,0) [0|0] \"\" X\n"
-                                                   "BO_ 101 BigSigned: 8 X\n SG_ S64 : 0|64@1- (1,0) [0|0] \"\" X\n"
-                                                   "BO_ 102 Scaled: 8 X\n SG_ U64x : 0|64@1+ (2,-5) [0|0] \"u\" X\n");
-    const std::string log = write_log("wide", "(1.000000) vcan0 064#EFBEADDEEFBEADDE\n"
-                                              "(1.000001) vcan0 065#EFBEADDEEFBEADDE\n"
-                                              "(1.000002) vcan0 066#EFBEADDEEFBEADDE\n");
+    const std::string dbc_path = write_dbc("wide",
+                                           "BO_ 100 Big: 8 X\n SG_ U64 : 0|64@1+ (1,0) [0|0] \"\" X\n"
+                                           "BO_ 101 BigSigned: 8 X\n SG_ S64 : 0|64@1- (1,0) [0|0] \"\" X\n"
+                                           "BO_ 102 Scaled: 8 X\n SG_ U64x : 0|64@1+ (2,-5) [0|0] \"u\" X\n");
+    const std::string log = write_log("wide",
+                                      "(1.000000) vcan0 064#EFBEADDEEFBEADDE\n"
+                                      "(1.000001) vcan0 065#EFBEADDEEFBEADDE\n"
+                                      "(1.000002) vcan0 066#EFBEADDEEFBEADDE\n");
     auto r = can_decode({"--dbc", dbc_path, "--log", log});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto l = lines(r.out);
@@ -195,17 +205,20 @@ TEST(CanDecode, SixtyFourBitValuesAreExactInTextAndJson) {
 // Frames in every form can-utils writes come back as can-utils writes them (lib.c's
 // sprint_canframe: FD flags with FDF, the raw DLC after '_').
 TEST(CanDecode, CandumpFormsAreWrittenBackAsCanUtilsWritesThem) {
-    const std::string log = write_log("forms", "(1.000000) vcan0 7FF#R8_9\n(1.000001) vcan0 123#1122334455667788_a\n"
-                                               "(1.000002) vcan0 123##1.11.22\n(1.000003) vcan0 80000123#r3\n");
+    const std::string log = write_log("forms",
+                                      "(1.000000) vcan0 7FF#R8_9\n(1.000001) vcan0 123#1122334455667788_a\n"
+                                      "(1.000002) vcan0 123##1.11.22\n(1.000003) vcan0 80000123#r3\n");
     const auto r = can_decode({"--log", log});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(r.out, "(1.000000) vcan0 7FF#R8_9\n(1.000001) vcan0 123#1122334455667788_A\n"
-                     "(1.000002) vcan0 123##51122\n(1.000003) vcan0 00000123#R3\n");
+    EXPECT_EQ(r.out,
+              "(1.000000) vcan0 7FF#R8_9\n(1.000001) vcan0 123#1122334455667788_A\n"
+              "(1.000002) vcan0 123##51122\n(1.000003) vcan0 00000123#R3\n");
     // What parse_canframe reads by reading past a part is read so (R9: a remote frame of
     // length 0; _5: no raw DLC; FFF: its low 11 bits), written back as can-utils writes it,
     // with one warning naming the first line.
-    const auto past = can_decode({"--log", write_log("past", "(1.000000) vcan0 7FF#R9\n(1.000001) vcan0 "
-                                                             "123#1122334455667788_5\n(1.000002) vcan0 FFF#11\n")});
+    const auto past = can_decode({"--log", write_log("past",
+                                                     "(1.000000) vcan0 7FF#R9\n(1.000001) vcan0 "
+                                                     "123#1122334455667788_5\n(1.000002) vcan0 FFF#11\n")});
     ASSERT_EQ(past.exit_code, 0) << past.err;
     EXPECT_EQ(past.out, "(1.000000) vcan0 7FF#R\n(1.000001) vcan0 123#1122334455667788\n(1.000002) vcan0 7FF#11\n");
     EXPECT_NE(past.err.find("past.log:1: 7FF#R9: '9' after 'R' (a remote frame is R, R and a length 0..8, or R8_ and "
@@ -247,7 +260,8 @@ TEST(CanDecode, PathsThatAreNotFilesAreClearErrors) {
         EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
         EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     }
-    const auto in = run_process({"/bin/sh", "-c", vergence_binary() + " can-decode --dbc " + dbc("motohawk.dbc") + " --log - < " + log});
+    const auto in = run_process(
+        {"/bin/sh", "-c", vergence_binary() + " can-decode --dbc " + dbc("motohawk.dbc") + " --log - < " + log});
     ASSERT_EQ(in.exit_code, 0) << in.err;
     EXPECT_NE(in.out.find(":: ExampleMessage("), std::string::npos);
 }
@@ -280,29 +294,40 @@ TEST(CanDecode, InterfaceAndCountErrorsRepeatWhatWasTyped) {
 // Two signals of one name in a message: cantools refuses the file (its strict load), and so
 // does can-decode, naming both lines, where its JSON object kept one value silently.
 TEST(CanDecode, TwoSignalsOfOneNameAreRefused) {
-    const std::string path = write_dbc("dup", "BO_ 5 Foo: 8 X\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                                              " SG_ Speed : 8|8@1+ (1,0) [0|0] \"\" X\n");
+    const std::string path = write_dbc("dup",
+                                       "BO_ 5 Foo: 8 X\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" X\n"
+                                       " SG_ Speed : 8|8@1+ (1,0) [0|0] \"\" X\n");
     const auto r = can_decode({"--dbc", path, "--log", write_log("dup", "(1.000000) vcan0 005#0102\n")});
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.err, "vergence: error: " + path + ":3:2: signal Speed is defined twice in message Foo, first at line 2: "
-                     "rename one (a decoded message has one value per name)\n");
+    EXPECT_EQ(r.err, "vergence: error: " + path +
+                         ":3:2: signal Speed is defined twice in message Foo, first at line 2: "
+                         "rename one (a decoded message has one value per name)\n");
 }
 
 // A Windows-1252 DBC (cantools' reading of DBC files) and an interface name that is not
 // UTF-8: the JSON stays valid UTF-8 (it threw nlohmann's type_error 316 and aborted).
 TEST(CanDecode, JsonStaysUtf8ForWindows1252DbcsAndOddInterfaceNames) {
-    const std::string path = write_dbc("latin", "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0" "C\" X\n"
-                                                "VAL_ 5 S 1 \"gr\xfcn\" ;\n");
-    const std::string log = write_log("latin", "(1.000000) v\xff" "can 005#01\n");
+    const std::string path = write_dbc("latin",
+                                       "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0"
+                                       "C\" X\n"
+                                       "VAL_ 5 S 1 \"gr\xfcn\" ;\n");
+    const std::string log = write_log("latin",
+                                      "(1.000000) v\xff"
+                                      "can 005#01\n");
     auto r = can_decode({"--dbc", path, "--log", log, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["labels"]["S"], "gr\xc3\xbcn");
-    EXPECT_EQ(j["iface"], "v\xef\xbf\xbd" "can");  // U+FFFD for the byte that is not UTF-8
+    EXPECT_EQ(j["iface"],
+              "v\xef\xbf\xbd"
+              "can");  // U+FFFD for the byte that is not UTF-8
     EXPECT_NE(r.err.find("not UTF-8; read as Windows-1252"), std::string::npos) << r.err;
     r = can_decode({"--dbc", path, "--log", log});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(r.out, "(1.000000) v\xff" "can 005#01 :: Foo(S: 'gr\xc3\xbcn' \xc2\xb0" "C)\n");
+    EXPECT_EQ(r.out,
+              "(1.000000) v\xff"
+              "can 005#01 :: Foo(S: 'gr\xc3\xbcn' \xc2\xb0"
+              "C)\n");
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "tests/integration/gl_fixture.h"
 #include "runtime/render/compositor.h"
+#include "tests/integration/gl_fixture.h"
 
 namespace vergence::test {
 namespace {
@@ -23,8 +23,7 @@ constexpr Extent kEye{64, 48};
 
 // Eye image bytes as functions of (x, row from the top).
 std::array<std::uint8_t, 3> left_px(int x, int r) {
-    return {static_cast<std::uint8_t>(x * 4), static_cast<std::uint8_t>(r * 5),
-            static_cast<std::uint8_t>((x + r) * 2)};
+    return {static_cast<std::uint8_t>(x * 4), static_cast<std::uint8_t>(r * 5), static_cast<std::uint8_t>((x + r) * 2)};
 }
 std::array<std::uint8_t, 3> right_px(int x, int r) {
     return {static_cast<std::uint8_t>(255 - r * 5), static_cast<std::uint8_t>(200 - x),
@@ -79,8 +78,8 @@ protected:
     static void expect_px(const Image& img, int x, int r, std::array<std::uint8_t, 3> want, const char* what) {
         const std::uint8_t* p = img.pixel(x, r);
         ASSERT_TRUE(p[0] == want[0] && p[1] == want[1] && p[2] == want[2])
-            << what << " at (" << x << ", " << r << "): got " << int(p[0]) << "," << int(p[1]) << ","
-            << int(p[2]) << " want " << int(want[0]) << "," << int(want[1]) << "," << int(want[2]);
+            << what << " at (" << x << ", " << r << "): got " << int(p[0]) << "," << int(p[1]) << "," << int(p[2])
+            << " want " << int(want[0]) << "," << int(want[1]) << "," << int(want[2]);
     }
     std::unique_ptr<runtime::Compositor> compositor_;
     std::unique_ptr<RenderTarget> left_, right_;
@@ -161,8 +160,8 @@ TEST_F(Compose, DuboisAnaglyphOnLinearRgb) {
                 for (int k = 0; k < 3; ++k) v += ml[c][k] * to_linear(l[k]) + mr[c][k] * to_linear(r[k]);
                 const std::uint8_t got = a.pixel(x, y)[c];
                 if (std::abs(got - to_srgb_byte(v)) > 1.0 && ++bad < 5)
-                    ADD_FAILURE() << "(" << x << ", " << y << ") channel " << c << ": got " << int(got)
-                                  << ", want " << to_srgb_byte(v) << " (linear " << v << ")";
+                    ADD_FAILURE() << "(" << x << ", " << y << ") channel " << c << ": got " << int(got) << ", want "
+                                  << to_srgb_byte(v) << " (linear " << v << ")";
             }
         }
     EXPECT_EQ(bad, 0);

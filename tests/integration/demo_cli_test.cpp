@@ -30,8 +30,8 @@ json run_demo(const std::string& dir, std::vector<std::string> args,
 
 TEST(DemoCli, WritesFramesAndStats) {
     const std::string dir = scratch_dir("demo_frames");
-    const json s = run_demo(dir, {"helicopter", "--stereo", "side-by-side", "--size", "160x90", "--frames", "7",
-                                  "--save-eyes"});
+    const json s =
+        run_demo(dir, {"helicopter", "--stereo", "side-by-side", "--size", "160x90", "--frames", "7", "--save-eyes"});
     for (int i = 0; i < 7; ++i) {
         char name[32];
         std::snprintf(name, sizeof name, "/frame_%05d.png", i);
@@ -73,8 +73,8 @@ TEST(DemoCli, SameRunSamePixelsWhateverTheThreading) {
     EXPECT_EQ(a["frame_hashes"], c["frame_hashes"]);
     const json l = run_demo(scratch_dir("det_l"), {"landscape", "--size", "256x144", "--frames", "3", "--no-frames",
                                                    "--tracker", "sim:wobble"});
-    const json l2 = run_demo(scratch_dir("det_l2"), {"landscape", "--size", "256x144", "--frames", "3",
-                                                     "--no-frames", "--tracker", "sim:wobble"});
+    const json l2 = run_demo(scratch_dir("det_l2"), {"landscape", "--size", "256x144", "--frames", "3", "--no-frames",
+                                                     "--tracker", "sim:wobble"});
     EXPECT_EQ(l["frame_hashes"], l2["frame_hashes"]);
 }
 
@@ -96,8 +96,8 @@ TEST(DemoCli, AutoParallaxFitsTheBudget) {
 }
 
 TEST(DemoCli, MonoRendersOneEye) {
-    const json s = run_demo(scratch_dir("mono"), {"helicopter", "--stereo", "mono", "--size", "160x90",
-                                                  "--frames", "2", "--no-frames"});
+    const json s = run_demo(scratch_dir("mono"),
+                            {"helicopter", "--stereo", "mono", "--size", "160x90", "--frames", "2", "--no-frames"});
     const json st = run_demo(scratch_dir("stereo"), {"helicopter", "--stereo", "anaglyph", "--size", "160x90",
                                                      "--frames", "2", "--no-frames"});
     EXPECT_EQ(2 * s["per_frame"][0]["drawn"].get<int>() + 2 * s["per_frame"][0]["culled"].get<int>(),
@@ -108,10 +108,12 @@ TEST(DemoCli, MonoRendersOneEye) {
 // the same hashes); a glTF model plays its clip.
 TEST(DemoCli, MorphSkinnedAndGltfAnimateDeterministically) {
     const std::string fox = source_dir() + "/tests/data/gltf/Fox.glb";
-    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
-             {"morph"}, {"skinned"}, {"gltf", "--model", fox, "--clip", "Walk"},
-             {"gltf", "--model", source_dir() + "/tests/data/gltf/SimpleSkin.gltf"},
-             {"gltf", "--model", fox, "--skinning", "dqs"}}) {
+    for (const std::vector<std::string>& args :
+         std::vector<std::vector<std::string>>{{"morph"},
+                                               {"skinned"},
+                                               {"gltf", "--model", fox, "--clip", "Walk"},
+                                               {"gltf", "--model", source_dir() + "/tests/data/gltf/SimpleSkin.gltf"},
+                                               {"gltf", "--model", fox, "--skinning", "dqs"}}) {
         SCOPED_TRACE(args[0] + (args.size() > 2 ? " " + args[2] : ""));
         std::vector<std::string> a = args;
         a.insert(a.end(), {"--frames", "45", "--size", "96x54", "--no-frames"});
@@ -127,12 +129,15 @@ TEST(DemoCli, GltfNeedsAReadableModelAndAKnownClip) {
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "vergence: error: demo gltf needs --model FILE (a .gltf or .glb)\n");
     const std::string fox = source_dir() + "/tests/data/gltf/Fox.glb";
-    r = run_process({vergence_binary(), "demo", "gltf", "--model", fox, "--clip", "Sit", "--headless", "--frames", "1"});
+    r = run_process(
+        {vergence_binary(), "demo", "gltf", "--model", fox, "--clip", "Sit", "--headless", "--frames", "1"});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, "vergence: error: " + fox + ": no clip 'Sit'; the model has: Survey, Walk, Run\n");
     const std::string bad = scratch_dir("bad_gltf") + "/bad.gltf";
-    std::ofstream(bad) << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 3}}]}], "nodes": [{"mesh": 0}]})";
-    r = run_process({vergence_binary(), "demo", "gltf", "--model", bad, "--headless", "--frames", "1", "--out", scratch_dir("bad_out")});
+    std::ofstream(bad)
+        << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 3}}]}], "nodes": [{"mesh": 0}]})";
+    r = run_process({vergence_binary(), "demo", "gltf", "--model", bad, "--headless", "--frames", "1", "--out",
+                     scratch_dir("bad_out")});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find(bad + ": "), std::string::npos) << r.err;
     r = run_process({vergence_binary(), "demo", "helicopter", "--model", fox, "--headless", "--frames", "1"});
@@ -142,14 +147,15 @@ TEST(DemoCli, GltfNeedsAReadableModelAndAKnownClip) {
 // The collision demo prints its events: entry and exit alternating, twice in 6 s (the
 // objects meet once per 4 s cycle), each exit some steps after its entry.
 TEST(DemoCli, CollisionDemoPrintsEntryAndExit) {
-    const auto r = run_process({vergence_binary(), "demo", "collision", "--headless", "--frames", "720", "--size", "64x36",
-                                "--no-frames", "--out", scratch_dir("collision_demo")});
+    const auto r = run_process({vergence_binary(), "demo", "collision", "--headless", "--frames", "720", "--size",
+                                "64x36", "--no-frames", "--out", scratch_dir("collision_demo")});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::vector<std::pair<std::string, long long>> events;
     for (const std::string& line : lines(r.out)) {
         char kind[16];
         long long step = 0;
-        if (std::sscanf(line.c_str(), "collision %15[a-z]: sphere and box at step %lld", kind, &step) == 2) events.push_back({kind, step});
+        if (std::sscanf(line.c_str(), "collision %15[a-z]: sphere and box at step %lld", kind, &step) == 2)
+            events.push_back({kind, step});
     }
     ASSERT_EQ(events.size(), 4u) << r.out;
     for (std::size_t i = 0; i < events.size(); ++i) {
@@ -166,11 +172,9 @@ TEST(DemoCli, CollisionDemoPrintsEntryAndExit) {
 // stopped by what it meets and the scene stays in front of it.
 TEST(DemoCli, CollideStopsTheViewer) {
     const std::string dir = scratch_dir("collide");
-    {
-        std::ofstream(dir + "/ahead.txt") << "0 axis y -1\n";
-    }
-    const std::vector<std::string> common{"helicopter", "--controller", "sim:" + dir + "/ahead.txt", "--frames", "900",
-                                          "--size", "64x36", "--no-frames"};
+    { std::ofstream(dir + "/ahead.txt") << "0 axis y -1\n"; }
+    const std::vector<std::string> common{
+        "helicopter", "--controller", "sim:" + dir + "/ahead.txt", "--frames", "900", "--size", "64x36", "--no-frames"};
     auto free_args = common;
     auto collide_args = common;
     collide_args.push_back("--collide");
@@ -194,7 +198,8 @@ TEST(DemoCli, SparklerIsDeterministicAndScalesWithParticles) {
     const auto sparks = [](const json& s) { return (s["per_frame"][119]["triangles"].get<long>() - 2 * 48) / 4; };
     EXPECT_NEAR(static_cast<double>(sparks(a)), 2000, 400);
     EXPECT_NEAR(static_cast<double>(sparks(c)), 8000, 1600);
-    const auto r = run_process({vergence_binary(), "demo", "helicopter", "--particles", "10", "--headless", "--frames", "1"});
+    const auto r =
+        run_process({vergence_binary(), "demo", "helicopter", "--particles", "10", "--headless", "--frames", "1"});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("--particles is for demo sparkler"), std::string::npos) << r.err;
 }
@@ -204,7 +209,8 @@ TEST(DemoCli, SparklerIsDeterministicAndScalesWithParticles) {
 TEST(DemoCli, LodLevelsFollowTheDistance) {
     const json s = run_demo(scratch_dir("lod"), {"lod", "--size", "96x54", "--frames", "900", "--no-frames"});
     const auto& f = s["per_frame"];
-    const long near = f[0]["triangles"].get<long>(), far = f[450]["triangles"].get<long>(), back = f[899]["triangles"].get<long>();
+    const long near = f[0]["triangles"].get<long>(), far = f[450]["triangles"].get<long>(),
+               back = f[899]["triangles"].get<long>();
     // Three spheres in two eyes: near 3 * 2 * (48 * 24 * 2 - 2 * 48) more than far's 4 x 2 ones.
     EXPECT_EQ(near - far, 6 * ((48 * 24 * 2 - 2 * 48) - (4 * 2 * 2 - 2 * 4)));
     EXPECT_EQ(back, near);
@@ -215,12 +221,14 @@ TEST(DemoCli, LodLevelsFollowTheDistance) {
 TEST(DemoCli, LandscapeFogModes) {
     std::set<std::string> hashes;
     for (const char* mode : {"none", "linear", "exp", "exp2"}) {
-        const json s = run_demo(scratch_dir(std::string("fog_") + mode), {"landscape", "--size", "96x54", "--frames", "1", "--no-frames", "--fog", mode});
+        const json s = run_demo(scratch_dir(std::string("fog_") + mode),
+                                {"landscape", "--size", "96x54", "--frames", "1", "--no-frames", "--fog", mode});
         EXPECT_EQ(s["per_frame"][0]["fog"], mode);
         hashes.insert(s["frame_hashes"][0].get<std::string>());
     }
     EXPECT_EQ(hashes.size(), 4u);
-    const auto r = run_process({vergence_binary(), "demo", "landscape", "--fog", "thick", "--headless", "--frames", "1"});
+    const auto r =
+        run_process({vergence_binary(), "demo", "landscape", "--fog", "thick", "--headless", "--frames", "1"});
     EXPECT_EQ(r.exit_code, 2);
 }
 

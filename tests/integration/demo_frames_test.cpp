@@ -115,7 +115,8 @@ protected:
                                     "--tracker", "sim:still", "--ipd", std::to_string(kIpd * 1000), "--out", dir});
         EXPECT_EQ(r.exit_code, 0) << r.err;
         Frames f;
-        for (auto [img, name] : {std::pair{&f.frame, "frame"}, std::pair{&f.left, "left"}, std::pair{&f.right, "right"}}) {
+        for (auto [img, name] :
+             {std::pair{&f.frame, "frame"}, std::pair{&f.left, "left"}, std::pair{&f.right, "right"}}) {
             auto read = runtime::read_png(dir + "/" + name + "_00000.png");
             EXPECT_TRUE(read) << read.error().message;
             if (read) *img = std::move(*read);
@@ -132,7 +133,8 @@ TEST_F(DemoFrames, KnownObjectsAtTheirProjectedPixelsInTheirColours) {
     ASSERT_EQ(f.left.height, kHeight);
     const glm::dvec3 cube_front = kCube.centre + glm::dvec3(0, 0, kCube.half.z);
     const glm::dvec3 sphere_front = kSphere.centre + glm::dvec3(0, 0, kSphere.half.z);
-    for (const auto& [img, eye_x, name] : {std::tuple{&f.left, -kIpd / 2, "left"}, std::tuple{&f.right, kIpd / 2, "right"}}) {
+    for (const auto& [img, eye_x, name] :
+         {std::tuple{&f.left, -kIpd / 2, "left"}, std::tuple{&f.right, kIpd / 2, "right"}}) {
         SCOPED_TRACE(name);
         EXPECT_EQ(at(*img, 0, 0), kBackgroundBytes);
         EXPECT_EQ(at(*img, kWidth - 1, 0), kBackgroundBytes);
@@ -143,7 +145,8 @@ TEST_F(DemoFrames, KnownObjectsAtTheirProjectedPixelsInTheirColours) {
         // A flat face: its neighbours a pixel and a half away have the same colour.
         expect_near(at(*img, pixel_of(cube_front, eye_x) + glm::dvec2(1.5, -1.5)), cube, 2, "cube, beside");
         // The sphere's normal tilts across a pixel (its radius is 16 pixels): a wider tolerance.
-        expect_near(at(*img, pixel_of(sphere_front, eye_x)), lit(kSphereColour, sphere_front, {0, 0, 1}, eye_x), 5, "sphere");
+        expect_near(at(*img, pixel_of(sphere_front, eye_x)), lit(kSphereColour, sphere_front, {0, 0, 1}, eye_x), 5,
+                    "sphere");
     }
     // Parallax: the cube stands 4 cm in front of the screen, so the left eye sees it further
     // right, by e (D / (D - z) - 1) = 0.2 m x 0.0656 = 4.2 pixels.
@@ -206,13 +209,15 @@ TEST_F(DemoFrames, DuboisAnaglyphFollowsThePublishedMatrices) {
             for (int c = 0; c < 3; ++c) {
                 double lo = 0, hi = 0;
                 for (int k = 0; k < 3; ++k) {
-                    lo += kLeft[c][k] * input(in_l[k], kLeft[c][k] < 0) + kRight[c][k] * input(in_r[k], kRight[c][k] < 0);
-                    hi += kLeft[c][k] * input(in_l[k], kLeft[c][k] > 0) + kRight[c][k] * input(in_r[k], kRight[c][k] > 0);
+                    lo +=
+                        kLeft[c][k] * input(in_l[k], kLeft[c][k] < 0) + kRight[c][k] * input(in_r[k], kRight[c][k] < 0);
+                    hi +=
+                        kLeft[c][k] * input(in_l[k], kLeft[c][k] > 0) + kRight[c][k] * input(in_r[k], kRight[c][k] > 0);
                 }
                 if (got[c] < srgb_byte(lo) - 1 || got[c] > srgb_byte(hi) + 1) {
                     if (++outside <= 5)
-                        ADD_FAILURE() << "pixel " << x << "," << y << " channel " << c << ": " << got[c] << ", expected "
-                                      << srgb_byte(lo) << ".." << srgb_byte(hi);
+                        ADD_FAILURE() << "pixel " << x << "," << y << " channel " << c << ": " << got[c]
+                                      << ", expected " << srgb_byte(lo) << ".." << srgb_byte(hi);
                 }
             }
         }
@@ -224,19 +229,23 @@ TEST_F(DemoFrames, DuboisAnaglyphFollowsThePublishedMatrices) {
 TEST_F(DemoFrames, BackgroundShareFollowsTheProjectedSizes) {
     const Frames f = run("anaglyph-plain");
     ASSERT_EQ(f.left.width, kWidth);
-    for (const auto& [img, eye_x, name] : {std::tuple{&f.left, -kIpd / 2, "left"}, std::tuple{&f.right, kIpd / 2, "right"}}) {
+    for (const auto& [img, eye_x, name] :
+         {std::tuple{&f.left, -kIpd / 2, "left"}, std::tuple{&f.right, kIpd / 2, "right"}}) {
         SCOPED_TRACE(name);
         // At most: every pixel a projected bounding box touches (the eight corners' extremes).
         double covered_at_most = 0;
         for (const Box& b : {kCube, kSphere, kCone, kTable}) {
             glm::dvec2 lo{1e9}, hi{-1e9};
             for (int c = 0; c < 8; ++c) {
-                const glm::dvec3 corner = b.centre + b.half * glm::dvec3(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+                const glm::dvec3 corner =
+                    b.centre + b.half * glm::dvec3(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
                 lo = glm::min(lo, pixel_of(corner, eye_x));
                 hi = glm::max(hi, pixel_of(corner, eye_x));
             }
-            const double w = std::clamp(std::ceil(hi.x), 0.0, double(kWidth)) - std::clamp(std::floor(lo.x), 0.0, double(kWidth));
-            const double h = std::clamp(std::ceil(hi.y), 0.0, double(kHeight)) - std::clamp(std::floor(lo.y), 0.0, double(kHeight));
+            const double w =
+                std::clamp(std::ceil(hi.x), 0.0, double(kWidth)) - std::clamp(std::floor(lo.x), 0.0, double(kWidth));
+            const double h =
+                std::clamp(std::ceil(hi.y), 0.0, double(kHeight)) - std::clamp(std::floor(lo.y), 0.0, double(kHeight));
             covered_at_most += w * h;
         }
         // At least: the pixels wholly inside two faces nothing stands in front of, the
@@ -249,9 +258,10 @@ TEST_F(DemoFrames, BackgroundShareFollowsTheProjectedSizes) {
             return w * h;
         };
         const double front_z = kTable.centre.z + kTable.half.z, cube_z = kCube.centre.z + kCube.half.z;
-        const double covered_at_least =
-            inside({-kTable.half.x, kTable.centre.y - kTable.half.y, front_z}, {kTable.half.x, kTable.centre.y + kTable.half.y, front_z}) +
-            inside(kCube.centre - kCube.half + glm::dvec3(0, 0, 2 * kCube.half.z), {kCube.centre.x + kCube.half.x, kCube.centre.y + kCube.half.y, cube_z});
+        const double covered_at_least = inside({-kTable.half.x, kTable.centre.y - kTable.half.y, front_z},
+                                               {kTable.half.x, kTable.centre.y + kTable.half.y, front_z}) +
+                                        inside(kCube.centre - kCube.half + glm::dvec3(0, 0, 2 * kCube.half.z),
+                                               {kCube.centre.x + kCube.half.x, kCube.centre.y + kCube.half.y, cube_z});
         ASSERT_GT(covered_at_least, 1500);  // 6 rows of 192 and 26 x 26, by hand
         int background = 0;
         for (int y = 0; y < kHeight; ++y)

@@ -81,7 +81,8 @@ TEST(HidDecode, TextDumpIndentsByCollectionAndListsTheLayout) {
 }
 
 TEST(HidDecode, StandardInputAndHexText) {
-    const auto bin = run_process({"/bin/sh", "-c", vergence_binary() + " hid-decode --json - < " + data("PS5ControllerUSB.rdesc.bin")});
+    const auto bin = run_process(
+        {"/bin/sh", "-c", vergence_binary() + " hid-decode --json - < " + data("PS5ControllerUSB.rdesc.bin")});
     ASSERT_EQ(bin.exit_code, 0) << bin.err;
     EXPECT_EQ(nlohmann::json::parse(bin.out), read_json(data("PS5ControllerUSB.rdesc.layout.json")));
     // hid-decode's own item dump is hex text with comments: it reads back.
@@ -106,7 +107,8 @@ std::string flight_stick_recording() {
         if (l.rfind("R: ", 0) == 0) rline = l;
     // Report 1: X = 1023 (bits 0-9), Y = 0, rudder 0x80, throttle 0x40, hat 8 (null),
     // button 1. Bytes: ff 03 00 08 84 01 00. Report 2: all zero (hat 0, north).
-    return "# a flight stick\n" + rline + "\nN: Test Flight Stick\nI: 3 1209 0002\n"
+    return "# a flight stick\n" + rline +
+           "\nN: Test Flight Stick\nI: 3 1209 0002\n"
            "E: 000000.100000 7 ff 03 00 08 84 01 00\n"
            "E: 000000.200000 7 00 00 00 00 00 00 00\n";
 }
@@ -169,7 +171,8 @@ TEST(HidDecode, ReportSizeZeroIsDecodedAndShown) {
     EXPECT_NE(r.out.find("#   none at 16       0x1   Data,Var,Abs     Z"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("#   none at 20       0x3   Data,Var,Abs     Button 5 x3"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("#   bits   16-19     1x4 "), std::string::npos) << r.out;
-    EXPECT_NE(r.err.find("warning: Report Size 0 for the input field of 1 element at byte 27"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("warning: Report Size 0 for the input field of 1 element at byte 27"), std::string::npos)
+        << r.err;
     const auto j = run_process({vergence_binary(), "hid-decode", "--json", data("zero_width.hex")});
     ASSERT_EQ(j.exit_code, 0) << j.err;
     const auto got = nlohmann::json::parse(j.out);
@@ -205,7 +208,8 @@ TEST(HidDecode, SourcesThatAreNotFilesAreErrors) {
     EXPECT_NE(in.err.find("standard input is a directory"), std::string::npos) << in.err;
     // --device: numbered from 0, one of the recording's, and only for recordings.
     std::ofstream(dir + "/two.hid") << "D: 0\nR: 2 a1 01\nD: 3\nR: 1 c0\n";
-    refused({"--device", "-1", dir + "/two.hid"}, "--device -1: ");  // the option's range (0..) or hid-decode's own check
+    refused({"--device", "-1", dir + "/two.hid"},
+            "--device -1: ");  // the option's range (0..) or hid-decode's own check
     refused({"--device", "5", dir + "/two.hid"}, "--device 5: " + dir + "/two.hid holds D: 0 and D: 3");
     refused({"--device", "1", data("flight_stick.hex")}, "is not a hid-recorder file");
     // A descriptor file is one device, D: 0 (the default): --device 0 names it.

@@ -57,7 +57,8 @@ std::vector<sims::RawHidReport> ds4_session() {
 std::vector<std::uint8_t> calibration() {
     std::vector<std::uint8_t> b(37, 0);
     b[0] = 0x02;
-    const std::int16_t v[] = {0, 0, 0, 8000, -8000, 8000, -8000, 8000, -8000, 540, 540, 8192, -8192, 8192, -8192, 8192, -8192};
+    const std::int16_t v[] = {0,   0,   0,    8000,  -8000, 8000,  -8000, 8000, -8000,
+                              540, 540, 8192, -8192, 8192,  -8192, 8192,  -8192};
     std::memcpy(&b[1], v, sizeof v);
     return b;
 }

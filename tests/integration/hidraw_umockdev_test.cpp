@@ -6,11 +6,11 @@
 // says so); elsewhere it skips.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <grp.h>
-#include <unistd.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <umockdev.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -98,7 +98,6 @@ std::string script_line(int delay_ms, std::span<const std::uint8_t> data) {
     return s + "\n";
 }
 
-
 class HidrawUmockdev : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -131,16 +130,15 @@ protected:
         std::snprintf(hid_id, sizeof hid_id, "0003:%08X:%08X", vendor, product);
         std::snprintf(usb, sizeof usb, "A: idVendor=%04x\nA: idProduct=%04x\n", vendor, product);
         const std::string node = "/dev/hidraw" + std::to_string(n);
-        const std::string text = "P: " + raw + "\nN: hidraw" + std::to_string(n) + "\nL: device=../../\nE: DEVNAME=" +
-                                 node + "\nE: MAJOR=241\nE: MINOR=" + std::to_string(n) + "\nE: SUBSYSTEM=hidraw\nA: dev=241:" +
-                                 std::to_string(n) + "\n\n" +
-                                 "P: " + hid + "\nE: HID_ID=" + hid_id + "\nE: HID_NAME=Test Device " +
-                                 std::to_string(n) + "\nE: HID_PHYS=usb-0000:00:14.0-1/input" + std::to_string(n) +
-                                 "\nE: HID_UNIQ=\nE: SUBSYSTEM=hid\nH: report_descriptor=" + hex(descriptor) + "\n\n" +
-                                 "P: " + iface + "\nE: DEVTYPE=usb_interface\nE: SUBSYSTEM=usb\nA: bInterfaceNumber=00" +
-                                 "\n\nP: " + usb_dev +
-                                 "\nE: DEVTYPE=usb_device\nE: SUBSYSTEM=usb\n" + usb +
-                                 "A: manufacturer=Test Maker\nA: product=Test Device\nA: bcdDevice=0100\n";
+        const std::string text =
+            "P: " + raw + "\nN: hidraw" + std::to_string(n) + "\nL: device=../../\nE: DEVNAME=" + node +
+            "\nE: MAJOR=241\nE: MINOR=" + std::to_string(n) + "\nE: SUBSYSTEM=hidraw\nA: dev=241:" + std::to_string(n) +
+            "\n\n" + "P: " + hid + "\nE: HID_ID=" + hid_id + "\nE: HID_NAME=Test Device " + std::to_string(n) +
+            "\nE: HID_PHYS=usb-0000:00:14.0-1/input" + std::to_string(n) +
+            "\nE: HID_UNIQ=\nE: SUBSYSTEM=hid\nH: report_descriptor=" + hex(descriptor) + "\n\n" + "P: " + iface +
+            "\nE: DEVTYPE=usb_interface\nE: SUBSYSTEM=usb\nA: bInterfaceNumber=00" + "\n\nP: " + usb_dev +
+            "\nE: DEVTYPE=usb_device\nE: SUBSYSTEM=usb\n" + usb +
+            "A: manufacturer=Test Maker\nA: product=Test Device\nA: bcdDevice=0100\n";
         GError* err = nullptr;
         EXPECT_TRUE(umockdev_testbed_add_from_string(testbed_, text.c_str(), &err)) << (err ? err->message : "");
         // The node's ioctls: descriptor size, the descriptor (struct hidraw_report_descriptor:
@@ -152,8 +150,14 @@ protected:
             const std::uint8_t le[4] = {static_cast<std::uint8_t>(size), static_cast<std::uint8_t>(size >> 8), 0, 0};
             std::vector<std::uint8_t> desc(4096, 0);
             std::copy(descriptor.begin(), descriptor.end(), desc.begin());
-            const std::uint8_t info[8] = {3, 0, 0, 0, static_cast<std::uint8_t>(vendor), static_cast<std::uint8_t>(vendor >> 8),
-                                          static_cast<std::uint8_t>(product), static_cast<std::uint8_t>(product >> 8)};
+            const std::uint8_t info[8] = {3,
+                                          0,
+                                          0,
+                                          0,
+                                          static_cast<std::uint8_t>(vendor),
+                                          static_cast<std::uint8_t>(vendor >> 8),
+                                          static_cast<std::uint8_t>(product),
+                                          static_cast<std::uint8_t>(product >> 8)};
             io << "HIDIOCGRDESCSIZE 0 " << hex(le, true) << "\n";
             io << "HIDIOCGRDESC 0 " << hex(le, true) << hex(desc, true) << "\n";
             io << "HIDIOCGRAWINFO 0 " << hex(info, true) << "\n";
@@ -193,10 +197,10 @@ protected:
 
 TEST_F(HidrawUmockdev, EnumerationKeepsOneEntryPerNodeWithTheGamepadUsage) {
     // Two top-level collections, Consumer Control first: hidapi lists the node twice.
-    const std::vector<std::uint8_t> two = {
-        0x05, 0x0c, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x01, 0x15, 0x00, 0x25, 0x01, 0x75, 0x01, 0x95, 0x08,
-        0x0a, 0x23, 0x02, 0x81, 0x02, 0xc0, 0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x85, 0x02, 0x09, 0x30,
-        0x15, 0x00, 0x26, 0xff, 0x00, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02, 0xc0};
+    const std::vector<std::uint8_t> two = {0x05, 0x0c, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x01, 0x15, 0x00, 0x25,
+                                           0x01, 0x75, 0x01, 0x95, 0x08, 0x0a, 0x23, 0x02, 0x81, 0x02, 0xc0,
+                                           0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x85, 0x02, 0x09, 0x30, 0x15,
+                                           0x00, 0x26, 0xff, 0x00, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02, 0xc0};
     add_device(0, two, 0x1209, 0x0002, {{0x02, 0x80}});
     const auto list = enumerate_hidraw();
     ASSERT_EQ(list.size(), 1u);
@@ -215,7 +219,7 @@ TEST_F(HidrawUmockdev, TheTransportReadsTheDescriptorFeaturesAndReports) {
     auto t = HidapiTransport::open("/dev/hidraw0", clock);
     ASSERT_TRUE(t) << t.error().message;
     EXPECT_EQ((*t)->report_descriptor().value(), desc);  // HIDIOCGRDESC
-    EXPECT_EQ((*t)->info().vendor, kSonyVendor);         // HIDIOCGRAWINFO
+    EXPECT_EQ((*t)->info().vendor, kSonyVendor);  // HIDIOCGRAWINFO
     EXPECT_EQ((*t)->info().product, kDualShock4);
     auto f = (*t)->get_feature(0x02, 37);
     ASSERT_TRUE(f) << f.error().message;
@@ -290,7 +294,8 @@ TEST_F(HidrawUmockdev, ANodeReadableButNotWritableIsRefusedForTheTransportOnly) 
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-        if (::geteuid() == 0 && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0)) _exit(3);
+        if (::geteuid() == 0 && (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(65534) != 0))
+            _exit(3);
         const Status rw = check_hidraw_node("/dev/hidraw3");
         const Status r = check_hidraw_node("/dev/hidraw3", HidrawAccess::read);
         const std::string said = (rw ? std::string("(accepted)") : rw.error().message) + "\n" +
@@ -323,8 +328,8 @@ TEST_F(HidrawUmockdev, HotplugUnplugAndReplug) {
     EXPECT_FALSE(pad.connected());
 
     // Plugged in while running: udev announces it.
-    std::string sys = add_device(0, ds4_descriptor(), kSonyVendor, kDualShock4, {ds4_report(255, true, 0, 0)},
-                                 ds4_calibration());
+    std::string sys =
+        add_device(0, ds4_descriptor(), kSonyVendor, kDualShock4, {ds4_report(255, true, 0, 0)}, ds4_calibration());
     umockdev_testbed_uevent(testbed_, sys.c_str(), "add");
     ASSERT_TRUE(until(hub, clock, [&] { return pad.connected() && pad.button("cross"); }));
     EXPECT_EQ(pad.binds(), 1u);

@@ -34,14 +34,16 @@ TEST(PickCli, HelicopterGroundAndHelipadFromAbove) {
     EXPECT_NEAR(ground["normal"][1].get<double>(), 1.0, 1e-9);
     EXPECT_NEAR(ground["point"][0].get<double>(), 2.0, 1e-9);
     // Without --all: the nearest only.
-    const auto one = nlohmann::ordered_json::parse(run_process({vergence_binary(), "pick", "helicopter", "--ray", "2,10,0,0,-1,0", "--json"}).out);
+    const auto one = nlohmann::ordered_json::parse(
+        run_process({vergence_binary(), "pick", "helicopter", "--ray", "2,10,0,0,-1,0", "--json"}).out);
     ASSERT_EQ(one["hits"].size(), 1u);
     EXPECT_EQ(one["hits"][0], j["hits"][0]);
 }
 
 TEST(PickCli, AGltfModelAtATime) {
     const std::string model = source_dir() + "/tests/data/gltf/SimpleSkin.gltf";
-    const auto r = run_process({vergence_binary(), "pick", "--model", model, "--time", "1.25", "--ray", "0.1,1.2,3,0,0,-1", "--json"});
+    const auto r = run_process(
+        {vergence_binary(), "pick", "--model", model, "--time", "1.25", "--ray", "0.1,1.2,3,0,0,-1", "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     ASSERT_EQ(j["hits"].size(), 1u);
@@ -49,11 +51,12 @@ TEST(PickCli, AGltfModelAtATime) {
     EXPECT_NEAR(j["hits"][0]["point"][2].get<double>(), 0.0, 1e-6);  // the model lies in z = 0
     EXPECT_NEAR(j["hits"][0]["distance"].get<double>(), 3.0, 1e-6);
     // From behind, its single-sided faces are not hit.
-    const auto back = nlohmann::json::parse(
-        run_process({vergence_binary(), "pick", "--model", model, "--time", "1.25", "--ray", "0.1,1.2,-3,0,0,1", "--json"}).out);
+    const auto back = nlohmann::json::parse(run_process({vergence_binary(), "pick", "--model", model, "--time", "1.25",
+                                                         "--ray", "0.1,1.2,-3,0,0,1", "--json"})
+                                                .out);
     EXPECT_TRUE(back["hits"].empty());
-    const auto both = nlohmann::json::parse(run_process({vergence_binary(), "pick", "--model", model, "--time", "1.25", "--ray",
-                                                         "0.1,1.2,-3,0,0,1", "--both-sides", "--json"})
+    const auto both = nlohmann::json::parse(run_process({vergence_binary(), "pick", "--model", model, "--time", "1.25",
+                                                         "--ray", "0.1,1.2,-3,0,0,1", "--both-sides", "--json"})
                                                 .out);
     EXPECT_EQ(both["hits"].size(), 1u);
 }
@@ -95,7 +98,8 @@ TEST(PickCli, BadInputIsOneClearLine) {
 // the length to infinity (a zero direction, no hit) and 1e-300 underflowed it to zero (an
 // error). Both are the ray straight down onto the helipad.
 TEST(PickCli, HugeAndTinyDirectionsAreTheSameRay) {
-    const auto want = nlohmann::json::parse(run_process({vergence_binary(), "pick", "helicopter", "--ray", "2,10,0,0,-1,0", "--json"}).out);
+    const auto want = nlohmann::json::parse(
+        run_process({vergence_binary(), "pick", "helicopter", "--ray", "2,10,0,0,-1,0", "--json"}).out);
     ASSERT_EQ(want["hits"].size(), 1u);
     for (const char* ray : {"2,10,0,0,-1e300,0", "2,10,0,0,-1e-300,0"}) {
         SCOPED_TRACE(ray);
@@ -109,7 +113,8 @@ TEST(PickCli, NumbersThatAreNotFiniteOrOutOfRangeAreErrors) {
     const std::string model = source_dir() + "/tests/data/gltf/SimpleSkin.gltf";
     for (const char* t : {"nan", "inf", "-1e300", "1e300"}) {
         SCOPED_TRACE(t);
-        for (const std::vector<std::string>& what : {std::vector<std::string>{"helicopter"}, std::vector<std::string>{"--model", model}}) {
+        for (const std::vector<std::string>& what :
+             {std::vector<std::string>{"helicopter"}, std::vector<std::string>{"--model", model}}) {
             std::vector<std::string> args{vergence_binary(), "pick"};
             args.insert(args.end(), what.begin(), what.end());
             args.insert(args.end(), {"--time", t, "--ray", "0,1,3,0,0,-1"});

@@ -56,7 +56,8 @@ class RecordReplay : public ::testing::Test {
 protected:
     void SetUp() override {
         // One folder per test: ctest runs them in parallel.
-        dir_ = scratch_dir(std::string("record_replay_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ = scratch_dir(std::string("record_replay_") +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
         const auto r = vergence({"record", "--out", dir_ + "/session", "--duration", "1", "--", "demo", "helicopter",
                                  "--controller", "sim:" + script_file(dir_), "--size", "96x54", "--no-frames",
                                  "--headless", "--out", dir_ + "/live"});
@@ -73,11 +74,11 @@ TEST_F(RecordReplay, ReplaysBitIdenticallyToTheRecordedRun) {
     EXPECT_EQ(session["software"].get<std::string>().rfind("vergence ", 0), 0u);
     EXPECT_NEAR(session["duration_s"].get<double>(), 90 / 90.0, 0.02);
 
-    auto a = vergence({"replay", dir_ + "/session", "--max-speed", "--write-expected", dir_ + "/expected.json",
-                       "--out", dir_ + "/replay_a"});
+    auto a = vergence({"replay", dir_ + "/session", "--max-speed", "--write-expected", dir_ + "/expected.json", "--out",
+                       dir_ + "/replay_a"});
     ASSERT_EQ(a.exit_code, 0) << a.err;
-    auto b = vergence({"replay", dir_ + "/session", "--max-speed", "--check", dir_ + "/expected.json", "--out",
-                       dir_ + "/replay_b"});
+    auto b = vergence(
+        {"replay", dir_ + "/session", "--max-speed", "--check", dir_ + "/expected.json", "--out", dir_ + "/replay_b"});
     ASSERT_EQ(b.exit_code, 0) << b.err;
     EXPECT_NE(b.out.find("check: all 90 frames equal"), std::string::npos) << b.out;
 
@@ -113,9 +114,11 @@ TEST_F(RecordReplay, TheCheckReportsTheFirstDifference) {
 }
 
 TEST_F(RecordReplay, PacedReplayGivesTheSameFrames) {
-    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--max-speed", "--out", dir_ + "/fast", "--no-frames"}).exit_code, 0);
+    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--max-speed", "--out", dir_ + "/fast", "--no-frames"}).exit_code,
+              0);
     const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_EQ(vergence({"replay", dir_ + "/session", "--speed", "4", "--out", dir_ + "/paced", "--no-frames"}).exit_code, 0);
+    ASSERT_EQ(
+        vergence({"replay", dir_ + "/session", "--speed", "4", "--out", dir_ + "/paced", "--no-frames"}).exit_code, 0);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_GE(wall, 1.0 / 4 * 0.9);  // a 1 s session at 4x takes at least a quarter second
     EXPECT_EQ(load(dir_ + "/fast/stats.json")["frame_hashes"], load(dir_ + "/paced/stats.json")["frame_hashes"]);
@@ -145,14 +148,15 @@ TEST_F(RecordReplay, AReplayAtAnotherRateRunsTheRecordedDuration) {
     for (const auto& [rate, frames] : {std::pair<const char*, int>{"180", 180}, {"45", 45}, {"33.3", 33}, {"90", 90}}) {
         SCOPED_TRACE(rate);
         const std::string out = dir_ + "/rate_" + std::string(rate);
-        const auto r = vergence({"replay", dir_ + "/session", "--max-speed", "--no-render", "--rate", rate, "--out", out});
+        const auto r =
+            vergence({"replay", dir_ + "/session", "--max-speed", "--no-render", "--rate", rate, "--out", out});
         ASSERT_EQ(r.exit_code, 0) << r.err;
         const json stats = load(out + "/stats.json");
         EXPECT_EQ(stats["frames"], frames);
         EXPECT_LE(stats["per_frame"].back()["display_time_ns"].get<std::int64_t>(), 1'000'000'000);
     }
-    const auto r = vergence({"replay", dir_ + "/session", "--max-speed", "--no-render", "--rate", "180", "--frames", "50",
-                             "--out", dir_ + "/bounded"});
+    const auto r = vergence({"replay", dir_ + "/session", "--max-speed", "--no-render", "--rate", "180", "--frames",
+                             "50", "--out", dir_ + "/bounded"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(load(dir_ + "/bounded/stats.json")["frames"], 50);
 }
@@ -176,8 +180,9 @@ TEST(RecordReplayRate, ASessionOfTheDefaultLengthReplaysItsDuration) {
     ASSERT_EQ(one.exit_code, 0) << one.err;
     const auto slow = vergence({"replay", dir + "/one", "--max-speed", "--rate", "1", "--out", dir + "/slow"});
     EXPECT_EQ(slow.exit_code, 2);
-    EXPECT_NE(slow.err.find("session.json: the session ends at 0.011111111 s, before the first frame at --rate 1 is shown"),
-              std::string::npos)
+    EXPECT_NE(
+        slow.err.find("session.json: the session ends at 0.011111111 s, before the first frame at --rate 1 is shown"),
+        std::string::npos)
         << slow.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/slow"));
 }
@@ -185,9 +190,10 @@ TEST(RecordReplayRate, ASessionOfTheDefaultLengthReplaysItsDuration) {
 TEST(RecordKill, AKilledRecordingLoadsWithAllCompleteRecords) {
     const std::string dir = scratch_dir("record_kill");
     const std::string script = script_file(dir);
-    std::vector<std::string> args = {vergence_binary(), "record", "--out", dir + "/session", "--duration", "10000",
-                                     "--", "demo", "helicopter", "--controller", "sim:" + script, "--size", "32x18",
-                                     "--no-frames", "--headless", "--out", dir + "/frames"};
+    std::vector<std::string> args = {vergence_binary(), "record",       "--out", dir + "/session", "--duration",
+                                     "10000",           "--",           "demo",  "helicopter",     "--controller",
+                                     "sim:" + script,   "--size",       "32x18", "--no-frames",    "--headless",
+                                     "--out",           dir + "/frames"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -228,7 +234,8 @@ TEST(CommittedSessions, ThereAreSomeAndEachHasItsExpectedOutputs) {
     for (const std::string& n : names) {
         const std::string s = source_dir() + "/tests/replay/" + n;
         EXPECT_TRUE(std::filesystem::is_regular_file(s + "/session.json")) << n;
-        EXPECT_TRUE(std::filesystem::is_regular_file(s + "/expected.json")) << n << ": a session without expected.json is not checked";
+        EXPECT_TRUE(std::filesystem::is_regular_file(s + "/expected.json"))
+            << n << ": a session without expected.json is not checked";
     }
 }
 
@@ -299,7 +306,8 @@ TEST_F(ControllerFlight, TheHeadFollowsTheWobbleFormulaAtEachDisplayTime) {
         EXPECT_LE(glm::length(got - truth), position_bound) << "frame " << n;
         // The same check against the pose a frame earlier: a head one frame late.
         const double e = t - 1 / 90.0;
-        late_would_pass += glm::length(got - glm::dvec3(A * std::sin(w * e), A / 2 * std::sin(2 * w * e), 0.65)) <= position_bound;
+        late_would_pass +=
+            glm::length(got - glm::dvec3(A * std::sin(w * e), A / 2 * std::sin(2 * w * e), 0.65)) <= position_bound;
         // Ry(a) Rx(b) = (cos a/2 cos b/2, cos a/2 sin b/2, sin a/2 cos b/2, -sin a/2 sin b/2), w first.
         const double a = Y * std::sin(w * t) / 2, b = P * std::sin(1.5 * w * t) / 2;
         const double q[4] = {std::cos(a) * std::cos(b), std::cos(a) * std::sin(b), std::sin(a) * std::cos(b),
@@ -344,9 +352,9 @@ TEST_F(ControllerFlight, ControllerChannelsAreTheDescriptorsQuantisation) {
     // 15 00 25 07 ... 75 04 95 01 09 39 81 42: the hat, 4 bits at byte 8 (0..7, null state);
     // 81 03: 4 bits of padding; 05 09 19 01 29 10 15 00 25 01 75 01 95 10 81 02: buttons 1-16
     // from byte 9. No report ID.
-    const std::vector<int> expected_start = {0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x16, 0x01, 0x80, 0x26, 0xff, 0x7f,
-                                             0x75, 0x10, 0x95, 0x04, 0x09, 0x30, 0x09, 0x31, 0x09, 0x32, 0x09, 0x35,
-                                             0x81, 0x02, 0x15, 0x00, 0x25, 0x07};
+    const std::vector<int> expected_start = {0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x16, 0x01, 0x80, 0x26,
+                                             0xff, 0x7f, 0x75, 0x10, 0x95, 0x04, 0x09, 0x30, 0x09, 0x31,
+                                             0x09, 0x32, 0x09, 0x35, 0x81, 0x02, 0x15, 0x00, 0x25, 0x07};
     ASSERT_GE(descriptor.size(), expected_start.size());
     ASSERT_EQ(std::vector<int>(descriptor.begin(), descriptor.begin() + 30), expected_start);
     const auto int16 = [](int lo, int hi) { return static_cast<std::int16_t>(lo | hi << 8); };
@@ -372,7 +380,8 @@ TEST_F(ControllerFlight, ControllerChannelsAreTheDescriptorsQuantisation) {
         }
         const int hat = r[8] & 0x0f;
         const double angle = 2 * M_PI * hat / (hat_max + 1);
-        const double hx = hat <= hat_max ? std::round(std::sin(angle)) : 0, hy = hat <= hat_max ? -std::round(std::cos(angle)) : 0;
+        const double hx = hat <= hat_max ? std::round(std::sin(angle)) : 0,
+                     hy = hat <= hat_max ? -std::round(std::cos(angle)) : 0;
         EXPECT_EQ(ch["controller/hat x"].get<double>(), hx) << "frame " << n;
         EXPECT_EQ(ch["controller/hat y"].get<double>(), hy) << "frame " << n;
         const int buttons = r[9] | r[10] << 8;
@@ -404,7 +413,8 @@ TEST(ReplayFiles, BadCheckAndExpectedFilesFailBeforeTheRun) {
     out_of_order["frames"][2]["index"] = 7;
     const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
         {{"--check", dir}, "--check: cannot read " + dir + ": it is a directory, not a regular file"},
-        {{"--check", dir + "/missing.json"}, "--check: cannot read " + dir + "/missing.json: No such file or directory"},
+        {{"--check", dir + "/missing.json"},
+         "--check: cannot read " + dir + "/missing.json: No such file or directory"},
         {{"--check", write("text.json", "}\n")}, "--check: " + dir + "/text.json:1:1: not valid JSON"},
         {{"--check", write("deep.json", std::string(50'000, '[') + std::string(50'000, ']'))},
          "--check: " + dir + "/deep.json:1:257: JSON nested deeper than 256 levels"},
@@ -420,7 +430,8 @@ TEST(ReplayFiles, BadCheckAndExpectedFilesFailBeforeTheRun) {
         {{"--write-expected", dir + "/no/such/folder/e.json"},
          "--write-expected: cannot write " + dir + "/no/such/folder/e.json: the folder " + dir +
              "/no/such/folder does not exist; create it first"},
-        {{"--write-expected", "/proc/e.json"}, "--write-expected: cannot write /proc/e.json: No such file or directory"},
+        {{"--write-expected", "/proc/e.json"},
+         "--write-expected: cannot write /proc/e.json: No such file or directory"},
     };
     for (const auto& [flags, message] : cases) {
         const auto r = replay(flags);
@@ -449,9 +460,11 @@ TEST(ReplayFiles, AnExpectedFileThatIsAFifoFailsBeforeTheRun) {
     ASSERT_EQ(mkfifo((dir + "/e.json.part").c_str(), 0600), 0);
     for (const auto& [path, message] :
          {std::pair<std::string, std::string>{dir + "/fifo", dir + "/fifo is a FIFO; name a file to write"},
-          {dir + "/e.json", "cannot write " + dir + "/e.json: " + dir + "/e.json.part is a FIFO in the way; remove it"}}) {
-        const auto r = run_process({"timeout", "60", vergence_binary(), "replay", source_dir() + "/tests/replay/controller-flight",
-                                    "--max-speed", "--no-frames", "--out", dir + "/out", "--write-expected", path});
+          {dir + "/e.json",
+           "cannot write " + dir + "/e.json: " + dir + "/e.json.part is a FIFO in the way; remove it"}}) {
+        const auto r =
+            run_process({"timeout", "60", vergence_binary(), "replay", source_dir() + "/tests/replay/controller-flight",
+                         "--max-speed", "--no-frames", "--out", dir + "/out", "--write-expected", path});
         EXPECT_EQ(r.exit_code, 2) << r.err;
         EXPECT_EQ(r.err, "vergence: error: --write-expected: " + message + "\n");
         EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
@@ -462,9 +475,9 @@ TEST(ReplayFiles, AnExpectedFileThatIsAFifoFailsBeforeTheRun) {
 // folder with a manifest of nothing, no output folder.
 TEST(RecordFailure, ARunThatFailsBeforeItsFirstFrameLeavesNoFolders) {
     const std::string dir = scratch_dir("record_failure");
-    const auto r = vergence({"record", "--out", dir + "/session", "--duration", "1", "--", "demo", "helicopter",
-                             "--size", "32x18", "--headless", "--out", dir + "/live", "--audio",
-                             dir + "/no/such/folder/a.wav"});
+    const auto r =
+        vergence({"record", "--out", dir + "/session", "--duration", "1", "--", "demo", "helicopter", "--size", "32x18",
+                  "--headless", "--out", dir + "/live", "--audio", dir + "/no/such/folder/a.wav"});
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("--audio"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/session"));
@@ -474,7 +487,8 @@ TEST(RecordFailure, ARunThatFailsBeforeItsFirstFrameLeavesNoFolders) {
 // The files of a folder, name -> bytes.
 std::map<std::string, std::string> folder_files(const std::string& dir) {
     std::map<std::string, std::string> out;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) out[e.path().filename().string()] = file_text(e.path().string());
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        out[e.path().filename().string()] = file_text(e.path().string());
     return out;
 }
 
@@ -486,13 +500,15 @@ std::map<std::string, std::string> folder_files(const std::string& dir) {
 TEST(RecordFailure, AnEarlierSessionSurvivesARunThatFails) {
     const std::string dir = scratch_dir("record_earlier");
     const std::string script = script_file(dir);
-    const auto first = vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--controller",
-                                 "sim:" + script, "--headless", "--no-render", "--frames", "30", "--out", dir + "/live"});
+    const auto first =
+        vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--controller", "sim:" + script,
+                  "--headless", "--no-render", "--frames", "30", "--out", dir + "/live"});
     ASSERT_EQ(first.exit_code, 0) << first.err;
     const auto earlier = folder_files(dir + "/session");
     ASSERT_TRUE(earlier.contains("controller.hid"));
-    const std::vector<std::string> record = {vergence_binary(), "record", "--out", dir + "/session", "--", "demo",
-                                             "helicopter", "--headless", "--frames", "10", "--size", "32x18"};
+    const std::vector<std::string> record = {
+        vergence_binary(), "record",   "--out", dir + "/session", "--",   "demo", "helicopter",
+        "--headless",      "--frames", "10",    "--size",         "32x18"};
     auto with = [&](std::vector<std::string> flags) {
         std::vector<std::string> a = record;
         a.insert(a.end(), flags.begin(), flags.end());
@@ -507,7 +523,9 @@ TEST(RecordFailure, AnEarlierSessionSurvivesARunThatFails) {
              {with({"--audio", dir + "/no/such/folder/a.wav", "--out", dir + "/o1"}), {}, "--audio"},
              {with({"--controller", "sim:" + dir + "/no-such-script", "--out", dir + "/o2"}), {}, "controller script"},
              {with({"--out", script}), {}, "output folder"},
-             {with({"--out", dir + "/o3"}), {{"LIBGL_DRIVERS_PATH", "/nonexistent"}, {"__EGL_VENDOR_LIBRARY_DIRS", "/nonexistent"}}, "OpenGL"}}) {
+             {with({"--out", dir + "/o3"}),
+              {{"LIBGL_DRIVERS_PATH", "/nonexistent"}, {"__EGL_VENDOR_LIBRARY_DIRS", "/nonexistent"}},
+              "OpenGL"}}) {
         SCOPED_TRACE(f.says);
         const auto r = run_process(f.argv, f.env);
         EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -556,9 +574,9 @@ TEST(ReplayFiles, StreamsThatDisagreeAreAnErrorNamingTheFileAndLine) {
 // recording carries the CAN stream, the description and the DBC, and replays pixel for pixel.
 TEST(CanSession, TheExampleWheelDrivesTheDemoAndReplaysIdentically) {
     const std::string dir = scratch_dir("can_session"), ex = source_dir() + "/examples/can/";
-    const auto rec = vergence({"record", "--out", dir + "/session", "--duration", "3", "--", "demo", "helicopter", "--can",
-                               ex + "wheel.json", "--can-log", ex + "drive.log", "--size", "96x54", "--no-frames",
-                               "--headless", "--out", dir + "/live"});
+    const auto rec = vergence({"record", "--out", dir + "/session", "--duration", "3", "--", "demo", "helicopter",
+                               "--can", ex + "wheel.json", "--can-log", ex + "drive.log", "--size", "96x54",
+                               "--no-frames", "--headless", "--out", dir + "/live"});
     ASSERT_EQ(rec.exit_code, 0) << rec.err;
     const json session = load(dir + "/session/session.json");
     ASSERT_EQ(session["devices"].size(), 2u);
@@ -568,8 +586,8 @@ TEST(CanSession, TheExampleWheelDrivesTheDemoAndReplaysIdentically) {
     EXPECT_TRUE(std::ifstream(dir + "/session/wheel.dbc").good());
     EXPECT_EQ(load(dir + "/session/can-device.json")["dbc"], "wheel.dbc");
 
-    const auto rp = vergence({"replay", dir + "/session", "--max-speed", "--write-expected", dir + "/expected.json", "--out",
-                              dir + "/replay"});
+    const auto rp = vergence({"replay", dir + "/session", "--max-speed", "--write-expected", dir + "/expected.json",
+                              "--out", dir + "/replay"});
     ASSERT_EQ(rp.exit_code, 0) << rp.err;
     const json live = load(dir + "/live/stats.json"), replay = load(dir + "/replay/stats.json");
     ASSERT_EQ(live["frame_hashes"].size(), 270u);
@@ -589,16 +607,16 @@ TEST(CanSession, TheExampleWheelDrivesTheDemoAndReplaysIdentically) {
     EXPECT_EQ(replay["per_frame"][0]["mode"], "anaglyph");
     EXPECT_EQ(replay["per_frame"].back()["mode"], "anaglyph-plain");
     // And the wheel moved the viewer: without it the last frame differs.
-    const auto still = vergence({"demo", "helicopter", "--frames", "270", "--size", "96x54", "--no-frames", "--headless",
-                                 "--out", dir + "/still"});
+    const auto still = vergence({"demo", "helicopter", "--frames", "270", "--size", "96x54", "--no-frames",
+                                 "--headless", "--out", dir + "/still"});
     ASSERT_EQ(still.exit_code, 0) << still.err;
     EXPECT_NE(load(dir + "/still/stats.json")["frame_hashes"].back(), live["frame_hashes"].back());
     EXPECT_EQ(load(dir + "/still/stats.json")["frame_hashes"][0], live["frame_hashes"][0]);
 }
 
 TEST(CanSession, ACanLogNeedsItsDevice) {
-    const auto r = vergence({"demo", "helicopter", "--can-log", source_dir() + "/examples/can/drive.log", "--frames", "1",
-                             "--no-render"});
+    const auto r = vergence(
+        {"demo", "helicopter", "--can-log", source_dir() + "/examples/can/drive.log", "--frames", "1", "--no-render"});
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("--can-log needs --can"), std::string::npos) << r.err;
 }
@@ -619,7 +637,8 @@ TEST(HandPath, ACutLastLineIsDroppedWithAWarning) {
     const auto r = vergence({"demo", "pick", "--hand", "sim:" + dir + "/hand.tum", "--tracker", "sim:still", "--frames",
                              "2", "--no-render", "--headless", "--out", dir + "/out"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("vergence: warning: " + dir + "/hand.tum:3: expected 8 numbers 't tx ty tz qx qy qz qw', got 3 "
+    EXPECT_NE(r.err.find("vergence: warning: " + dir +
+                         "/hand.tum:3: expected 8 numbers 't tx ty tz qx qy qz qw', got 3 "
                          "(the last line is cut short; it was dropped)"),
               std::string::npos)
         << r.err;
@@ -631,9 +650,26 @@ TEST(HandPath, ACutLastLineIsDroppedWithAWarning) {
 // world units per metre of tracking space; fixed steps are at 120 Hz, step k at k / 120 s.
 TEST(PickSession, TheExampleHandGrabsDragsAndDropsTheSameOnReplay) {
     const std::string dir = scratch_dir("pick_session"), ex = source_dir() + "/examples/interaction/";
-    const auto rec = vergence({"record", "--out", dir + "/session", "--duration", "6", "--", "demo", "pick", "--hand",
-                               "sim:" + ex + "hand.tum", "--controller", "sim:" + ex + "buttons.txt", "--tracker",
-                               "sim:still", "--size", "96x54", "--no-frames", "--headless", "--out", dir + "/live"});
+    const auto rec = vergence({"record",
+                               "--out",
+                               dir + "/session",
+                               "--duration",
+                               "6",
+                               "--",
+                               "demo",
+                               "pick",
+                               "--hand",
+                               "sim:" + ex + "hand.tum",
+                               "--controller",
+                               "sim:" + ex + "buttons.txt",
+                               "--tracker",
+                               "sim:still",
+                               "--size",
+                               "96x54",
+                               "--no-frames",
+                               "--headless",
+                               "--out",
+                               dir + "/live"});
     ASSERT_EQ(rec.exit_code, 0) << rec.err;
     EXPECT_TRUE(std::ifstream(dir + "/session/hand.tum").good());
     const auto rp = vergence({"replay", dir + "/session", "--max-speed", "--out", dir + "/replay"});

@@ -8,11 +8,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "tests/integration/gl_fixture.h"
 #include "runtime/render/compositor.h"
 #include "runtime/render/renderer.h"
 #include "runtime/scene/shapes.h"
 #include "stereo/rig.h"
+#include "tests/integration/gl_fixture.h"
 
 namespace vergence::test {
 namespace {

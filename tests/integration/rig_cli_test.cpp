@@ -47,8 +47,9 @@ TEST(RigCli, FieldsAreExactlyTheSpecifiedOnes) {
 TEST(RigCli, DeskScreenMatchesThreeJs) {
     const json j = rig({"--screen", "0.6,0.3375,0.65", "--ipd", "63", "--near", "0.05", "--far", "100"});
     // three.js 0.160.0 StereoCamera, eyeSep 0.063, focus 0.65, fov 2 atan(0.16875 / 0.65).
-    const double left_p[16] = {2.1666666666666665, 0, 0, 0, 0, 3.8518518518518512, 0, 0,
-                               0.105, 0, -1.0010005002501250, -1, 0, 0, -0.10005002501250625, 0};
+    const double left_p[16] = {
+        2.1666666666666665,   0, 0, 0, 0, 3.8518518518518512, 0, 0, 0.105, 0, -1.0010005002501250, -1, 0, 0,
+        -0.10005002501250625, 0};
     const double left_v[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.0315, 0, -0.65, 1};
     for (int i = 0; i < 16; ++i) {
         EXPECT_NEAR(j["eyes"][0]["projection"][i].get<double>(), left_p[i], 1e-12) << i;
@@ -75,8 +76,8 @@ TEST(RigCli, HeadAndConvergence) {
 }
 
 TEST(RigCli, HmdFieldOfViewInDegrees) {
-    const json j = rig({"--hmd", "--fov", "-50,40,45,-48", "--ipd", "64", "--head", "0,1.6,0", "--near",
-                        "0.1", "--far", "50"});
+    const json j =
+        rig({"--hmd", "--fov", "-50,40,45,-48", "--ipd", "64", "--head", "0,1.6,0", "--near", "0.1", "--far", "50"});
     auto rad = [](double d) { return d * std::numbers::pi / 180; };
     const double tl = std::tan(rad(-50)), tr = std::tan(rad(40)), tu = std::tan(rad(45)), td = std::tan(rad(-48));
     // xr_linear.h, OpenGL: column-major elements 0, 5, 8, 9, 10, 11, 14.

@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kRateHz = 90.0;                    // the demo's default display rate
+constexpr double kRateHz = 90.0;  // the demo's default display rate
 constexpr std::int64_t kCommandFrames = 900'000;  // --duration 10000 at 90 Hz: never reached
 
 json load(const std::string& path) {
@@ -39,9 +39,10 @@ std::string script_file(const std::string& dir) {
 }
 
 std::vector<std::string> record_command(const std::string& dir, const std::string& script, bool frames) {
-    std::vector<std::string> a = {vergence_binary(), "record", "--out", dir + "/session", "--duration", "10000", "--",
-                                  "demo", "helicopter", "--controller", "sim:" + script, "--size", "32x18",
-                                  "--headless", "--out", dir + "/live"};
+    std::vector<std::string> a = {vergence_binary(), "record", "--out", dir + "/session", "--duration",
+                                  "10000",           "--",     "demo",  "helicopter",     "--controller",
+                                  "sim:" + script,   "--size", "32x18", "--headless",     "--out",
+                                  dir + "/live"};
     if (!frames) a.push_back("--no-frames");
     return a;
 }
@@ -116,8 +117,8 @@ TEST_P(StoppedRun, ARecordingClosesAsAtItsEndAndReplaysTheFramesItRan) {
     EXPECT_LT(frames, kCommandFrames);
     EXPECT_EQ(stats["per_frame"].size(), static_cast<std::size_t>(frames));
     EXPECT_EQ(stats["stopped_by"], name());
-    EXPECT_NE(r.err.find("vergence: stopped by " + std::string(name()) + " at frame " + std::to_string(frames) + " of " +
-                         std::to_string(kCommandFrames)),
+    EXPECT_NE(r.err.find("vergence: stopped by " + std::string(name()) + " at frame " + std::to_string(frames) +
+                         " of " + std::to_string(kCommandFrames)),
               std::string::npos)
         << r.err;
     // Every frame that ran is there, complete, and nothing else; no file was left half written.
@@ -175,8 +176,8 @@ TEST_P(StoppedRun, ADemoWritesItsStatsAndLeavesNoPartialFrame) {
 // 12.6555...). Multiplied by 1e-9 those nanoseconds are the double printed 12.655555556000001.
 TEST(SessionEnd, TheDurationIsWrittenAsTheNanosecondItIs) {
     const std::string dir = scratch_dir("session_duration");
-    const auto r = vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--headless", "--no-render",
-                             "--frames", "1139", "--out", dir + "/live"});
+    const auto r = vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--headless",
+                             "--no-render", "--frames", "1139", "--out", dir + "/live"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(file_text(dir + "/session/session.json").find("\"duration_s\": 12.655555556,"), std::string::npos)
         << file_text(dir + "/session/session.json");
@@ -184,7 +185,9 @@ TEST(SessionEnd, TheDurationIsWrittenAsTheNanosecondItIs) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, StoppedRun, ::testing::Values(SIGINT, SIGTERM),
-                         [](const ::testing::TestParamInfo<int>& i) { return i.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+                         [](const ::testing::TestParamInfo<int>& i) {
+                             return i.param == SIGINT ? "SIGINT" : "SIGTERM";
+                         });
 
 // SIGKILL leaves session.json without its end (duration_s 0) and the command's frame count.
 // The replay finds where the streams end and replays the frames whose display time they
@@ -221,7 +224,8 @@ TEST(KilledRecording, ReplaysWhatItsStreamsHoldSaysWhereTheyEndAndStopsThere) {
     ASSERT_EQ(cut.exit_code, 0) << cut.err;
     char warning[160];
     std::snprintf(warning, sizeof warning,
-                  "vergence: warning: head.tum ends at %.3f s; the session was cut short: replaying %" PRId64 " frames\n",
+                  "vergence: warning: head.tum ends at %.3f s; the session was cut short: replaying %" PRId64
+                  " frames\n",
                   end_ns / 1e9, frames);
     const auto at = cut.err.find(warning);
     EXPECT_NE(at, std::string::npos) << cut.err;

@@ -7,10 +7,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "tests/integration/gl_fixture.h"
 #include "runtime/render/compositor.h"
 #include "runtime/render/renderer.h"
 #include "runtime/scene/shapes.h"
+#include "tests/integration/gl_fixture.h"
 
 namespace vergence::test {
 namespace {
@@ -67,8 +67,7 @@ TEST_F(Shading, DirectionalLightAndAmbient) {
     m.diffuse = {0.4f, 0.3f, 0.2f};
     add_square(s, 5, m);
     // c = ka * A + kd * L * (n . l), with n . l = 1.
-    expect_near(centre_pixel(s), {0.5 * 0.2 + 0.4 * 0.9, 0.5 * 0.1 + 0.3 * 0.8, 0.5 * 0.05 + 0.2 * 0.7},
-                "directional");
+    expect_near(centre_pixel(s), {0.5 * 0.2 + 0.4 * 0.9, 0.5 * 0.1 + 0.3 * 0.8, 0.5 * 0.05 + 0.2 * 0.7}, "directional");
     // Light arriving at 60 degrees from the normal: n . l = cos 60 = 0.5.
     Scene s2;
     s2.directional_lights = {{{std::sin(1.0471975512), 0, -std::cos(1.0471975512)}, {1, 1, 1}}};

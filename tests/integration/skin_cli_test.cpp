@@ -23,14 +23,16 @@ struct Case {
 
 std::vector<Case> cases() {
     // Clip indices as in the files: SimpleSkin's one unnamed clip; the Fox's Survey, Walk, Run.
-    const std::map<std::string, std::vector<std::string>> clips{{"SimpleSkin", {""}}, {"Fox", {"Survey", "Walk", "Run"}}};
+    const std::map<std::string, std::vector<std::string>> clips{{"SimpleSkin", {""}},
+                                                                {"Fox", {"Survey", "Walk", "Run"}}};
     std::vector<Case> out;
     const std::regex name(R"((SimpleSkin|Fox)\.clip(\d+)\.t([0-9.]+)\.json)");
     for (const auto& e : std::filesystem::directory_iterator(source_dir() + "/tests/data/gltf")) {
         std::smatch m;
         const std::string f = e.path().filename();
         if (!std::regex_match(f, m, name)) continue;
-        out.push_back({f, m[1].str() == "Fox" ? "Fox.glb" : "SimpleSkin.gltf", clips.at(m[1].str()).at(std::stoul(m[2].str())), m[3].str()});
+        out.push_back({f, m[1].str() == "Fox" ? "Fox.glb" : "SimpleSkin.gltf",
+                       clips.at(m[1].str()).at(std::stoul(m[2].str())), m[3].str()});
     }
     std::sort(out.begin(), out.end(), [](const Case& a, const Case& b) { return a.reference < b.reference; });
     return out;
@@ -88,10 +90,13 @@ TEST(SkinCli, ATimeBeforeTheFirstKeyIsTheFirstKeysPose) {
 
 TEST(SkinCli, DqsRunsAndStaysCloseToLbsOnTheFox) {
     const std::string fox = source_dir() + "/tests/data/gltf/Fox.glb";
-    const auto lbs = run_process({vergence_binary(), "skin", "--model", fox, "--clip", "Run", "--time", "0.3", "--json"});
-    const auto dqs = run_process({vergence_binary(), "skin", "--model", fox, "--clip", "Run", "--time", "0.3", "--method", "dqs", "--json"});
+    const auto lbs =
+        run_process({vergence_binary(), "skin", "--model", fox, "--clip", "Run", "--time", "0.3", "--json"});
+    const auto dqs = run_process(
+        {vergence_binary(), "skin", "--model", fox, "--clip", "Run", "--time", "0.3", "--method", "dqs", "--json"});
     ASSERT_EQ(dqs.exit_code, 0) << dqs.err;
-    const auto a = nlohmann::json::parse(lbs.out)["meshes"][0]["positions"], b = nlohmann::json::parse(dqs.out)["meshes"][0]["positions"];
+    const auto a = nlohmann::json::parse(lbs.out)["meshes"][0]["positions"],
+               b = nlohmann::json::parse(dqs.out)["meshes"][0]["positions"];
     ASSERT_EQ(a.size(), b.size());
     double worst = 0, any = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -99,7 +104,7 @@ TEST(SkinCli, DqsRunsAndStaysCloseToLbsOnTheFox) {
         worst = std::max(worst, d);
         any += d;
     }
-    EXPECT_GT(any, 0);      // the methods differ where joints blend...
+    EXPECT_GT(any, 0);  // the methods differ where joints blend...
     EXPECT_LT(worst, 5.0);  // ...by a little on a fox about 150 units long
 }
 
@@ -131,7 +136,8 @@ std::string write_triangle(const std::string& dir, const std::string& uri, bool 
     std::ofstream(model) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0, 1]}],
         "nodes": [{"mesh": 0, "skin": 0}, {"name": "bone", "translation": [0, 0, 2]}], "skins": [{"joints": [1]}],
         "meshes": [{"name": "tri", "primitives": [{"attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2}}]}],
-        "buffers": [{"uri": ")" << uri << R"(", "byteLength": 96}],
+        "buffers": [{"uri": ")"
+                         << uri << R"(", "byteLength": 96}],
         "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 12},
                         {"buffer": 0, "byteOffset": 48, "byteLength": 48}],
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
@@ -140,7 +146,9 @@ std::string write_triangle(const std::string& dir, const std::string& uri, bool 
     return model;
 }
 
-ProcessResult skin_at_0(const std::string& model) { return run_process({vergence_binary(), "skin", "--model", model, "--time", "0", "--json"}); }
+ProcessResult skin_at_0(const std::string& model) {
+    return run_process({vergence_binary(), "skin", "--model", model, "--time", "0", "--json"});
+}
 
 // --model was read with an ifstream: a directory aborted with an uncaught std::ios_failure,
 // a FIFO without a writer waited for ever.
@@ -165,7 +173,8 @@ TEST(SkinCli, AnUnreadableModelIsOneClearLine) {
     std::vector<std::string> args{vergence_binary(), "skin", "--model", model, "--time", "0"};
     if (::geteuid() == 0) {
         // Root reads mode-0 files: run as nobody instead (util-linux's setpriv).
-        if (::access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "running as root without setpriv: no unreadable file to test";
+        if (::access("/usr/bin/setpriv", X_OK) != 0)
+            GTEST_SKIP() << "running as root without setpriv: no unreadable file to test";
         args.insert(args.begin(), {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"});
     }
     const auto r = run_process(args);
@@ -194,7 +203,8 @@ TEST(SkinCli, TheFilesAModelNamesAreReadWithTheSameChecks) {
     ASSERT_EQ(::mkfifo((dir + "/pipe.bin").c_str(), 0600), 0);
     refuses(dir, "sub", "cannot read " + dir + "/sub: it is a directory, not a regular file");
     refuses(dir, "pipe.bin", "cannot read " + dir + "/pipe.bin: it is a FIFO, not a regular file");
-    refuses(dir, "missing.bin", "cannot read " + dir + "/missing.bin: No such file or directory (a file the model names)");
+    refuses(dir, "missing.bin",
+            "cannot read " + dir + "/missing.bin: No such file or directory (a file the model names)");
     // Out of the model's folder with ../: allowed, and checked the same way.
     const std::string inner = dir + "/sub";
     write_triangle(dir, "up.bin");
@@ -213,7 +223,8 @@ TEST(SkinCli, DeepNestingIsAnErrorNotACrash) {
     std::ofstream(dir + "/deep.gltf") << json;
     auto r = skin_at_0(dir + "/deep.gltf");
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.err, "vergence: error: " + dir + "/deep.gltf:1:" + std::to_string(prefix.size() + 256) + ": JSON nested deeper than 256 levels\n");
+    EXPECT_EQ(r.err, "vergence: error: " + dir + "/deep.gltf:1:" + std::to_string(prefix.size() + 256) +
+                         ": JSON nested deeper than 256 levels\n");
     // A .glb: 12-byte header, then the JSON chunk's length and type, then its bytes.
     std::string chunk = json;
     chunk.resize((chunk.size() + 3) / 4 * 4, ' ');

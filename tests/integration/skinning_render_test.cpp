@@ -83,8 +83,7 @@ TEST_F(SkinningRender, GpuAndCpuSkinningDrawTheSameFox) {
     EXPECT_LE(off, covered / 200);
     // The texture reached the picture: the fox's fur is orange (red well above blue).
     std::size_t orange = 0;
-    for (std::size_t p = 0; p < a.rgba.size(); p += 4)
-        orange += a.rgba[p] > 60 && a.rgba[p] > a.rgba[p + 2] + 40;
+    for (std::size_t p = 0; p < a.rgba.size(); p += 4) orange += a.rgba[p] > 60 && a.rgba[p] > a.rgba[p + 2] + 40;
     EXPECT_GT(orange, covered / 4);
 }
 
@@ -95,11 +94,13 @@ TEST_F(SkinningRender, GpuAndCpuSkinningDrawTheSameFox) {
 struct Sheet {
     std::shared_ptr<Mesh> mesh = std::make_shared<Mesh>();
     SkinData rest;
-    std::vector<glm::mat4> joints{
-        glm::mat4(1.0f),
-        glm::translate(glm::mat4(1.0f), {0.25f, 0, 0}) * glm::rotate(glm::mat4(1.0f), glm::radians(15.0f), glm::vec3(0, 0, 1)),
-        glm::translate(glm::mat4(1.0f), {0, 0.25f, 0}) * glm::rotate(glm::mat4(1.0f), glm::radians(-10.0f), glm::vec3(0, 0, 1)),
-        glm::translate(glm::mat4(1.0f), {-0.1f, -0.2f, 0}) * glm::rotate(glm::mat4(1.0f), glm::radians(30.0f), glm::vec3(0, 0, 1))};
+    std::vector<glm::mat4> joints{glm::mat4(1.0f),
+                                  glm::translate(glm::mat4(1.0f), {0.25f, 0, 0}) *
+                                      glm::rotate(glm::mat4(1.0f), glm::radians(15.0f), glm::vec3(0, 0, 1)),
+                                  glm::translate(glm::mat4(1.0f), {0, 0.25f, 0}) *
+                                      glm::rotate(glm::mat4(1.0f), glm::radians(-10.0f), glm::vec3(0, 0, 1)),
+                                  glm::translate(glm::mat4(1.0f), {-0.1f, -0.2f, 0}) *
+                                      glm::rotate(glm::mat4(1.0f), glm::radians(30.0f), glm::vec3(0, 0, 1))};
 
     Sheet() {
         constexpr int kN = 33;
@@ -143,7 +144,8 @@ TEST_F(SkinningRender, GpuAndCpuSkinningAgreeWhereEveryVertexHasFourInfluences) 
     gpu_mesh->weights = sheet.rest.weights[0];
     // The CPU's sheet: the skinned vertices.
     auto cpu_mesh = std::make_shared<Mesh>(*sheet.mesh);
-    for (std::size_t v = 0; v < cpu_mesh->vertices.size(); ++v) cpu_mesh->vertices[v].position = cpu_vertices.positions[v];
+    for (std::size_t v = 0; v < cpu_mesh->vertices.size(); ++v)
+        cpu_mesh->vertices[v].position = cpu_vertices.positions[v];
     Scene gpu_scene, cpu_scene;
     Shape* gpu = gpu_scene.root().add(std::make_unique<Shape>("sheet", gpu_mesh, m));
     gpu->set_joints(std::make_shared<const std::vector<glm::mat4>>(sheet.joints));

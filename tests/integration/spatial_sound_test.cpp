@@ -19,11 +19,11 @@ using namespace runtime;
 
 TEST(SpatialSound, TableGainIsPiecewiseLinearAndClamped) {
     const std::vector<glm::dvec2> t = {{1, 1}, {5, 0.5}, {10, 0}};
-    EXPECT_DOUBLE_EQ(table_gain(t, 0.5), 1.0);   // nearer than the first distance
-    EXPECT_DOUBLE_EQ(table_gain(t, 3), 0.75);    // halfway from 1 to 5
+    EXPECT_DOUBLE_EQ(table_gain(t, 0.5), 1.0);  // nearer than the first distance
+    EXPECT_DOUBLE_EQ(table_gain(t, 3), 0.75);  // halfway from 1 to 5
     EXPECT_DOUBLE_EQ(table_gain(t, 7.5), 0.25);  // halfway from 5 to 10
-    EXPECT_DOUBLE_EQ(table_gain(t, 20), 0.0);    // beyond the last
-    EXPECT_DOUBLE_EQ(table_gain({}, 20), 1.0);   // no table: no attenuation
+    EXPECT_DOUBLE_EQ(table_gain(t, 20), 0.0);  // beyond the last
+    EXPECT_DOUBLE_EQ(table_gain({}, 20), 1.0);  // no table: no attenuation
 }
 
 TEST(SpatialSound, OpenAlDistanceModels) {
@@ -39,7 +39,8 @@ TEST(SpatialSound, OpenAlDistanceModels) {
 
 std::shared_ptr<const std::vector<float>> tone() {
     auto v = std::make_shared<std::vector<float>>(48000);
-    for (std::size_t i = 0; i < v->size(); ++i) (*v)[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * 1000 * i / 48000.0));
+    for (std::size_t i = 0; i < v->size(); ++i)
+        (*v)[i] = static_cast<float>(0.5 * std::sin(2 * M_PI * 1000 * i / 48000.0));
     return v;
 }
 
@@ -121,14 +122,13 @@ TEST(SpatialSound, WavWriterStreamsAndFillsTheHeaderAtTheEnd) {
     std::ifstream in(path, std::ios::binary);
     const std::vector<unsigned char> got{std::istreambuf_iterator<char>(in), {}};
     const std::vector<unsigned char> want = {
-        'R', 'I', 'F', 'F', 44, 0, 0, 0, 'W', 'A', 'V', 'E', 'f', 'm', 't', ' ', 16, 0, 0, 0,
-        1, 0, 2, 0,                     // PCM, two channels
-        0x80, 0xBB, 0, 0,               // 48000 Hz
-        0x00, 0xEE, 0x02, 0,            // 192000 bytes per second
-        4, 0, 16, 0,                    // 4 bytes per frame, 16 bits
-        'd', 'a', 't', 'a', 8, 0, 0, 0,
-        0x00, 0x40, 0x00, 0xC0,         // 16384, -16384
-        0xFF, 0x7F, 0x01, 0x80};        // 32767, -32767
+        'R',  'I',  'F',  'F', 44, 0, 0, 0, 'W',  'A',  'V',  'E',
+        'f',  'm',  't',  ' ', 16, 0, 0, 0, 1,    0,    2,    0,  // PCM, two channels
+        0x80, 0xBB, 0,    0,  // 48000 Hz
+        0x00, 0xEE, 0x02, 0,  // 192000 bytes per second
+        4,    0,    16,   0,  // 4 bytes per frame, 16 bits
+        'd',  'a',  't',  'a', 8,  0, 0, 0, 0x00, 0x40, 0x00, 0xC0,  // 16384, -16384
+        0xFF, 0x7F, 0x01, 0x80};  // 32767, -32767
     EXPECT_EQ(got, want);
 }
 
@@ -141,8 +141,8 @@ TEST(SpatialSound, DemoWritesTheRunsAudio) {
         return std::vector<char>(std::istreambuf_iterator<char>(in), {});
     };
     for (const char* name : {"a.wav", "b.wav"}) {
-        const auto r = run_process({vergence_binary(), "demo", "helicopter", "--headless", "--frames", "90", "--size", "64x36",
-                                    "--no-frames", "--out", dir + "/out", "--audio", dir + "/" + name});
+        const auto r = run_process({vergence_binary(), "demo", "helicopter", "--headless", "--frames", "90", "--size",
+                                    "64x36", "--no-frames", "--out", dir + "/out", "--audio", dir + "/" + name});
         ASSERT_EQ(r.exit_code, 0) << r.err;
     }
     const auto a = read(dir + "/a.wav"), b = read(dir + "/b.wav");
@@ -152,13 +152,14 @@ TEST(SpatialSound, DemoWritesTheRunsAudio) {
     EXPECT_EQ(a, b);
     long loud = 0;
     for (std::size_t i = 44; i + 1 < a.size(); i += 2) {
-        const auto v = static_cast<std::int16_t>(static_cast<unsigned char>(a[i]) | static_cast<unsigned char>(a[i + 1]) << 8);
+        const auto v =
+            static_cast<std::int16_t>(static_cast<unsigned char>(a[i]) | static_cast<unsigned char>(a[i + 1]) << 8);
         loud += std::abs(v) > 1000;
     }
     EXPECT_GT(loud, 1000);
     // A file that cannot be written is said before the run.
-    const auto bad = run_process({vergence_binary(), "demo", "helicopter", "--headless", "--frames", "2", "--size", "32x18",
-                                  "--out", dir + "/bad", "--audio", dir + "/no/such/dir/x.wav"});
+    const auto bad = run_process({vergence_binary(), "demo", "helicopter", "--headless", "--frames", "2", "--size",
+                                  "32x18", "--out", dir + "/bad", "--audio", dir + "/no/such/dir/x.wav"});
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.err.find("no/such/dir does not exist; create it first"), std::string::npos) << bad.err;
 }

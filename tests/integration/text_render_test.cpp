@@ -28,7 +28,8 @@ TEST_F(Text, ARenderedLabelFillsItsLayoutBox) {
         EXPECT_GT(label->height, 0);
         Scene scene;
         scene.background = {0, 0, 0};
-        add_label(*scene.root().add(std::make_unique<Transform>("at", glm::translate(glm::dmat4(1), glm::dvec3(0.3, -0.2, -6)))),
+        add_label(*scene.root().add(
+                      std::make_unique<Transform>("at", glm::translate(glm::dmat4(1), glm::dvec3(0.3, -0.2, -6)))),
                   text, *label);
         constexpr stereo::Extent kSize{400, 200};
         auto renderer = Renderer::create();

@@ -20,9 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-bool have(const char* tool) {
-    return run_process({"sh", "-c", std::string("command -v ") + tool}).exit_code == 0;
-}
+bool have(const char* tool) { return run_process({"sh", "-c", std::string("command -v ") + tool}).exit_code == 0; }
 
 class Window : public ::testing::Test {
 protected:
@@ -40,15 +38,19 @@ protected:
     // returns the process result.
     static ProcessResult drive(const std::string& scene, const std::string& args, const std::string& dir,
                                const std::string& actions, json& stats) {
-        const std::string script =
-            "\"$VERGENCE\" demo " + scene + " --window " + args + " --out " + dir + " & pid=$!\n"
-            "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: " + scene + "' | head -n 1)\n"
-            "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
-            "xdotool windowfocus --sync \"$wid\" 2>/dev/null || true\n"
-            "sleep 0.5\n" + actions + "\n"
-            "sleep 0.3\n"
-            "xdotool key --window \"$wid\" Escape\n"
-            "wait $pid\n";
+        const std::string script = "\"$VERGENCE\" demo " + scene + " --window " + args + " --out " + dir +
+                                   " & pid=$!\n"
+                                   "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: " +
+                                   scene +
+                                   "' | head -n 1)\n"
+                                   "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
+                                   "xdotool windowfocus --sync \"$wid\" 2>/dev/null || true\n"
+                                   "sleep 0.5\n" +
+                                   actions +
+                                   "\n"
+                                   "sleep 0.3\n"
+                                   "xdotool key --window \"$wid\" Escape\n"
+                                   "wait $pid\n";
         const auto r = under_xvfb(script);
         if (r.exit_code == 0) {
             std::ifstream in(dir + "/stats.json");
@@ -96,10 +98,11 @@ TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
     // ] ] ] (IPD +3 mm), - (convergence 10 % nearer), m (next output mode), f (next fog
     // mode), then Escape.
     json s;
-    const auto r = drive("helicopter", "--tracker sim:still --size 320x180 --frames 3000", dir,
-                         "for k in bracketright bracketright bracketright minus m f; do xdotool key --window \"$wid\" $k; "
-                         "sleep 0.15; done",
-                         s);
+    const auto r =
+        drive("helicopter", "--tracker sim:still --size 320x180 --frames 3000", dir,
+              "for k in bracketright bracketright bracketright minus m f; do xdotool key --window \"$wid\" $k; "
+              "sleep 0.15; done",
+              s);
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     const auto& frames = s["per_frame"];
     ASSERT_GT(frames.size(), 2u);
@@ -127,12 +130,13 @@ TEST_F(Window, MouseDragsTranslateRotateAndZoomInEveryHalf) {
     // 0.04): seen from the eye through the screen at pixel (74, 132) of an eye image, so
     // (394, 132) in the right half.
     json s;
-    const auto r = drive("pick", "--stereo side-by-side --tracker sim:still --size 320x180 --frames 5000", dir,
-                         "m() { xdotool mousemove --window \"$wid\" $1 $2; sleep 0.2; }\n"
-                         "m 394 132; xdotool mousedown 3; sleep 0.2; m 414 132; m 434 132; xdotool mouseup 3; sleep 0.2\n"
-                         "xdotool mousedown 1; sleep 0.2; m 444 132; xdotool mouseup 1; sleep 0.2\n"
-                         "xdotool mousedown 2; sleep 0.2; m 444 157; xdotool mouseup 2",
-                         s);
+    const auto r =
+        drive("pick", "--stereo side-by-side --tracker sim:still --size 320x180 --frames 5000", dir,
+              "m() { xdotool mousemove --window \"$wid\" $1 $2; sleep 0.2; }\n"
+              "m 394 132; xdotool mousedown 3; sleep 0.2; m 414 132; m 434 132; xdotool mouseup 3; sleep 0.2\n"
+              "xdotool mousedown 1; sleep 0.2; m 444 132; xdotool mouseup 1; sleep 0.2\n"
+              "xdotool mousedown 2; sleep 0.2; m 444 157; xdotool mouseup 2",
+              s);
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     ASSERT_TRUE(s.contains("interaction")) << r.out;
     const json& ev = s["interaction"]["events"];

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <sstream>
 #include <thread>
@@ -49,7 +49,8 @@ struct Vcan {
 };
 
 std::int64_t realtime_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
 }
 
 // candump -L lines: "(sec.usec) iface frame".
@@ -109,7 +110,8 @@ struct WheelRuntime {
         config->interface = iface;
         const DeviceDescriptor d = config->descriptor();
         hub.add_driver(std::make_unique<CanDriver>(std::move(*config), clock));
-        hub.add_source(std::make_unique<SocketCanSource>(std::vector{d}, clock, SocketCanOptions{}, 20 * kNanosPerMilli));
+        hub.add_source(
+            std::make_unique<SocketCanSource>(std::vector{d}, clock, SocketCanOptions{}, 20 * kNanosPerMilli));
         hub.set_sample_listener([this](DeviceHandle, const Sample& s) { samples.push_back(s); });
     }
     template <class F>
@@ -160,7 +162,8 @@ LoadRun run_load(const std::function<void()>& generate) {
     std::remove("/tmp/candump.pid");
     const std::size_t receivers = raw_receivers_of_all("vcan0");
     std::thread candump([&] {
-        test::run_process({"sh", "-c", "candump -L -r 8388608 vcan0 > /tmp/dump.log & echo $! > /tmp/candump.pid; wait $!"});
+        test::run_process(
+            {"sh", "-c", "candump -L -r 8388608 vcan0 > /tmp/dump.log & echo $! > /tmp/candump.pid; wait $!"});
         std::ifstream in("/tmp/dump.log");
         run.dumped = parse_dump(std::string(std::istreambuf_iterator<char>(in), {}));
     });
@@ -211,12 +214,11 @@ TEST(LaneCan, CangenTrafficIsReadCompletelyInCandumpOrder) {
     Vcan v("vcan0");
     // Bursts of 32 frames 1 ms apart for 4 s, incrementing ids and data: as fast as cangen
     // manages under TCG (its sleeps overrun, by how much depends on the host's load).
-    const LoadRun run = run_load(
-        [] {
-            const auto gen = test::run_process({"timeout", "-s", "INT", "4", "cangen", "vcan0", "-g", "1", "-c", "32", "-I", "i",
-                                                "-L", "8", "-D", "i", "-p", "100"});
-            EXPECT_TRUE(gen.exit_code == 0 || gen.exit_code == 124) << gen.exit_code << " " << gen.err;
-        });
+    const LoadRun run = run_load([] {
+        const auto gen = test::run_process({"timeout", "-s", "INT", "4", "cangen", "vcan0", "-g", "1", "-c", "32", "-I",
+                                            "i", "-L", "8", "-D", "i", "-p", "100"});
+        EXPECT_TRUE(gen.exit_code == 0 || gen.exit_code == 124) << gen.exit_code << " " << gen.err;
+    });
     expect_same_as_candump(run);
     // cangen's incrementing data (-D i): the first byte counts up by one each frame.
     for (std::size_t i = 1; i < run.got.size(); ++i)
@@ -245,11 +247,10 @@ TEST(LaneCan, EightAndAHalfThousandFramesASecondForElevenSecondsLoseNothing) {
             log << line;
         }
     }
-    const LoadRun run = run_load(
-        [] {
-            const auto play = test::run_process({"canplayer", "-I", "/tmp/pace.log"});
-            EXPECT_EQ(play.exit_code, 0) << play.err;
-        });
+    const LoadRun run = run_load([] {
+        const auto play = test::run_process({"canplayer", "-I", "/tmp/pace.log"});
+        EXPECT_EQ(play.exit_code, 0) << play.err;
+    });
     expect_same_as_candump(run);
     ASSERT_EQ(run.got.size(), static_cast<std::size_t>(kFrames));
     // Every frame of the log exactly once. Their order is the kernel's, which candump saw too
@@ -269,8 +270,10 @@ TEST(LaneCan, EightAndAHalfThousandFramesASecondForElevenSecondsLoseNothing) {
     }
     double seconds = 0;
     const double rate = rate_of(run, &seconds);
-    std::printf("canplayer load: %d frames in %.2f s (%.0f frames/s), none lost, each with candump's timestamp, "
-                "%d not in the log's order\n", kFrames, seconds, rate, out_of_order);
+    std::printf(
+        "canplayer load: %d frames in %.2f s (%.0f frames/s), none lost, each with candump's timestamp, "
+        "%d not in the log's order\n",
+        kFrames, seconds, rate, out_of_order);
     // The issue asks for 8,000 frames/s. Under QEMU's emulation canplayer, candump and this
     // reader together sustain 5,800 to 9,200 frames/s from run to run on this machine kind
     // (8,331 to 8,502 in most clean-clone runs; 7,357, 7,639 and 5,809 in others), so the
@@ -287,7 +290,8 @@ TEST(LaneCan, ClassicFdRemoteAndErrorFramesWithKernelTimestamps) {
     auto t = SocketCanTransport::open("vcan0", clock);
     ASSERT_TRUE(t) << t.error().message;
     EXPECT_TRUE((*t)->fd_capable());
-    for (const char* f : {"123#DEADBEEF", "456##3112233445566778899AABBCC", "1ABCDEF0#11", "123#R4", "20000040#0000000000000000"})
+    for (const char* f :
+         {"123#DEADBEEF", "456##3112233445566778899AABBCC", "1ABCDEF0#11", "123#R4", "20000040#0000000000000000"})
         ASSERT_EQ(sh(std::string("cansend vcan0 ") + f), 0) << f;
     std::vector<CanFrame> got;
     for (int i = 0; i < 50 && got.size() < 5; ++i) {
@@ -376,17 +380,19 @@ TEST(LaneCan, CanplayerDrivesTheExampleWheel) {
     ASSERT_TRUE(rt.until([&] { return rt.wheel.connected(); })) << rt.all_messages();
     EXPECT_EQ(rt.hub.devices().at(0).driver, "can-dbc");
     // drive.log: 1,600 frames, played without its timestamps, 1 ms apart.
-    const auto play = test::run_process({"canplayer", "-I", test::source_dir() + "/examples/can/drive.log", "-t", "-g", "1"});
+    const auto play =
+        test::run_process({"canplayer", "-I", test::source_dir() + "/examples/can/drive.log", "-t", "-g", "1"});
     ASSERT_EQ(play.exit_code, 0) << play.err;
     ASSERT_TRUE(rt.until([&] { return rt.count("frame") >= 1600; }, 10 * kNanosPerSecond))
-        << rt.count("frame") << " frames\n" << rt.all_messages();
+        << rt.count("frame") << " frames\n"
+        << rt.all_messages();
     EXPECT_EQ(rt.count("frame"), 1600u);
     // The log's last WheelState (examples/can/make_drive_log.py, k = 799, t = 7.99 s): the
     // angle 90 sin(2 pi t / 8) in steps of 0.1 degree, onto [-450, 450] -> [-1, 1].
     const double raw = std::round(90.0 * std::sin(2 * M_PI * 7.99 / 8.0) / 0.1);
     EXPECT_NEAR(rt.wheel.axis("steering").value(), (raw * 0.1 + 450.0) / 900.0 * 2 - 1, 1e-12);
     EXPECT_NEAR(rt.wheel.axis("brake").value(), 0.8, 1e-12);  // 80 % from 6.5 s on
-    EXPECT_EQ(rt.wheel.axis("throttle").value(), 0.0);       // released at 6 s
+    EXPECT_EQ(rt.wheel.axis("throttle").value(), 0.0);  // released at 6 s
     // The right paddle went down once (2.0 s to 2.1 s) and up again.
     std::vector<double> presses;
     for (const Sample& s : rt.samples)
@@ -401,7 +407,9 @@ TEST(LaneCan, OutputFramesAppearInCandumpAtTheCycleTime) {
     ASSERT_TRUE(rt.until([&] { return rt.wheel.connected(); })) << rt.all_messages();
     ASSERT_TRUE(rt.hub.set_output(rt.wheel.handle(), "torque", -3.5));
     test::ProcessResult dump;
-    std::thread candump([&] { dump = test::run_process({"timeout", "20", "candump", "-L", "-n", "21", "vcan0,200:7FF"}); });
+    std::thread candump([&] {
+        dump = test::run_process({"timeout", "20", "candump", "-L", "-n", "21", "vcan0,200:7FF"});
+    });
     candump.join();  // the device's reader thread sends them; nothing else to do meanwhile
     const auto lines = parse_dump(dump.out);
     ASSERT_EQ(lines.size(), 21u) << dump.err;
@@ -422,7 +430,9 @@ TEST(LaneCan, OutputFramesAppearInCandumpAtTheCycleTime) {
     // 20 ms each gap comes depends on the host's load under TCG (a median of 22.2 ms at a
     // load average of 16 on 2 cores), so the median is printed, not asserted.
     constexpr double kCycleMs = 20.0;
-    auto ms_between = [&](std::size_t i, std::size_t j) { return static_cast<double>(lines[j].usec - lines[i].usec) / 1000.0; };
+    auto ms_between = [&](std::size_t i, std::size_t j) {
+        return static_cast<double>(lines[j].usec - lines[i].usec) / 1000.0;
+    };
     for (std::size_t i = 0; i < lines.size(); ++i)
         for (std::size_t j = i + 2; j < lines.size(); ++j)
             EXPECT_GT(ms_between(i, j), static_cast<double>(j - i - 2) * kCycleMs) << "frames " << i << " and " << j;
@@ -438,20 +448,25 @@ TEST(LaneCan, ErrorFramesAndSilenceBecomeTheDeviceStatus) {
     WheelRuntime rt("vcan0");
     ASSERT_TRUE(rt.until([&] { return rt.wheel.connected(); })) << rt.all_messages();
     // Nothing on the bus: stale after three cycle times (30 ms).
-    ASSERT_TRUE(rt.until([&] { return rt.wheel.status() == "stale: no WheelState for more than 30 ms"; }, 2 * kNanosPerSecond))
+    ASSERT_TRUE(
+        rt.until([&] { return rt.wheel.status() == "stale: no WheelState for more than 30 ms"; }, 2 * kNanosPerSecond))
         << rt.wheel.status();
     auto said = [&](const std::string& what) {
-        return std::any_of(rt.messages.begin(), rt.messages.end(), [&](const std::string& m) { return m.find(what) != std::string::npos; });
+        return std::any_of(rt.messages.begin(), rt.messages.end(),
+                           [&](const std::string& m) { return m.find(what) != std::string::npos; });
     };
     // Both messages once: recovered (and stale again 30 ms later, as nothing follows).
     // (canplayer -t sends them back to back; two cansends can be 30 ms apart under TCG.)
-    ASSERT_EQ(sh("printf '(0.000000) vcan0 100#0000000000000000\\n(0.000000) vcan0 101#0000000000000000\\n' | canplayer -t"), 0);
+    ASSERT_EQ(
+        sh("printf '(0.000000) vcan0 100#0000000000000000\\n(0.000000) vcan0 101#0000000000000000\\n' | canplayer -t"),
+        0);
     ASSERT_TRUE(rt.until([&] { return said("recovered (was stale"); }, 2 * kNanosPerSecond)) << rt.all_messages();
     ASSERT_EQ(sh("cansend vcan0 20000040#0000000000000000"), 0);
     // Bus-off, while silent too.
     ASSERT_TRUE(rt.until([&] { return rt.wheel.status() == "bus-off, stale: no WheelState for more than 30 ms"; },
                          2 * kNanosPerSecond))
-        << rt.wheel.status() << "\n" << rt.all_messages();
+        << rt.wheel.status() << "\n"
+        << rt.all_messages();
     ASSERT_EQ(sh("cansend vcan0 20000002#0300000000000000"), 0);  // lost arbitration at bit 3
     ASSERT_TRUE(rt.until([&] { return said("CAN error frame: lost arbitration at bit 3"); }, 2 * kNanosPerSecond))
         << rt.all_messages();
@@ -464,7 +479,8 @@ TEST(LaneCan, AnInterfaceDeletedAndRecreatedWhileReadingIsRebound) {
     ASSERT_TRUE(rt.until([&] { return rt.wheel.connected(); })) << rt.all_messages();
     // SteeringAngle 45.0 deg = raw 450 = 0x01C2 (C2 01) -> 0.1.
     ASSERT_EQ(sh("cansend vcan0 100#C201000000000000"), 0);
-    ASSERT_TRUE(rt.until([&] { return rt.wheel.axis("steering") && std::abs(*rt.wheel.axis("steering") - 0.1) < 1e-12; }));
+    ASSERT_TRUE(
+        rt.until([&] { return rt.wheel.axis("steering") && std::abs(*rt.wheel.axis("steering") - 0.1) < 1e-12; }));
     const auto binds = rt.wheel.binds();
     v.reset();  // ip link del vcan0, while the reader thread waits in poll
     ASSERT_TRUE(rt.until([&] { return !rt.wheel.connected(); }, 5 * kNanosPerSecond)) << rt.all_messages();
@@ -484,7 +500,8 @@ TEST(LaneCan, CanDecodeDecodesLiveTraffic) {
     const std::size_t receivers = raw_receivers_of_all("vcan0");
     std::thread decode([&] {
         r = test::run_process({"timeout", "20", test::vergence_binary(), "can-decode", "--dbc",
-                               test::source_dir() + "/tests/data/can/motohawk.dbc", "--iface", "vcan0", "--json", "--count", "2"});
+                               test::source_dir() + "/tests/data/can/motohawk.dbc", "--iface", "vcan0", "--json",
+                               "--count", "2"});
     });
     wait_for_reader("vcan0", receivers, "can-decode");
     ASSERT_EQ(sh("cansend vcan0 1F0#C006E00000000000 && cansend vcan0 7FF#01"), 0);

@@ -10,8 +10,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -38,7 +38,6 @@ namespace vergence {
 namespace {
 
 using namespace devices;
-
 
 std::vector<std::uint8_t> file_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -202,12 +201,12 @@ TEST(LaneHid, DualShock4LayoutThroughTheKernel) {
     EXPECT_EQ(rt.hub.devices()[0].driver, "sony-dualshock4");
     std::vector<std::uint8_t> r(64, 0);
     r[0] = 0x01;
-    r[1] = 255;   // left x
+    r[1] = 255;  // left x
     r[2] = 128;
     r[3] = r[4] = 128;
     r[5] = 0x08 | 0x40;  // hat centred, circle
-    r[9] = 255;          // R2
-    r[22] = 0x20;        // accel y = 8192
+    r[9] = 255;  // R2
+    r[22] = 0x20;  // accel y = 8192
     sims::HidGadgetPeer peer(pad.hidg, {{0, r}}, rt.clock);
     ASSERT_TRUE(peer.start(rt.clock.now()));
     DeviceProxy& p = rt.hub.proxy({"", "", "controller"});
@@ -327,7 +326,8 @@ TEST(LaneUhid, ADualShock4RecordingThroughHidSonyAndHidraw) {
     d.descriptor = file_bytes(test::source_dir() + "/tests/data/hid/PS4ControllerUSB.rdesc.bin");
     std::vector<std::uint8_t> cal(37, 0);
     cal[0] = 0x02;
-    const std::int16_t v[] = {0, 0, 0, 8000, -8000, 8000, -8000, 8000, -8000, 500, 500, 8192, -8192, 8192, -8192, 8192, -8192};
+    const std::int16_t v[] = {0,   0,   0,    8000,  -8000, 8000,  -8000, 8000, -8000,
+                              500, 500, 8192, -8192, 8192,  -8192, 8192,  -8192};
     std::memcpy(&cal[1], v, sizeof v);
     d.features[0x02] = cal;
     d.features[0x81] = {0x81, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66};
@@ -411,7 +411,7 @@ TEST(LaneUsb, Xbox360PadThroughLibusbWithRumbleLedAndReplug) {
     DeviceProxy& p = rt.hub.proxy({"", "", "controller"});
     ASSERT_TRUE(rt.until([&] { return p.button("a") && p.button("start"); })) << rt.all_messages();
     EXPECT_NEAR(p.axis("left x").value(), 29000.0 / 32767, 1e-9);
-    EXPECT_NEAR(p.axis("left y").value(), 1.0, 1e-9);       // -32767 sent: down
+    EXPECT_NEAR(p.axis("left y").value(), 1.0, 1e-9);  // -32767 sent: down
     EXPECT_NEAR(p.axis("right y").value(), -16384.0 / 32767, 1e-9);
     EXPECT_NEAR(p.axis("lt").value(), 232.0 / 255, 1e-9);
     EXPECT_EQ(p.axis("rt").value(), 1.0);
@@ -460,7 +460,8 @@ std::string udev_tags(const std::string& node) {
 TEST(LaneUdev, TheRuleTagsControllersForTheSeatAndNotKeyboards) {
     REQUIRE_LANE();
     ASSERT_EQ(test::run_process({"mkdir", "-p", "/run/udev/rules.d"}).exit_code, 0);
-    ASSERT_EQ(test::run_process({"cp", test::source_dir() + "/udev/70-vergence.rules", "/run/udev/rules.d/"}).exit_code, 0);
+    ASSERT_EQ(test::run_process({"cp", test::source_dir() + "/udev/70-vergence.rules", "/run/udev/rules.d/"}).exit_code,
+              0);
     ASSERT_EQ(test::run_process({"udevadm", "control", "--reload"}).exit_code, 0);
     auto node_of = [](const std::string& name) {
         // The hidraw node whose HID device carries this gadget's product name.

@@ -25,7 +25,7 @@ namespace {
 struct Spawned {
     pid_t pid = -1;
     int out = -1, err = -1;  // the read ends of its stdout and stderr
-    std::string error;       // why it could not start
+    std::string error;  // why it could not start
 };
 
 Spawned spawn(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env) {
@@ -46,8 +46,7 @@ Spawned spawn(const std::vector<std::string>& argv, const std::map<std::string, 
     args.push_back(nullptr);
 
     int out_pipe[2], err_pipe[2];
-    if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
-        throw std::runtime_error("pipe failed");
+    if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, out_pipe[1], 1);
@@ -112,16 +111,14 @@ void collect(int out, int err, ProcessResult& r) {
 
 void reap(pid_t pid, ProcessResult& r) {
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
 }
 
 }  // namespace
 
-ProcessResult run_process(const std::vector<std::string>& argv,
-                          const std::map<std::string, std::string>& env) {
+ProcessResult run_process(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env) {
     ProcessResult r;
     const Spawned p = spawn(argv, env);
     if (p.pid < 0) {

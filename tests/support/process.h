@@ -10,14 +10,13 @@ namespace vergence::test {
 
 struct ProcessResult {
     int exit_code = -1;  // -1 when killed by a signal
-    int signal = 0;      // the signal that ended it, or 0
+    int signal = 0;  // the signal that ended it, or 0
     std::string out, err;
 };
 
 // argv[0] is the program (a path, or a name looked up in PATH). `env` entries are added to
 // (or override) the test's own environment.
-ProcessResult run_process(const std::vector<std::string>& argv,
-                          const std::map<std::string, std::string>& env = {});
+ProcessResult run_process(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {});
 
 // A program running in the background while the test signals it; what it prints is
 // collected as it comes (so it never blocks on a full pipe). The destructor kills and reaps

@@ -54,7 +54,7 @@ TEST(TextLines, ParsesWholeNumbersOfDigitsOnlyInRange) {
     EXPECT_TRUE(parse_whole("2147483647", i));
     EXPECT_EQ(i, 2147483647);
     EXPECT_FALSE(parse_whole("2147483648", i));  // one past INT_MAX
-    EXPECT_FALSE(parse_whole("-1", i));          // a sign is not a digit, even for a signed type
+    EXPECT_FALSE(parse_whole("-1", i));  // a sign is not a digit, even for a signed type
     EXPECT_FALSE(parse_whole("+1", i));
     EXPECT_FALSE(parse_whole("", i));
     EXPECT_FALSE(parse_whole("1.0", i));

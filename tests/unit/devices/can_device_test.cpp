@@ -76,7 +76,8 @@ TEST(CanDevice, TheExampleWheelMapsHandWorkedFrames) {
     Bench b;
     std::vector<std::string> names;
     for (const auto& c : b.device->channels()) names.push_back(c.name);
-    EXPECT_EQ(names, (std::vector<std::string>{"steering", "throttle", "brake", "button 1", "button 3", "track mode", "frame"}));
+    EXPECT_EQ(names, (std::vector<std::string>{"steering", "throttle", "brake", "button 1", "button 3", "track mode",
+                                               "frame"}));
     ASSERT_TRUE(b.peer->write(frame(0x100, kWheel)));
     ASSERT_TRUE(b.peer->write(frame(0x101, kPedals)));
     b.pump();
@@ -202,19 +203,23 @@ TEST(CanDevice, ErrorFramesBecomeTheDeviceStatus) {
 TEST(CanDevice, DescriptionErrorsNameTheEntry) {
     const std::string dir = test::source_dir() + "/examples/can/";
     auto bad = parse_can_device(R"({"name": "w", "interface": "vcan0", "dbc": "wheel.dbc",
-        "axes": [{"channel": "s", "signal": "NoSuchSignal", "range": [0, 1]}]})", dir + "x.json");
+        "axes": [{"channel": "s", "signal": "NoSuchSignal", "range": [0, 1]}]})",
+                                dir + "x.json");
     ASSERT_FALSE(bad);
     EXPECT_EQ(bad.error().message, dir + "x.json: axes[0].signal: the DBC has no signal NoSuchSignal");
     auto dup = parse_can_device(R"({"name": "w", "interface": "vcan0", "dbc": "wheel.dbc",
         "buttons": [{"channel": "b", "signal": "PaddleLeft", "threshold": 1},
-                    {"channel": "b", "signal": "PaddleRight", "threshold": 1}]})", dir + "x.json");
+                    {"channel": "b", "signal": "PaddleRight", "threshold": 1}]})",
+                                dir + "x.json");
     ASSERT_FALSE(dup);
     EXPECT_NE(dup.error().message.find("buttons[1].channel: \"b\" is used twice"), std::string::npos);
     auto label = parse_can_device(R"({"name": "w", "interface": "vcan0", "dbc": "wheel.dbc",
-        "buttons": [{"channel": "b", "signal": "Mode", "value": "Drift"}]})", dir + "x.json");
+        "buttons": [{"channel": "b", "signal": "Mode", "value": "Drift"}]})",
+                                  dir + "x.json");
     ASSERT_FALSE(label);
     EXPECT_NE(label.error().message.find("has no value labelled Drift"), std::string::npos);
-    auto nodbc = parse_can_device(R"({"name": "w", "interface": "vcan0", "dbc": "missing.dbc", "axes": []})", dir + "x.json");
+    auto nodbc =
+        parse_can_device(R"({"name": "w", "interface": "vcan0", "dbc": "missing.dbc", "axes": []})", dir + "x.json");
     ASSERT_FALSE(nodbc);
     EXPECT_NE(nodbc.error().message.find("missing.dbc"), std::string::npos);
     auto json = parse_can_device("{\"name\": ", dir + "x.json");
@@ -229,8 +234,9 @@ TEST(SocketCan, OpeningWithoutTheInterfaceSaysWhatToDo) {
     auto t = SocketCanTransport::open("vgnone0", clock);
     ASSERT_FALSE(t);
     const std::string& m = t.error().message;
-    const bool no_can = m == "this kernel has no CAN sockets (Address family not supported by protocol): load them with "
-                             "`modprobe can-raw`; for testing without hardware also `modprobe vcan`";
+    const bool no_can = m ==
+                        "this kernel has no CAN sockets (Address family not supported by protocol): load them with "
+                        "`modprobe can-raw`; for testing without hardware also `modprobe vcan`";
     const bool no_iface = m.rfind("no CAN interface vgnone0 (`ip link show` lists them", 0) == 0;
     EXPECT_TRUE(no_can || no_iface) << m;
 }
@@ -246,11 +252,12 @@ Result<CanDeviceConfig> describe(const std::string& name, const std::string& jso
 
 std::string error_of(const Result<CanDeviceConfig>& r) { return r ? std::string("(parsed)") : r.error().message; }
 
-const char* kWideDbc = "BO_ 100 Big: 8 X\n SG_ U64 : 0|64@1+ (1,0) [0|0] \"\" X\n"
-                       "BO_ 101 Out: 2 X\n SG_ Level : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ Spare : 8|8@1+ (1,0) [0|0] \"\" X\n"
-                       "BO_ 102 Muxed: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T m0 : 8|8@1+ (1,0) [0|0] \"\" X\n"
-                       " SG_ T m1 : 16|8@1+ (1,0) [0|0] \"\" X\n"
-                       "BA_DEF_ SG_ \"GenSigStartValue\" INT 0 0;\nBA_ \"GenSigStartValue\" SG_ 101 Spare 1e300;\n";
+const char* kWideDbc =
+    "BO_ 100 Big: 8 X\n SG_ U64 : 0|64@1+ (1,0) [0|0] \"\" X\n"
+    "BO_ 101 Out: 2 X\n SG_ Level : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ Spare : 8|8@1+ (1,0) [0|0] \"\" X\n"
+    "BO_ 102 Muxed: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T m0 : 8|8@1+ (1,0) [0|0] \"\" X\n"
+    " SG_ T m1 : 16|8@1+ (1,0) [0|0] \"\" X\n"
+    "BA_DEF_ SG_ \"GenSigStartValue\" INT 0 0;\nBA_ \"GenSigStartValue\" SG_ 101 Spare 1e300;\n";
 
 }  // namespace
 
@@ -260,40 +267,52 @@ const char* kWideDbc = "BO_ 100 Big: 8 X\n SG_ U64 : 0|64@1+ (1,0) [0|0] \"\" X\
 TEST(CanDevice, DescriptionNumbersAndNestingAreChecked) {
     const std::string dir = test::source_dir() + "/examples/can/";
     const std::string head = R"({"name": "w", "interface": "vcan0", "dbc": "wheel.dbc", )";
-    auto deep = parse_can_device(head + "\"axes\": " + std::string(30000, '[') + std::string(30000, ']') + "}", dir + "x.json");
+    auto deep =
+        parse_can_device(head + "\"axes\": " + std::string(30000, '[') + std::string(30000, ']') + "}", dir + "x.json");
     EXPECT_NE(error_of(deep).find("x.json:1:"), std::string::npos) << error_of(deep);
     EXPECT_NE(error_of(deep).find("JSON nested deeper than 256 levels"), std::string::npos) << error_of(deep);
-    auto huge = parse_can_device(head + R"("axes": [{"channel": "s", "signal": "SteeringAngle", "range": [0, 1e999]}]})",
-                                 dir + "x.json");
+    auto huge = parse_can_device(
+        head + R"("axes": [{"channel": "s", "signal": "SteeringAngle", "range": [0, 1e999]}]})", dir + "x.json");
     EXPECT_NE(error_of(huge).find("x.json: not valid JSON"), std::string::npos) << error_of(huge);
-    auto span = parse_can_device(head + R"("axes": [{"channel": "s", "signal": "SteeringAngle", "range": [-1e308, 1e308]}]})",
-                                 dir + "x.json");
+    auto span = parse_can_device(
+        head + R"("axes": [{"channel": "s", "signal": "SteeringAngle", "range": [-1e308, 1e308]}]})", dir + "x.json");
     EXPECT_EQ(error_of(span), dir + "x.json: axes[0].range: [-1e+308, 1e+308] spans more than a double holds");
-    auto stale = parse_can_device(head + R"("stale_after_ms": 1e300, "axes": [{"channel": "s", "signal": "SteeringAngle"}]})",
-                                  dir + "x.json");
-    EXPECT_NE(error_of(stale).find("stale_after_ms: 1e+300: expected a positive number of milliseconds, at most 86400000"),
-              std::string::npos)
+    auto stale = parse_can_device(
+        head + R"("stale_after_ms": 1e300, "axes": [{"channel": "s", "signal": "SteeringAngle"}]})", dir + "x.json");
+    EXPECT_NE(
+        error_of(stale).find("stale_after_ms: 1e+300: expected a positive number of milliseconds, at most 86400000"),
+        std::string::npos)
         << error_of(stale);
     // Mode is 2 bits: raw values 0 to 3.
-    auto wide_value = parse_can_device(head + R"("buttons": [{"channel": "b", "signal": "Mode", "value": 300}]})", dir + "x.json");
-    EXPECT_EQ(error_of(wide_value), dir + "x.json: buttons[0].value: 300 is not a raw value of signal Mode (2 bits: 0 to 3)");
-    auto half = parse_can_device(head + R"("buttons": [{"channel": "b", "signal": "Mode", "value": 1.5}]})", dir + "x.json");
-    EXPECT_NE(error_of(half).find("1.5 is not a raw value (a whole number) of signal Mode"), std::string::npos) << error_of(half);
-    auto iface = parse_can_device(R"({"name": "w", "interface": "can/0", "dbc": "wheel.dbc", "axes": []})", dir + "x.json");
-    EXPECT_EQ(error_of(iface), dir + "x.json: interface: \"can/0\" is not an interface name (1 to 15 characters, no '/', ':' or spaces)");
+    auto wide_value =
+        parse_can_device(head + R"("buttons": [{"channel": "b", "signal": "Mode", "value": 300}]})", dir + "x.json");
+    EXPECT_EQ(error_of(wide_value),
+              dir + "x.json: buttons[0].value: 300 is not a raw value of signal Mode (2 bits: 0 to 3)");
+    auto half =
+        parse_can_device(head + R"("buttons": [{"channel": "b", "signal": "Mode", "value": 1.5}]})", dir + "x.json");
+    EXPECT_NE(error_of(half).find("1.5 is not a raw value (a whole number) of signal Mode"), std::string::npos)
+        << error_of(half);
+    auto iface =
+        parse_can_device(R"({"name": "w", "interface": "can/0", "dbc": "wheel.dbc", "axes": []})", dir + "x.json");
+    EXPECT_EQ(
+        error_of(iface),
+        dir + "x.json: interface: \"can/0\" is not an interface name (1 to 15 characters, no '/', ':' or spaces)");
 }
 
 // The DBC's own numbers as the description uses them: a start value the signal's bits cannot
 // hold (cast from 1e300 to an integer before), a name under two multiplexer values.
 TEST(CanDevice, DbcValuesTheMappingUsesAreChecked) {
     auto start = describe("start", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
-        "outputs": [{"name": "level", "message": "Out", "signal": "Level"}]})", kWideDbc);
-    EXPECT_NE(error_of(start).find("outputs[0]: message Out: signal Spare's GenSigStartValue 1e+300 is not a raw value of "
-                                   "its 8 bits (0 to 255)"),
-              std::string::npos)
+        "outputs": [{"name": "level", "message": "Out", "signal": "Level"}]})",
+                          kWideDbc);
+    EXPECT_NE(
+        error_of(start).find("outputs[0]: message Out: signal Spare's GenSigStartValue 1e+300 is not a raw value of "
+                             "its 8 bits (0 to 255)"),
+        std::string::npos)
         << error_of(start);
     auto mux = describe("mux", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
-        "axes": [{"channel": "t", "message": "Muxed", "signal": "T", "range": [0, 255]}]})", kWideDbc);
+        "axes": [{"channel": "t", "message": "Muxed", "signal": "T", "range": [0, 255]}]})",
+                        kWideDbc);
     EXPECT_NE(error_of(mux).find("axes[0].signal: message Muxed has signal T under more than one multiplexer value"),
               std::string::npos)
         << error_of(mux);
@@ -304,7 +323,8 @@ TEST(CanDevice, DbcValuesTheMappingUsesAreChecked) {
 TEST(CanDevice, ButtonValuesMatchTheExactRawValue) {
     Bench b(describe("exact", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
         "buttons": [{"channel": "all ones", "signal": "U64", "value": 18446744073709551615},
-                    {"channel": "one less", "signal": "U64", "value": 18446744073709551614}]})", kWideDbc));
+                    {"channel": "one less", "signal": "U64", "value": 18446744073709551614}]})",
+                     kWideDbc));
     ASSERT_TRUE(b.device);
     ASSERT_TRUE(b.peer->write(frame(100, std::vector<std::uint8_t>(8, 0xFF))));
     b.pump();
@@ -316,14 +336,16 @@ TEST(CanDevice, ButtonValuesMatchTheExactRawValue) {
 // packs it with struct.pack('f')): start values 1.5 and 1.0 go out as IEEE 754 singles,
 // 1.5 = 0 01111111 100...0 = 0x3FC00000 and 1.0 = 0x3F800000, little-endian. They were read
 // as bit patterns: 1.5 refused the description, 1.0 went out as 0x00000001.
-const char* kFloatDbc = "BO_ 200 Floats: 8 X\n SG_ F : 0|32@1+ (1,0) [0|0] \"\" X\n SG_ G : 32|32@1+ (1,0) [0|0] \"\" X\n"
-                        "BA_DEF_ SG_ \"GenSigStartValue\" FLOAT 0 0;\nBA_ \"GenSigStartValue\" SG_ 200 F 1.5;\n"
-                        "BA_ \"GenSigStartValue\" SG_ 200 G 1.0;\nVAL_ 200 G 1 \"One\" ;\n"
-                        "SIG_VALTYPE_ 200 F : 1;\nSIG_VALTYPE_ 200 G : 1;\n";
+const char* kFloatDbc =
+    "BO_ 200 Floats: 8 X\n SG_ F : 0|32@1+ (1,0) [0|0] \"\" X\n SG_ G : 32|32@1+ (1,0) [0|0] \"\" X\n"
+    "BA_DEF_ SG_ \"GenSigStartValue\" FLOAT 0 0;\nBA_ \"GenSigStartValue\" SG_ 200 F 1.5;\n"
+    "BA_ \"GenSigStartValue\" SG_ 200 G 1.0;\nVAL_ 200 G 1 \"One\" ;\n"
+    "SIG_VALTYPE_ 200 F : 1;\nSIG_VALTYPE_ 200 G : 1;\n";
 
 TEST(CanDevice, FloatStartValuesAreTheirFloats) {
     Bench b(describe("float_start", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
-        "outputs": [{"name": "f", "message": "Floats", "signal": "F"}]})", kFloatDbc));
+        "outputs": [{"name": "f", "message": "Floats", "signal": "F"}]})",
+                     kFloatDbc));
     ASSERT_TRUE(b.device);
     b.pump();  // no cycle time: sent once with its start values
     auto f = b.peer->read(0);
@@ -347,7 +369,8 @@ TEST(CanDevice, FloatButtonValuesCompareDecodedValues) {
     Bench b(describe("float_button", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
         "buttons": [{"channel": "tenth", "signal": "F", "value": 0.1},
                     {"channel": "one", "signal": "G", "value": 1},
-                    {"channel": "label", "signal": "G", "value": "One"}]})", kFloatDbc));
+                    {"channel": "label", "signal": "G", "value": "One"}]})",
+                     kFloatDbc));
     ASSERT_TRUE(b.device);
     ASSERT_TRUE(b.peer->write(frame(200, {0xCD, 0xCC, 0xCC, 0x3D, 0x00, 0x00, 0x80, 0x3F})));
     b.pump();
@@ -366,7 +389,8 @@ TEST(CanDevice, FloatButtonValuesCompareDecodedValues) {
 // double), negative values, NaN and infinities, each an error naming the output.
 TEST(CanDevice, OutputValuesTheSignalCannotCarryAreErrors) {
     Bench b(describe("outputs", R"({"name": "w", "interface": "vcan0", "dbc": "d.dbc",
-        "outputs": [{"name": "big", "message": "Big", "signal": "U64"}]})", kWideDbc));
+        "outputs": [{"name": "big", "message": "Big", "signal": "U64"}]})",
+                     kWideDbc));
     ASSERT_TRUE(b.device);
     EXPECT_TRUE(b.device->set_output("big", 18446744073709549568.0));
     for (double v : {18446744073709551615.0, -1.0, static_cast<double>(NAN), static_cast<double>(INFINITY), 1e300}) {

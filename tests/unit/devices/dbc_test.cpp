@@ -273,10 +273,8 @@ TEST(Dbc, CompiledDecodeAgreesWithTheSignalDecoder) {
             for (const Signal& s : m.signals) {
                 if (s.multiplexed) continue;
                 const double want = value(d, s.name);
-                if (std::isnan(want))
-                    EXPECT_TRUE(std::isnan(out[j]));
-                else
-                    EXPECT_EQ(out[j], want) << m.name << "." << s.name;
+                if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[j]));
+                else EXPECT_EQ(out[j], want) << m.name << "." << s.name;
                 ++j;
             }
         }
@@ -286,7 +284,8 @@ TEST(Dbc, CompiledDecodeAgreesWithTheSignalDecoder) {
 TEST(Dbc, MalformedInputNamesLineAndColumn) {
     auto bad_order = parse_dbc("BO_ 1 Foo: 8 X\n SG_ S : 0|8@2+ (1,0) [0|0] \"\" X\n", "bad.dbc");
     ASSERT_FALSE(bad_order);
-    EXPECT_EQ(bad_order.error().message.rfind("bad.dbc:2:14: expected the byte order", 0), 0u) << bad_order.error().message;
+    EXPECT_EQ(bad_order.error().message.rfind("bad.dbc:2:14: expected the byte order", 0), 0u)
+        << bad_order.error().message;
     auto unclosed = parse_dbc("VERSION \"1.0\n", "u.dbc");
     ASSERT_FALSE(unclosed);
     EXPECT_EQ(unclosed.error().message.rfind("u.dbc:1:9: string not closed", 0), 0u) << unclosed.error().message;
@@ -310,11 +309,12 @@ TEST(Dbc, MalformedInputNamesLineAndColumn) {
 }
 
 TEST(Dbc, UnknownSectionsAreSkippedNotFatal) {
-    auto db = parse_dbc("VERSION \"\"\nBO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                        "EV_ Env: 0 [0|1] \"\" 0 1 DUMMY_NODE_VECTOR0 Vector__XXX;\n"
-                        "SOMETHING_NEW_ 1 2 \"three\";\nSIG_GROUP_ 5 G 1 : S;\nBO_TX_BU_ 5 : X,Y;\n"
-                        "CM_ SG_ 5 S \"kept\";\n",
-                        "u.dbc");
+    auto db = parse_dbc(
+        "VERSION \"\"\nBO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
+        "EV_ Env: 0 [0|1] \"\" 0 1 DUMMY_NODE_VECTOR0 Vector__XXX;\n"
+        "SOMETHING_NEW_ 1 2 \"three\";\nSIG_GROUP_ 5 G 1 : S;\nBO_TX_BU_ 5 : X,Y;\n"
+        "CM_ SG_ 5 S \"kept\";\n",
+        "u.dbc");
     ASSERT_TRUE(db) << db.error().message;
     EXPECT_EQ(db->messages[0].signals[0].comment, "kept");
     ASSERT_EQ(db->warnings.size(), 1u);
@@ -323,9 +323,10 @@ TEST(Dbc, UnknownSectionsAreSkippedNotFatal) {
 
 // An ENUM attribute's value outside its labels (negative, too large) stays a number.
 TEST(Dbc, EnumAttributeValuesOutsideTheLabelsStayNumbers) {
-    auto db = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                        "BA_DEF_ BO_ \"Kind\" ENUM \"a\",\"b\";\nBA_ \"Kind\" BO_ 5 -4;\n",
-                        "e.dbc");
+    auto db = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n"
+        "BA_DEF_ BO_ \"Kind\" ENUM \"a\",\"b\";\nBA_ \"Kind\" BO_ 5 -4;\n",
+        "e.dbc");
     ASSERT_TRUE(db) << db.error().message;
     EXPECT_EQ(std::get<double>(db->messages[0].attributes.at("Kind")), -4.0);
     auto ok = parse_dbc("BO_ 5 Foo: 8 X\nBA_DEF_ BO_ \"Kind\" ENUM \"a\",\"b\";\nBA_ \"Kind\" BO_ 5 1;\n", "e.dbc");
@@ -413,7 +414,8 @@ TEST(Dbc, LabelsMatchTheExactRawValue) {
     const DecodedSignal s = only(decode_message(*db.message(101, false), frame(101, ones)));
     ASSERT_TRUE(s.label);
     EXPECT_EQ(*s.label, "MinusOne");
-    const DecodedSignal g = only(decode_message(*db.message(107, false), frame(107, {0x00, 0x00, 0x80, 0x3F})));  // 1.0f
+    const DecodedSignal g =
+        only(decode_message(*db.message(107, false), frame(107, {0x00, 0x00, 0x80, 0x3F})));  // 1.0f
     ASSERT_TRUE(g.label);
     EXPECT_EQ(*g.label, "One");
     EXPECT_EQ(physical_text(*g.signal, g.bits), "1.0");
@@ -422,11 +424,21 @@ TEST(Dbc, LabelsMatchTheExactRawValue) {
 // Python's repr(), value by value as python3 prints them.
 TEST(Dbc, FloatsArePrintedAsPythonsRepr) {
     const std::pair<double, const char*> cases[] = {
-        {1e16, "1e+16"}, {1e15, "1000000000000000.0"}, {0.0001, "0.0001"}, {0.00001, "1e-05"},
-        {12.5, "12.5"}, {-0.0, "-0.0"}, {1.5e-7, "1.5e-07"}, {123456789.123, "123456789.123"},
-        {std::ldexp(1.0, 70), "1.1805916207174113e+21"}, {0.1 + 0.2, "0.30000000000000004"},
-        {5e-324, "5e-324"}, {1.7976931348623157e308, "1.7976931348623157e+308"}, {100.0, "100.0"},
-        {NAN, "nan"}, {-INFINITY, "-inf"},
+        {1e16, "1e+16"},
+        {1e15, "1000000000000000.0"},
+        {0.0001, "0.0001"},
+        {0.00001, "1e-05"},
+        {12.5, "12.5"},
+        {-0.0, "-0.0"},
+        {1.5e-7, "1.5e-07"},
+        {123456789.123, "123456789.123"},
+        {std::ldexp(1.0, 70), "1.1805916207174113e+21"},
+        {0.1 + 0.2, "0.30000000000000004"},
+        {5e-324, "5e-324"},
+        {1.7976931348623157e308, "1.7976931348623157e+308"},
+        {100.0, "100.0"},
+        {NAN, "nan"},
+        {-INFINITY, "-inf"},
     };
     for (const auto& [v, want] : cases) EXPECT_EQ(python_float_text(v), want) << want;
 }
@@ -455,7 +467,8 @@ TEST(Dbc, EncodingTheEdgesOfSixtyFourBitsAndFloats) {
     auto past = bits(s, 9223372036854775808.0);
     ASSERT_FALSE(past);
     EXPECT_NE(past.error().message.find("(-9223372036854775808 to 9223372036854775807)"), std::string::npos);
-    for (double v : {static_cast<double>(NAN), static_cast<double>(INFINITY), -1e300, 1e300}) EXPECT_FALSE(bits(u, v)) << v;
+    for (double v : {static_cast<double>(NAN), static_cast<double>(INFINITY), -1e300, 1e300})
+        EXPECT_FALSE(bits(u, v)) << v;
     EXPECT_NE(bits(u, NAN).error().message.find("not a finite number"), std::string::npos);
     // Halves to even: 2.5 -> 2, 3.5 -> 4, -2.5 -> -2 (Python's round).
     EXPECT_EQ(*bits(u, 2.5), 2u);
@@ -472,22 +485,25 @@ TEST(Dbc, EncodingTheEdgesOfSixtyFourBitsAndFloats) {
 // What cantools refuses (two signals of one name: "The signals S and S are overlapping" in its
 // strict load) or keeps silently is an error or a warning here, never a silent loss.
 TEST(Dbc, DefinitionsThatWouldHideOthersAreErrors) {
-    auto twice = parse_dbc("BO_ 5 Foo: 8 X\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ Speed : 8|8@1+ (1,0) [0|0] \"\" X\n",
-                           "d.dbc");
+    auto twice = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ Speed : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ Speed : 8|8@1+ (1,0) [0|0] \"\" X\n", "d.dbc");
     ASSERT_FALSE(twice);
     EXPECT_EQ(twice.error().message,
               "d.dbc:3:2: signal Speed is defined twice in message Foo, first at line 2: rename one (a decoded "
               "message has one value per name)");
-    auto same_mux = parse_dbc("BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" X\n"
-                              " SG_ A m1 : 16|8@1+ (1,0) [0|0] \"\" X\n",
-                              "d.dbc");
+    auto same_mux = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ A m1 : 8|8@1+ (1,0) [0|0] \"\" X\n"
+        " SG_ A m1 : 16|8@1+ (1,0) [0|0] \"\" X\n",
+        "d.dbc");
     ASSERT_FALSE(same_mux);
     auto ids = parse_dbc("BO_ 5 Foo: 8 X\nBO_ 5 Bar: 8 X\n", "i.dbc");
     ASSERT_FALSE(ids);
-    EXPECT_NE(ids.error().message.find("message id 5 (Bar) is defined twice, first at line 1 (Foo)"), std::string::npos);
-    auto huge_mux = parse_dbc("BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                              " SG_ A m99999999999999999999 : 8|8@1+ (1,0) [0|0] \"\" X\n",
-                              "h.dbc");
+    EXPECT_NE(ids.error().message.find("message id 5 (Bar) is defined twice, first at line 1 (Foo)"),
+              std::string::npos);
+    auto huge_mux = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n"
+        " SG_ A m99999999999999999999 : 8|8@1+ (1,0) [0|0] \"\" X\n",
+        "h.dbc");
     ASSERT_FALSE(huge_mux);  // read as m0 before: from_chars' overflow was not checked
     EXPECT_NE(huge_mux.error().message.find("h.dbc:3:8: expected a multiplexer value"), std::string::npos)
         << huge_mux.error().message;
@@ -504,8 +520,9 @@ TEST(Dbc, SignalNamesClashWhereTheyShareAFrame) {
     const std::string a0 = " SG_ A m0 : 8|8@1+ (1,0) [0|0] \"\" X\n", a1 = " SG_ A m1 : 16|8@1+ (1,0) [0|0] \"\" X\n",
                       a = " SG_ A : 24|8@1+ (1,0) [0|0] \"\" X\n";
     EXPECT_EQ(clash(a0 + a1), "");
-    EXPECT_EQ(clash(a0 + a1 + a1), "c.dbc:5:2: signal A is defined twice in message Foo, first at line 4: rename one "
-                                   "(a decoded message has one value per name)");
+    EXPECT_EQ(clash(a0 + a1 + a1),
+              "c.dbc:5:2: signal A is defined twice in message Foo, first at line 4: rename one "
+              "(a decoded message has one value per name)");
     EXPECT_NE(clash(a0 + a1 + a).find("c.dbc:5:2: signal A is defined twice in message Foo, first at line 3"),
               std::string::npos);  // the plain one clashes with both, the first named
     EXPECT_NE(clash(a + a0 + a1).find("c.dbc:4:2: signal A is defined twice in message Foo, first at line 3"),
@@ -518,14 +535,16 @@ TEST(Dbc, SignalNamesClashWhereTheyShareAFrame) {
 // 'Foo' in the name to message dictionary") and decodes both by frame id, its
 // get_message_by_name giving the later. So here, with a warning naming both.
 TEST(Dbc, TwoMessagesOfOneNameBothDecodeByTheirIds) {
-    auto db = parse_dbc("BO_ 5 Foo: 1 X\n SG_ A : 0|8@1+ (1,0) [0|0] \"\" X\n"
-                        "BO_ 2147483654 Foo: 1 X\n SG_ B : 0|8@1+ (2,0) [0|0] \"\" X\n",
-                        "n.dbc");
+    auto db = parse_dbc(
+        "BO_ 5 Foo: 1 X\n SG_ A : 0|8@1+ (1,0) [0|0] \"\" X\n"
+        "BO_ 2147483654 Foo: 1 X\n SG_ B : 0|8@1+ (2,0) [0|0] \"\" X\n",
+        "n.dbc");
     ASSERT_TRUE(db) << db.error().message;
     ASSERT_EQ(db->messages.size(), 2u);
     ASSERT_EQ(db->warnings.size(), 1u);
-    EXPECT_EQ(db->warnings[0], "n.dbc:3:1: message name Foo is defined again (id 2147483654), before at line 1 (id 5); "
-                               "both decode by their ids, and the name means this later one");
+    EXPECT_EQ(db->warnings[0],
+              "n.dbc:3:1: message name Foo is defined again (id 2147483654), before at line 1 (id 5); "
+              "both decode by their ids, and the name means this later one");
     EXPECT_EQ(value(decode_message(*db->message(5, false), frame(5, {7})), "A"), 7);
     EXPECT_EQ(value(decode_message(*db->message(6, true), frame(6, {7}, true)), "B"), 14);  // factor 2
     EXPECT_EQ(db->message("Foo"), db->message(6, true));
@@ -540,9 +559,10 @@ TEST(Dbc, TwoMessagesOfOneNameBothDecodeByTheirIds) {
 // cantools accept it): each decodes under its own value, encodes by the value sent, and a
 // CM_ or VAL_ for the name applies to both, as cantools applies it.
 TEST(Dbc, OneNameUnderTwoMultiplexerValues) {
-    auto db = parse_dbc("BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T m0 : 8|8@1+ (1,0) [0|0] \"\" X\n"
-                        " SG_ T m1 : 16|8@1+ (2,0) [0|0] \"\" X\nCM_ SG_ 5 T \"time\";\nVAL_ 5 T 4 \"Four\" ;\n",
-                        "m.dbc");
+    auto db = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ M M : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ T m0 : 8|8@1+ (1,0) [0|0] \"\" X\n"
+        " SG_ T m1 : 16|8@1+ (2,0) [0|0] \"\" X\nCM_ SG_ 5 T \"time\";\nVAL_ 5 T 4 \"Four\" ;\n",
+        "m.dbc");
     ASSERT_TRUE(db) << db.error().message;
     const Message& m = db->messages[0];
     EXPECT_EQ(m.signals[1].comment, "time");
@@ -558,12 +578,13 @@ TEST(Dbc, OneNameUnderTwoMultiplexerValues) {
 
 // Silent replacements become warnings (the later definition is kept, as cantools keeps it).
 TEST(Dbc, RedefinitionsThatCantoolsKeepsAreWarnings) {
-    auto db = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ N m300 : 8|8@1+ (1,0) [0|0] \"\" X\n"
-                        " SG_ K M : 16|8@1+ (1,0) [0|0] \"\" X\n"
-                        "VAL_TABLE_ T 0 \"a\" ;\nVAL_TABLE_ T 1 \"b\" ;\n"
-                        "VAL_ 5 S 0 \"Zero\" 0 \"Nought\" ;\nVAL_ 5 S 1 \"One\" ;\n"
-                        "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 0;\nBA_ \"GenMsgCycleTime\" BO_ 5 1e300;\n",
-                        "w.dbc");
+    auto db = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\n SG_ N m300 : 8|8@1+ (1,0) [0|0] \"\" X\n"
+        " SG_ K M : 16|8@1+ (1,0) [0|0] \"\" X\n"
+        "VAL_TABLE_ T 0 \"a\" ;\nVAL_TABLE_ T 1 \"b\" ;\n"
+        "VAL_ 5 S 0 \"Zero\" 0 \"Nought\" ;\nVAL_ 5 S 1 \"One\" ;\n"
+        "BA_DEF_ BO_ \"GenMsgCycleTime\" INT 0 0;\nBA_ \"GenMsgCycleTime\" BO_ 5 1e300;\n",
+        "w.dbc");
     ASSERT_TRUE(db) << db.error().message;
     const Signal& s = db->messages[0].signals[0];
     ASSERT_EQ(s.labels.size(), 1u);
@@ -581,8 +602,8 @@ TEST(Dbc, RedefinitionsThatCantoolsKeepsAreWarnings) {
     EXPECT_TRUE(warned("w.dbc:1:1: GenMsgCycleTime of Foo is over a day (1e+300 ms); ignored"));
     EXPECT_TRUE(warned("signal N is sent when K is 300, which its 8 bits cannot hold"));
     // Labels stay in the order of their last definitions: 1, then 0 given again.
-    auto order = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 5 S 0 \"a\" 1 \"b\" 0 \"c\" 2 \"d\" ;\n",
-                           "o.dbc");
+    auto order = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" X\nVAL_ 5 S 0 \"a\" 1 \"b\" 0 \"c\" 2 \"d\" ;\n", "o.dbc");
     ASSERT_TRUE(order) << order.error().message;
     const auto& l = order->messages[0].signals[0].labels;
     ASSERT_EQ(l.size(), 3u);
@@ -595,20 +616,30 @@ TEST(Dbc, RedefinitionsThatCantoolsKeepsAreWarnings) {
 // read so, its strings held in UTF-8 ("\xb0" is U+00B0, "\x80" U+20AC), with a warning; a
 // UTF-8 file is taken as it is. Columns in errors stay the file's bytes.
 TEST(Dbc, AFileThatIsNotUtf8IsReadAsWindows1252) {
-    auto db = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0" "C\" X\nVAL_ 5 S 1 \"gr\xfcn\" 2 \"\x80\" ;\n",
-                        "l.dbc");
+    auto db = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0"
+        "C\" X\nVAL_ 5 S 1 \"gr\xfcn\" 2 \"\x80\" ;\n",
+        "l.dbc");
     ASSERT_TRUE(db) << db.error().message;
     const Signal& s = db->messages[0].signals[0];
-    EXPECT_EQ(s.unit, "\xc2\xb0" "C");
+    EXPECT_EQ(s.unit,
+              "\xc2\xb0"
+              "C");
     EXPECT_EQ(s.labels[0].label, "gr\xc3\xbcn");
     EXPECT_EQ(s.labels[1].label, "\xe2\x82\xac");
     ASSERT_EQ(db->warnings.size(), 1u);
     EXPECT_EQ(db->warnings[0], "l.dbc: not UTF-8; read as Windows-1252, as cantools reads DBC files");
-    auto utf8 = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xc2\xb0" "C\" X\n", "u.dbc");
+    auto utf8 = parse_dbc(
+        "BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xc2\xb0"
+        "C\" X\n",
+        "u.dbc");
     ASSERT_TRUE(utf8);
-    EXPECT_EQ(utf8->messages[0].signals[0].unit, "\xc2\xb0" "C");
+    EXPECT_EQ(utf8->messages[0].signals[0].unit,
+              "\xc2\xb0"
+              "C");
     EXPECT_TRUE(utf8->warnings.empty());
-    auto bad = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0\" X\n SG_ T : 0|8@2+ (1,0) [0|0] \"\" X\n", "b.dbc");
+    auto bad = parse_dbc("BO_ 5 Foo: 8 X\n SG_ S : 0|8@1+ (1,0) [0|0] \"\xb0\" X\n SG_ T : 0|8@2+ (1,0) [0|0] \"\" X\n",
+                         "b.dbc");
     ASSERT_FALSE(bad);
     EXPECT_EQ(bad.error().message.rfind("b.dbc:3:14: expected the byte order", 0), 0u) << bad.error().message;
 }

@@ -19,7 +19,7 @@ TEST(DeviceClock, UnwrapsTheCounterAndAbsorbsJitter) {
         if (k > 0) {
             EXPECT_EQ(mapped - last, 4 * kNanosPerMilli) << k;  // device spacing kept exactly
         }
-        EXPECT_LE(mapped, arrival);                                     // never after it arrived
+        EXPECT_LE(mapped, arrival);  // never after it arrived
         // The constant 1 ms latency cannot be seen from either side: samples land where the
         // fastest deliveries put them, so only the jitter remains between arrival and mapping.
         EXPECT_EQ(arrival - mapped, k % 3 == 1 ? 500'000 : 0) << k;

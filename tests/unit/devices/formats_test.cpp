@@ -93,7 +93,8 @@ TEST(HidRecorderFormat, MalformedLinesNameFileAndLine) {
         auto r = parse_hid_recording(head + tail, "bad.hid");
         return r ? std::string("(parsed)") : r.error().message;
     };
-    EXPECT_NE(err("E: 000000.000000 3 01 02\n").find("bad.hid:4: the count says 3 bytes but 2 follow"), std::string::npos);
+    EXPECT_NE(err("E: 000000.000000 3 01 02\n").find("bad.hid:4: the count says 3 bytes but 2 follow"),
+              std::string::npos);
     EXPECT_NE(err("E: 000001.000000 1 01\nE: 000000.500000 1 01\n").find("bad.hid:5: time 000000.500000 is earlier"),
               std::string::npos);
     EXPECT_NE(err("X: what\n").find("bad.hid:4: unknown line type 'X:'"), std::string::npos);
@@ -120,7 +121,9 @@ TEST(CandumpFormat, EveryKindOfFrame) {
         "(1436509052.249716) vcan0 123#R5\n"
         "(1436509052.249717) vcan0 20000080#0000000000000000\n"
         "(1436509052.249718) can1 123##1112233\n"
-        "(1436509052.249719) vcan0 7FF##3" "00112233445566778899AABBCCDDEEFF" "\n"
+        "(1436509052.249719) vcan0 7FF##3"
+        "00112233445566778899AABBCCDDEEFF"
+        "\n"
         "(1436509052.249720123) vcan0 000#\n";
     auto r = parse_candump(log, "frames.log");
     ASSERT_TRUE(r) << r.error().message;
@@ -156,7 +159,9 @@ TEST(CandumpFormat, RoundTripIsByteExact) {
         "(0000000000.001000) vcan0 1F334455#112233\n"
         "(0000000000.002000) vcan0 123#R5\n"
         "(0000000000.003000) vcan0 20000080#0000000000000000\n"
-        "(0000000001.500000) vcan0 456##5" "0001020304050607" "08090A0B0C0D0E0F\n"
+        "(0000000001.500000) vcan0 456##5"
+        "0001020304050607"
+        "08090A0B0C0D0E0F\n"
         "(0000000001.600000) vcan0 7FF#R8_9\n"
         "(0000000001.700000) vcan0 123#1122334455667788_F\n";
     auto r = parse_candump(log, "in.log");
@@ -336,14 +341,16 @@ TEST(CandumpFormat, WhatParseCanframeReadsPastAPartIsReadAsItReadsIt) {
 
 // A log says once which lines were read past a part, naming the first.
 TEST(CandumpFormat, ALogSaysOnceWhatWasReadPast) {
-    auto r = parse_candump("(1.000000) vcan0 123#11\n(1.000001) vcan0 123#1122334455667788_5\n"
-                           "(1.000002) vcan0 123#R9\n(1.000003) vcan0 FFF#11\n",
-                           "in.log");
+    auto r = parse_candump(
+        "(1.000000) vcan0 123#11\n(1.000001) vcan0 123#1122334455667788_5\n"
+        "(1.000002) vcan0 123#R9\n(1.000003) vcan0 FFF#11\n",
+        "in.log");
     ASSERT_TRUE(r) << r.error().message;
     ASSERT_EQ(r->entries.size(), 4u);
     ASSERT_EQ(r->warnings.size(), 1u);
-    EXPECT_EQ(r->warnings[0], "in.log:2: 123#1122334455667788_5: '_5' after 8 data bytes (a classic frame holds 8, then "
-                              "'_' and a raw DLC 9..F), as can-utils' parse_canframe reads it (and 2 more lines so)");
+    EXPECT_EQ(r->warnings[0],
+              "in.log:2: 123#1122334455667788_5: '_5' after 8 data bytes (a classic frame holds 8, then "
+              "'_' and a raw DLC 9..F), as can-utils' parse_canframe reads it (and 2 more lines so)");
 }
 
 // What parse_canframe refuses (it returns 0: canplayer and log2long stop there) is an error
@@ -377,7 +384,8 @@ TEST(CandumpFormat, ACutLastLineOfARecordedStreamIsDroppedWithAWarning) {
     ASSERT_TRUE(rec) << rec.error().message;
     EXPECT_EQ(rec->entries.size(), 1u);
     ASSERT_EQ(rec->warnings.size(), 1u);
-    EXPECT_EQ(rec->warnings[0], "wheel.log:2: no newline after the last record (the last line is cut short; it was dropped)");
+    EXPECT_EQ(rec->warnings[0],
+              "wheel.log:2: no newline after the last record (the last line is cut short; it was dropped)");
     auto other = parse_candump(log, "drive.log");
     ASSERT_TRUE(other) << other.error().message;
     ASSERT_EQ(other->entries.size(), 2u);
@@ -441,21 +449,24 @@ TEST(TumFormat, NumbersReadBackExactlyAndVelocitiesFromTheSidecar) {
 // of it still parses (here qw lost its last digits: 0.9997 of 0.99970003, still within the
 // length check's 1e-3, and a velocity validity 15 cut to 1).
 TEST(TumFormat, ACutLastLineOfARecordedStreamIsDroppedWithAWarning) {
-    const std::string poses = "0.000000000 0 0 0.65 0 0 0 1\n0.001000000 0 0 0.65 0 0.0244913 0 0.99970003\n"
-                              "0.002000000 0 0 0.65 0 0.0244913 0 0.9997";
+    const std::string poses =
+        "0.000000000 0 0 0.65 0 0 0 1\n0.001000000 0 0 0.65 0 0.0244913 0 0.99970003\n"
+        "0.002000000 0 0 0.65 0 0.0244913 0 0.9997";
     auto rec = parse_tum(poses, "head.tum", true);
     ASSERT_TRUE(rec) << rec.error().message;
     EXPECT_EQ(rec->poses.size(), 2u);
     ASSERT_EQ(rec->warnings.size(), 1u);
-    EXPECT_EQ(rec->warnings[0], "head.tum:3: no newline after the last record (the last line is cut short; it was dropped)");
+    EXPECT_EQ(rec->warnings[0],
+              "head.tum:3: no newline after the last record (the last line is cut short; it was dropped)");
     // A trajectory from another tool keeps a last line without a newline, as evo reads it,
     // and says it may be cut, as the hid-recorder reader does.
     auto other = parse_tum(poses, "path.tum");
     ASSERT_TRUE(other) << other.error().message;
     EXPECT_EQ(other->poses.size(), 3u);
     ASSERT_EQ(other->warnings.size(), 1u);
-    EXPECT_EQ(other->warnings[0], "path.tum:3: the last line has no line end; if the file was cut off there, its last "
-                                  "number may be incomplete");
+    EXPECT_EQ(other->warnings[0],
+              "path.tum:3: the last line has no line end; if the file was cut off there, its last "
+              "number may be incomplete");
     EXPECT_TRUE(parse_tum(poses + "\n", "path.tum")->warnings.empty());
     // But a last line that does not parse is dropped with the same warning either way.
     auto cut = parse_tum("0 0 0 0.65 0 0 0 1\n0.001 0 0", "path.tum");
@@ -467,12 +478,14 @@ TEST(TumFormat, ACutLastLineOfARecordedStreamIsDroppedWithAWarning) {
 
     auto tr = parse_tum("0.000000000 0 0 0.65 0 0 0 1\n0.001000000 0 0 0.65 0 0 0 1\n", "head.tum", true);
     ASSERT_TRUE(tr);
-    ASSERT_TRUE(parse_tum_velocities("0.000000000 0 0 0 0 0 0 15\n0.001000000 0 0 0 0 0 0 1", "head.velocity", *tr, true));
+    ASSERT_TRUE(
+        parse_tum_velocities("0.000000000 0 0 0 0 0 0 15\n0.001000000 0 0 0 0 0 0 1", "head.velocity", *tr, true));
     // The velocity's cut line went, and its pose with it (cut short between the two files).
     ASSERT_EQ(tr->poses.size(), 1u);
     EXPECT_EQ(tr->poses[0].pose.validity, kPoseAllValid);
     ASSERT_EQ(tr->warnings.size(), 2u);
-    EXPECT_EQ(tr->warnings[0], "head.velocity:2: no newline after the last record (the last line is cut short; it was dropped)");
+    EXPECT_EQ(tr->warnings[0],
+              "head.velocity:2: no newline after the last record (the last line is cut short; it was dropped)");
     EXPECT_NE(tr->warnings[1].find("head.tum:2: the last pose has no velocity in head.velocity"), std::string::npos)
         << tr->warnings[1];
 }
@@ -480,8 +493,9 @@ TEST(TumFormat, ACutLastLineOfARecordedStreamIsDroppedWithAWarning) {
 // The sidecar holds one line per pose, at the pose's time: any other agreement is an error
 // naming the files and lines (it used to pass, and the replay check failed at frame 0).
 TEST(TumFormat, ASidecarThatDisagreesWithItsPosesIsAnErrorNamingTheLines) {
-    const std::string poses = "# timestamp tx ty tz qx qy qz qw\n0.000000000 0 0 0.65 0 0 0 1\n"
-                              "0.001000000 0 0 0.65 0 0 0 1\n0.002000000 0 0 0.65 0 0 0 1\n";
+    const std::string poses =
+        "# timestamp tx ty tz qx qy qz qw\n0.000000000 0 0 0.65 0 0 0 1\n"
+        "0.001000000 0 0 0.65 0 0 0 1\n0.002000000 0 0 0.65 0 0 0 1\n";
     auto err = [&](const std::string& velocities, bool cut_short = false) {
         auto tr = parse_tum(poses, "head.tum", true);
         if (!tr) return "(poses: " + tr.error().message + ")";
@@ -493,18 +507,21 @@ TEST(TumFormat, ASidecarThatDisagreesWithItsPosesIsAnErrorNamingTheLines) {
                       v2 = "0.002000000 0 0 0 0 0 0 15\n";
     EXPECT_EQ(err(header + v0 + v1 + v2), "(read)");
     // Shorter than its poses.
-    EXPECT_EQ(err(header + v0 + v1), "head.velocity:3: ends after 2 velocities, but head.tum has 3 poses (pose 3 at "
-                                     "head.tum:4, 0.002000000 s has none); the sidecar holds one line per pose: record "
-                                     "the session again");
+    EXPECT_EQ(err(header + v0 + v1),
+              "head.velocity:3: ends after 2 velocities, but head.tum has 3 poses (pose 3 at "
+              "head.tum:4, 0.002000000 s has none); the sidecar holds one line per pose: record "
+              "the session again");
     // Empty.
-    EXPECT_EQ(err(header), "head.velocity: holds no velocities, but head.tum has 3 poses (pose 1 at head.tum:2, "
-                           "0.000000000 s has none); the sidecar holds one line per pose: record the session again");
+    EXPECT_EQ(err(header),
+              "head.velocity: holds no velocities, but head.tum has 3 poses (pose 1 at head.tum:2, "
+              "0.000000000 s has none); the sidecar holds one line per pose: record the session again");
     // At other times.
     EXPECT_EQ(err(header + v0 + "0.001500000 0 0 0 0 0 0 15\n" + v2),
               "head.velocity:3: time 0.001500000 s is not the time of pose 2 (head.tum:3, 0.001000000 s); the sidecar "
               "holds one line per pose, at its time");
     // A pose skipped.
-    EXPECT_NE(err(header + v0 + v2).find("head.velocity:3: time 0.002000000 s is not the time of pose 2"), std::string::npos);
+    EXPECT_NE(err(header + v0 + v2).find("head.velocity:3: time 0.002000000 s is not the time of pose 2"),
+              std::string::npos);
     // Longer.
     EXPECT_EQ(err(header + v0 + v1 + v2 + "0.003000000 0 0 0 0 0 0 15\n"),
               "head.velocity:5: a velocity at 0.003000000 s after the last pose (head.tum:4, 0.002000000 s); the "
@@ -570,8 +587,9 @@ TEST(UsbLogFormat, RoundTripIsByteExact) {
 // USB descriptors' idVendor and idProduct are 16 bits, bInterfaceClass, SubClass and Protocol
 // 8 (USB 2.0, 9.6.1, 9.6.5): 1045e used to wrap to 045e.
 TEST(UsbLogFormat, DeviceFieldsOutsideTheirBitsAreErrors) {
-    for (const char* d : {"D: 1045e 028e ff 5d 01 Pad\n", "D: 045e 10000 ff 5d 01 Pad\n", "D: 045e 028e 100 5d 01 Pad\n",
-                          "D: 045e 028e ff 1ff 01 Pad\n", "D: 045e 028e ff 5d 101 Pad\n"}) {
+    for (const char* d :
+         {"D: 1045e 028e ff 5d 01 Pad\n", "D: 045e 10000 ff 5d 01 Pad\n", "D: 045e 028e 100 5d 01 Pad\n",
+          "D: 045e 028e ff 1ff 01 Pad\n", "D: 045e 028e ff 5d 101 Pad\n"}) {
         auto r = parse_usb_log(d, "big.usb");
         ASSERT_FALSE(r) << d;
         EXPECT_NE(r.error().message.find("big.usb:1: 'D: "), std::string::npos) << r.error().message;
@@ -589,18 +607,21 @@ TEST(UsbLogFormat, DeviceFieldsOutsideTheirBitsAreErrors) {
 // byte pair still parses when the count was cut too ('C: 0.003000000 1 completed 2 00 14'
 // cut to '... completed 1 00'); in a recorded stream it is dropped.
 TEST(UsbLogFormat, ACutLastLineOfARecordedStreamIsDroppedWithAWarning) {
-    const std::string log = "D: 045e 028e ff 5d 01 Pad\nS: 0.001000000 1 interrupt 81 32\nC: 0.003000000 1 completed 1 00";
+    const std::string log =
+        "D: 045e 028e ff 5d 01 Pad\nS: 0.001000000 1 interrupt 81 32\nC: 0.003000000 1 completed 1 00";
     auto rec = parse_usb_log(log, "pad.usb", true);
     ASSERT_TRUE(rec) << rec.error().message;
     EXPECT_EQ(rec->entries.size(), 1u);
     ASSERT_EQ(rec->warnings.size(), 1u);
-    EXPECT_EQ(rec->warnings[0], "pad.usb:3: no newline after the last record (the last line is cut short; it was dropped)");
+    EXPECT_EQ(rec->warnings[0],
+              "pad.usb:3: no newline after the last record (the last line is cut short; it was dropped)");
     auto other = parse_usb_log(log, "pad.usb");
     ASSERT_TRUE(other) << other.error().message;
     EXPECT_EQ(other->entries.size(), 2u);
     ASSERT_EQ(other->warnings.size(), 1u);
-    EXPECT_EQ(other->warnings[0],
-              "pad.usb:3: the last line has no line end; if the file was cut off there, its last field may be incomplete");
+    EXPECT_EQ(
+        other->warnings[0],
+        "pad.usb:3: the last line has no line end; if the file was cut off there, its last field may be incomplete");
 }
 
 TEST(SessionManifest, ClearErrors) {
@@ -649,23 +670,29 @@ TEST(SessionManifest, EveryFieldIsCheckedForItsTypeAndRange) {
     EXPECT_EQ(top(R"("duration_s": 1e300, )"), path + "\"duration_s\" is 1e+300; expected a number from 0 to 9e+09 s");
     EXPECT_EQ(top(R"("duration_s": "2", )"), path + "\"duration_s\" is \"2\"; expected a number from 0 to 9e+09 s");
     EXPECT_NE(top(R"("duration_s": 1e400, )").find(path + "not valid JSON"), std::string::npos);
-    EXPECT_EQ(top(R"("frames": 2.5, )"), path + "\"frames\" is 2.5; expected a whole number from 0 to 9223372036854775807");
-    EXPECT_EQ(top(R"("frames": -3, )"), path + "\"frames\" is -3; expected a whole number from 0 to 9223372036854775807");
+    EXPECT_EQ(top(R"("frames": 2.5, )"),
+              path + "\"frames\" is 2.5; expected a whole number from 0 to 9223372036854775807");
+    EXPECT_EQ(top(R"("frames": -3, )"),
+              path + "\"frames\" is -3; expected a whole number from 0 to 9223372036854775807");
     EXPECT_EQ(top(R"("demo": ["demo", 3], )"), path + "\"demo\" is [\"demo\",3]; expected a list of strings");
-    EXPECT_EQ(top(R"("clock_base_ns": 18446744073709551615, )"),
-              path + "\"clock_base_ns\" is 18446744073709551615; expected a whole number from 0 to 9223372036854775807");
+    EXPECT_EQ(
+        top(R"("clock_base_ns": 18446744073709551615, )"),
+        path + "\"clock_base_ns\" is 18446744073709551615; expected a whole number from 0 to 9223372036854775807");
     EXPECT_EQ(top(R"("format": "vergence-expected", )"),
               path + "\"format\" is \"vergence-expected\", not \"vergence-session\": not a recorded session");
     // 1.5 used to read as version 1.
-    EXPECT_EQ(err(R"({"version": 1.5, "devices": []})"), path + "\"version\" is 1.5; expected a whole number from 0 to 1000000");
+    EXPECT_EQ(err(R"({"version": 1.5, "devices": []})"),
+              path + "\"version\" is 1.5; expected a whole number from 0 to 1000000");
     EXPECT_EQ(err(R"({"devices": []})"), path + "no \"version\"; a session written by vergence record has one");
     auto device = [&](const std::string& fields) {
         return err(R"({"version": 1, "devices": [{"id": "pad", "kind": "hid", "stream": "a.hid", )" + fields + "}]}");
     };
     EXPECT_EQ(device(R"("vendor": 4617)"), "(read)");
     // 70000 and -1 used to wrap to 4464 and 65535.
-    EXPECT_EQ(device(R"("vendor": 70000)"), path + "device 0 (\"pad\"): \"vendor\" is 70000; expected a whole number from 0 to 65535");
-    EXPECT_EQ(device(R"("product": -1)"), path + "device 0 (\"pad\"): \"product\" is -1; expected a whole number from 0 to 65535");
+    EXPECT_EQ(device(R"("vendor": 70000)"),
+              path + "device 0 (\"pad\"): \"vendor\" is 70000; expected a whole number from 0 to 65535");
+    EXPECT_EQ(device(R"("product": -1)"),
+              path + "device 0 (\"pad\"): \"product\" is -1; expected a whole number from 0 to 65535");
     EXPECT_EQ(device(R"("interface_number": 256)"),
               path + "device 0 (\"pad\"): \"interface_number\" is 256; expected a whole number from 0 to 255");
     EXPECT_EQ(device(R"("name": 5)"), path + "device 0 (\"pad\"): \"name\" is 5; expected a string");
@@ -673,7 +700,8 @@ TEST(SessionManifest, EveryFieldIsCheckedForItsTypeAndRange) {
     EXPECT_EQ(device(R"("velocities": "../x")"),
               path + "device 0 (\"pad\"): \"velocities\" must name a file in the session folder");
     // 100,000 nested arrays: an error before the parse, at the first level too deep.
-    const std::string deep = "{\"version\": 1, \"devices\": " + std::string(100'000, '[') + std::string(100'000, ']') + "}";
+    const std::string deep =
+        "{\"version\": 1, \"devices\": " + std::string(100'000, '[') + std::string(100'000, ']') + "}";
     EXPECT_EQ(err(deep), dir + "/session.json:1:282: JSON nested deeper than 256 levels");
 }
 

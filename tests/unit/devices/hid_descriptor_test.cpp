@@ -104,14 +104,13 @@ TEST(ReportDescriptor, KernelRangeRules) {
 
 TEST(ReportDescriptor, PushPopExtendedUsagesAndRepeatingLastUsage) {
     const std::vector<std::uint8_t> b = {
-        0x05, 0x01, 0x09, 0x05, 0xa1, 0x01,
-        0x75, 0x04, 0x15, 0x00, 0x25, 0x0f,
-        0xa4,                                      // Push (size 4, 0..15)
-        0x75, 0x0c, 0x26, 0xff, 0x0f,              //   size 12, 0..4095
+        0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x75, 0x04, 0x15, 0x00, 0x25, 0x0f,
+        0xa4,  // Push (size 4, 0..15)
+        0x75, 0x0c, 0x26, 0xff, 0x0f,  //   size 12, 0..4095
         0x95, 0x03, 0x0b, 0x30, 0x00, 0x01, 0x00,  //   Usage (0x0001:0030), 32-bit: extended
-        0x09, 0x31,                                //   Usage (Y) with the current page
-        0x81, 0x02,                                //   3 elements, 2 usages: the last repeats
-        0xb4,                                      // Pop: back to 4 bits, 0..15
+        0x09, 0x31,  //   Usage (Y) with the current page
+        0x81, 0x02,  //   3 elements, 2 usages: the last repeats
+        0xb4,  // Pop: back to 4 bits, 0..15
         0x95, 0x01, 0x09, 0x32, 0x81, 0x02, 0xc0};
     const Descriptor d = parse_ok(b);
     const auto& f = d.reports[0].fields;
@@ -134,11 +133,9 @@ TEST(ReportDescriptor, UsagePageDeclaredLastAppliesAtTheMainItem) {
 
 TEST(ReportDescriptor, ReportIdsAndLongItemsAndTrailingZeros) {
     const std::vector<std::uint8_t> b = {
-        0x05, 0x01, 0x09, 0x04, 0xa1, 0x01,
-        0x85, 0x02, 0x09, 0x30, 0x75, 0x08, 0x95, 0x01, 0x26, 0xff, 0x00, 0x81, 0x02,
-        0xfe, 0x02, 0x10, 0xaa, 0xbb,  // a long item (no tags are defined: skipped)
-        0x85, 0x05, 0x09, 0x31, 0x95, 0x02, 0x81, 0x02, 0xc0,
-        0x00, 0x00};  // trailing zero bytes: main items with an unknown tag, tolerated
+        0x05, 0x01, 0x09, 0x04, 0xa1, 0x01, 0x85, 0x02, 0x09, 0x30, 0x75, 0x08, 0x95,
+        0x01, 0x26, 0xff, 0x00, 0x81, 0x02, 0xfe, 0x02, 0x10, 0xaa, 0xbb,  // a long item (no tags are defined: skipped)
+        0x85, 0x05, 0x09, 0x31, 0x95, 0x02, 0x81, 0x02, 0xc0, 0x00, 0x00};  // trailing zero bytes: main items with an unknown tag, tolerated
     const Descriptor d = parse_ok(b);
     EXPECT_TRUE(d.numbered);
     ASSERT_EQ(d.reports.size(), 2u);
@@ -175,11 +172,10 @@ TEST(ReportDescriptor, MalformedOnesSayWhatAndWhere) {
 // hid_add_field adds size * count bits: a field of size 0 starts where the report is and
 // takes no bits (a Saitek pad, 06a3:ff0d, and some mice declare one).
 TEST(ReportDescriptor, ReportSizeZeroIsAFieldOfNoBits) {
-    const std::vector<std::uint8_t> b = {
-        0x05, 0x01, 0x09, 0x05, 0xa1, 0x01,
-        0x09, 0x30, 0x15, 0x00, 0x26, 0xff, 0x00, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02,  // X: bits 0-7
-        0x09, 0x31, 0x75, 0x00, 0x95, 0x02, 0x81, 0x02,                                // Y: size 0, 2 elements
-        0x09, 0x32, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02, 0xc0};                         // Z: bits 8-15
+    const std::vector<std::uint8_t> b = {0x05, 0x01, 0x09, 0x05, 0xa1, 0x01, 0x09, 0x30, 0x15, 0x00,
+                                         0x26, 0xff, 0x00, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02,  // X: bits 0-7
+                                         0x09, 0x31, 0x75, 0x00, 0x95, 0x02, 0x81, 0x02,  // Y: size 0, 2 elements
+                                         0x09, 0x32, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02, 0xc0};  // Z: bits 8-15
     const Descriptor d = parse_ok(b);
     const Report& r = d.reports.at(0);
     EXPECT_EQ(r.size_bits, 16u);
@@ -209,7 +205,8 @@ TEST(ReportDescriptor, UsageRangesInTheKernelsUnsignedArithmetic) {
         for (std::uint8_t x : {0x75, 0x01, 0x95, 0x01, 0x25, 0x01, 0x81, 0x00}) b.push_back(x);
         auto d = parse_report_descriptor(b);
         EXPECT_TRUE(d) << (d ? "" : d.error().message);
-        return d ? std::make_pair(d->reports.at(0).fields.at(0), d->warnings) : std::make_pair(Field{}, std::vector<std::string>{});
+        return d ? std::make_pair(d->reports.at(0).fields.at(0), d->warnings)
+                 : std::make_pair(Field{}, std::vector<std::string>{});
     };
     // 16..1: the count 1 - 16 wraps to 0xfffffff1, so max = 12288 - 0 + 16 - 1 = 12303:
     // 12288 usages 0x0010..0x300f of the Button page.

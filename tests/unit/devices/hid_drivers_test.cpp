@@ -40,8 +40,8 @@ struct DriverRun {
 };
 
 DriverRun run(Driver& driver, std::vector<std::uint8_t> descriptor, std::vector<std::vector<std::uint8_t>> reports,
-        std::map<std::uint8_t, std::vector<std::uint8_t>> features = {}, std::uint16_t vendor = 0,
-        std::uint16_t product = 0, Duration spacing = kNanosPerMilli) {
+              std::map<std::uint8_t, std::vector<std::uint8_t>> features = {}, std::uint16_t vendor = 0,
+              std::uint16_t product = 0, Duration spacing = kNanosPerMilli) {
     VirtualClock clock(0);
     sims::SimulatedHidConfig cfg;
     cfg.info.path = "sim:test";
@@ -89,7 +89,7 @@ TEST(GenericHid, FlightStickAxesPedalsHatAndOneBitControls) {
     GenericDriver drv;
     DriverRun r = run(drv, corpus_file("flight_stick.hex"), {report});
     ASSERT_TRUE(r.device);
-    EXPECT_DOUBLE_EQ(r.last.at("x").value, 1.0);   // 1023 of 0..1023
+    EXPECT_DOUBLE_EQ(r.last.at("x").value, 1.0);  // 1023 of 0..1023
     EXPECT_DOUBLE_EQ(r.last.at("y").value, -1.0);  // 0
     EXPECT_DOUBLE_EQ(r.last.at("rudder").value, -1.0);  // centred axis, 0 of 0..255
     EXPECT_DOUBLE_EQ(r.last.at("throttle").value, 1.0);  // one-sided, 255 of 0..255
@@ -124,7 +124,8 @@ TEST(GenericHid, ZeroWidthFieldsGiveNoChannel) {
 TEST(GenericHid, HatNorthIsUpAndTheNullStateCentres) {
     const Descriptor d = parse_report_descriptor(corpus_file("flight_stick.hex")).value();
     auto with_hat = [&](std::int64_t h) {
-        return test::encode_report_independently(d.reports[0], {{512, 512}, {128, 0}, {h}, {0, 0, 0, 0, 0, 0, 0, 0}, {0}, {0}, {0}});
+        return test::encode_report_independently(d.reports[0],
+                                                 {{512, 512}, {128, 0}, {h}, {0, 0, 0, 0, 0, 0, 0, 0}, {0}, {0}, {0}});
     };
     GenericDriver drv;
     DriverRun north = run(drv, corpus_file("flight_stick.hex"), {with_hat(0)});
@@ -165,7 +166,7 @@ TEST(ThreeDMouse, SeparateTranslationAndRotationReportsMakeOneTwist) {
     // (x, y, z) = (X, -Z, Y).
     MultiAxisDriver drv;
     DriverRun r = run(drv, corpus_file("3dmouse_separate.hex"),
-                {report16(1, {175, -350, 70}), report16(2, {0, 350, -175}), {3, 0x02, 0x00}});
+                      {report16(1, {175, -350, 70}), report16(2, {0, 350, -175}), {3, 0x02, 0x00}});
     ASSERT_TRUE(r.device);
     EXPECT_EQ(r.device->driver(), "hid-3dmouse");
     const Pose& nav = r.last.at("navigation").pose;
@@ -209,19 +210,19 @@ void put16(std::vector<std::uint8_t>& b, std::size_t at, int v) {
 std::vector<std::uint8_t> ds4_calibration_report() {
     std::vector<std::uint8_t> b(37, 0);
     b[0] = 0x02;
-    put16(b, 1, 10);     // pitch bias (the kernel ignores gyro biases on the DS4)
+    put16(b, 1, 10);  // pitch bias (the kernel ignores gyro biases on the DS4)
     put16(b, 3, -5);
     put16(b, 5, 0);
-    put16(b, 7, 8600);   // pitch plus
+    put16(b, 7, 8600);  // pitch plus
     put16(b, 9, -8580);  // pitch minus
     put16(b, 11, 8500);
     put16(b, 13, -8500);
     put16(b, 15, 8700);
     put16(b, 17, -8300);
-    put16(b, 19, 540);   // speed plus
-    put16(b, 21, 540);   // speed minus
+    put16(b, 19, 540);  // speed plus
+    put16(b, 21, 540);  // speed minus
     put16(b, 23, 8200);  // accel x plus
-    put16(b, 25, -8000); // accel x minus
+    put16(b, 25, -8000);  // accel x minus
     put16(b, 27, 8192);
     put16(b, 29, -8192);
     put16(b, 31, 8400);
@@ -233,26 +234,26 @@ std::vector<std::uint8_t> ds4_calibration_report() {
 std::vector<std::uint8_t> ds4_report(std::uint16_t timestamp) {
     std::vector<std::uint8_t> b(64, 0);
     b[0] = 0x01;
-    b[1] = 0;     // left x: full left
-    b[2] = 255;   // left y: full down
-    b[3] = 128;   // right x
-    b[4] = 64;    // right y
+    b[1] = 0;  // left x: full left
+    b[2] = 255;  // left y: full down
+    b[3] = 128;  // right x
+    b[4] = 64;  // right y
     b[5] = 0x20 | 0x02;  // cross, hat 2 (east)
     b[6] = 0x01 | 0x10;  // L1, share
     b[7] = 0x01 | 0xFC;  // PS, plus the counter bits above
-    b[8] = 255;          // L2 fully pressed
-    b[9] = 51;           // R2 at 20 %
+    b[8] = 255;  // L2 fully pressed
+    b[9] = 51;  // R2 at 20 %
     put16(b, 10, timestamp);
-    put16(b, 13, 1000);   // gyro pitch
+    put16(b, 13, 1000);  // gyro pitch
     put16(b, 15, -2000);  // gyro yaw
-    put16(b, 17, 0);      // gyro roll
-    put16(b, 19, 100);    // accel x
-    put16(b, 21, 8192);   // accel y: about 1 g up
-    put16(b, 23, -300);   // accel z
+    put16(b, 17, 0);  // gyro roll
+    put16(b, 19, 100);  // accel x
+    put16(b, 21, 8192);  // accel y: about 1 g up
+    put16(b, 23, -300);  // accel z
     b[30] = 0x10 | 0x05;  // cable, battery level 5
-    b[33] = 1;            // one touch report
+    b[33] = 1;  // one touch report
     // Touch report 0 at 34: timestamp, point 0 active at (1000, 500), point 1 lifted.
-    b[35] = 0x01;                                          // contact id 1, active
+    b[35] = 0x01;  // contact id 1, active
     b[36] = 1000 & 0xFF;
     b[37] = static_cast<std::uint8_t>((1000 >> 8) | (500 & 0x0F) << 4);
     b[38] = static_cast<std::uint8_t>(500 >> 4);
@@ -286,8 +287,8 @@ TEST(DualShock4, CalibrationFollowsTheKernel) {
 TEST(DualShock4, ReportDecodesToSticksButtonsTriggersTouchAndImu) {
     DualShock4Driver drv;
     const auto cal = ds4_calibration_report();
-    DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {ds4_report(1000), ds4_report(1375)}, {{0x02, cal}},
-                kSonyVendor, kDualShock4, 2 * kNanosPerMilli);
+    DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {ds4_report(1000), ds4_report(1375)},
+                      {{0x02, cal}}, kSonyVendor, kDualShock4, 2 * kNanosPerMilli);
     ASSERT_TRUE(r.device);
     EXPECT_TRUE(r.warnings.empty());
     EXPECT_DOUBLE_EQ(r.last.at("left x").value, -1.0);
@@ -335,8 +336,8 @@ TEST(DualShock4, ReportDecodesToSticksButtonsTriggersTouchAndImu) {
 // control of the vocabulary present.
 TEST(DualShock4, PublishesEveryStandardGamepadControl) {
     DualShock4Driver drv;
-    DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {ds4_report(1000)}, {{0x02, ds4_calibration_report()}},
-                      kSonyVendor, kDualShock4, 2 * kNanosPerMilli);
+    DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {ds4_report(1000)},
+                      {{0x02, ds4_calibration_report()}}, kSonyVendor, kDualShock4, 2 * kNanosPerMilli);
     ASSERT_TRUE(r.device);
     const GamepadLayout& g = r.device->gamepad();
     const auto channel = [&](GamepadLayout::Source s) {
@@ -388,19 +389,19 @@ std::vector<std::uint8_t> dualsense_report(std::uint32_t timestamp) {
     b[0] = 0x01;
     b[1] = 255;  // left x
     b[2] = 128;
-    b[3] = 0;    // right x
+    b[3] = 0;  // right x
     b[4] = 128;
-    b[5] = 0;    // L2
+    b[5] = 0;  // L2
     b[6] = 255;  // R2
     b[8] = 0x80 | 0x06;  // triangle, hat 6 (west)
     b[9] = 0x20 | 0x80;  // options, R3
-    b[10] = 0x02 | 0x04; // touchpad, mute
+    b[10] = 0x02 | 0x04;  // touchpad, mute
     put16(b, 16, -1024);  // gyro pitch
     put16(b, 18, 0);
     put16(b, 20, 2048);
     put16(b, 22, 0);
     put16(b, 24, 0);
-    put16(b, 26, 8192);   // accel z: 1 g
+    put16(b, 26, 8192);  // accel z: 1 g
     b[28] = static_cast<std::uint8_t>(timestamp);
     b[29] = static_cast<std::uint8_t>(timestamp >> 8);
     b[30] = static_cast<std::uint8_t>(timestamp >> 16);
@@ -419,9 +420,9 @@ TEST(DualSense, ReportDecodesWithItsCalibration) {
     // (plus - minus).
     std::vector<std::uint8_t> cal(41, 0);
     cal[0] = 0x05;
-    put16(cal, 1, 24);      // pitch bias
-    put16(cal, 7, 8192);    // pitch plus
-    put16(cal, 9, -8192);   // pitch minus
+    put16(cal, 1, 24);  // pitch bias
+    put16(cal, 7, 8192);  // pitch plus
+    put16(cal, 9, -8192);  // pitch minus
     put16(cal, 11, 8000);
     put16(cal, 13, -8000);
     put16(cal, 15, 8192);
@@ -434,8 +435,9 @@ TEST(DualSense, ReportDecodesWithItsCalibration) {
     }
     DualSenseDriver drv;
     const std::uint32_t t0 = 0xFFFFF000u;  // the 32-bit counter wraps between the two reports
-    DriverRun r = run(drv, corpus_file("PS5ControllerUSB.rdesc.bin"), {dualsense_report(t0), dualsense_report(t0 + 6000)},
-                {{0x05, cal}}, kSonyVendor, kDualSense, 2 * kNanosPerMilli);
+    DriverRun r =
+        run(drv, corpus_file("PS5ControllerUSB.rdesc.bin"), {dualsense_report(t0), dualsense_report(t0 + 6000)},
+            {{0x05, cal}}, kSonyVendor, kDualSense, 2 * kNanosPerMilli);
     ASSERT_TRUE(r.device);
     EXPECT_TRUE(r.warnings.empty());
     EXPECT_DOUBLE_EQ(r.last.at("left x").value, 1.0);
@@ -471,7 +473,7 @@ TEST(DualSense, ReportDecodesWithItsCalibration) {
 TEST(Sony, ShortOrOtherReportsOnlyReachTheRawChannel) {
     DualShock4Driver drv;
     DriverRun r = run(drv, corpus_file("PS4ControllerUSB.rdesc.bin"), {{0x01, 0x80, 0x80}, {0x05, 0, 0}},
-                {{0x02, ds4_calibration_report()}}, kSonyVendor, kDualShock4);
+                      {{0x02, ds4_calibration_report()}}, kSonyVendor, kDualShock4);
     ASSERT_TRUE(r.device);
     for (const Sample& s : r.samples) EXPECT_EQ(s.kind, ChannelKind::raw);
     EXPECT_EQ(r.samples.size(), 2u);
@@ -481,8 +483,8 @@ TEST(Sony, ShortOrOtherReportsOnlyReachTheRawChannel) {
 
 // Three signed 21-bit values packed most significant bit first into 8 bytes.
 std::array<std::uint8_t, 8> pack21(std::int32_t a, std::int32_t b, std::int32_t c) {
-    const std::uint64_t bits = (std::uint64_t(a) & 0x1FFFFF) << 43 | (std::uint64_t(b) & 0x1FFFFF) << 22 |
-                               (std::uint64_t(c) & 0x1FFFFF) << 1;
+    const std::uint64_t bits =
+        (std::uint64_t(a) & 0x1FFFFF) << 43 | (std::uint64_t(b) & 0x1FFFFF) << 22 | (std::uint64_t(c) & 0x1FFFFF) << 1;
     std::array<std::uint8_t, 8> out{};
     for (int i = 0; i < 8; ++i) out[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(bits >> (56 - 8 * i));
     return out;
@@ -523,8 +525,8 @@ TEST(Dk2Tracker, UnpacksTwentyOneBitVectors) {
 
 TEST(Dk2Tracker, TwoSamplesPerReportOneMillisecondApart) {
     Dk2Driver drv;
-    DriverRun r = run(drv, corpus_file("dk2_style.hex"), {dk2_report(2, 5000, 10000, 20000), dk2_report(5, 7000, 0, 1)}, {},
-                kOculusVendor, kRiftDk2, 2 * kNanosPerMilli);
+    DriverRun r = run(drv, corpus_file("dk2_style.hex"), {dk2_report(2, 5000, 10000, 20000), dk2_report(5, 7000, 0, 1)},
+                      {}, kOculusVendor, kRiftDk2, 2 * kNanosPerMilli);
     ASSERT_TRUE(r.device);
     std::vector<const Sample*> imu;
     for (const Sample& s : r.samples)
@@ -532,7 +534,7 @@ TEST(Dk2Tracker, TwoSamplesPerReportOneMillisecondApart) {
     ASSERT_EQ(imu.size(), 4u);  // two per report, even when the report counted five
     EXPECT_EQ(imu[1]->device_time - imu[0]->device_time, 1'000'000);
     EXPECT_EQ(imu[3]->device_time - imu[1]->device_time, 2'000'000);  // 7000 us - 5000 us
-    EXPECT_NEAR(imu[0]->imu.gyro_radps.z, 1.0, 1e-12);   // 10000 * 1e-4 rad/s
+    EXPECT_NEAR(imu[0]->imu.gyro_radps.z, 1.0, 1e-12);  // 10000 * 1e-4 rad/s
     EXPECT_NEAR(imu[1]->imu.gyro_radps.z, 2.0, 1e-12);
     EXPECT_NEAR(imu[0]->imu.gyro_radps.x, -1e-4, 1e-15);
     EXPECT_NEAR(imu[0]->imu.gyro_radps.y, 104.8575, 1e-9);

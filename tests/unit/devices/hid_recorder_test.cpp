@@ -109,7 +109,8 @@ TEST(HidRecorderReader, AMalformedFeatureCommentIsSkippedWithAWarning) {
 TEST(HidRecorderReader, ManyDevicesKeepTheirOwnLines) {
     std::string text;
     for (int i = 0; i < 3000; ++i) text += "D: " + std::to_string(i) + "\nR: 1 c0\n";
-    for (int i = 2999; i >= 0; --i) text += "D: " + std::to_string(i) + "\nE: 000000.000000 1 " + (i % 2 ? "01" : "02") + "\n";
+    for (int i = 2999; i >= 0; --i)
+        text += "D: " + std::to_string(i) + "\nE: 000000.000000 1 " + (i % 2 ? "01" : "02") + "\n";
     auto r = parse_hid_recording(text, "many.hid");
     ASSERT_TRUE(r) << r.error().message;
     ASSERT_EQ(r->devices.size(), 3000u);

@@ -29,8 +29,10 @@ TEST(HidrawNode, WhatIsNotAHidrawNodeSaysWhatItIs) {
     // Another class's character device is refused by its sysfs class before it is opened
     // (opening /dev/ptmx would make a pseudo-terminal; a serial port would wait for its
     // carrier): /sys/dev/char/1:3/subsystem is the mem class, 5:2's the tty class.
-    EXPECT_EQ(why("/dev/null"), "/dev/null: a character device of the mem class (1:3), not a hidraw node (/dev/hidrawN)");
-    EXPECT_EQ(why("/dev/ptmx"), "/dev/ptmx: a character device of the tty class (5:2), not a hidraw node (/dev/hidrawN)");
+    EXPECT_EQ(why("/dev/null"),
+              "/dev/null: a character device of the mem class (1:3), not a hidraw node (/dev/hidrawN)");
+    EXPECT_EQ(why("/dev/ptmx"),
+              "/dev/ptmx: a character device of the tty class (5:2), not a hidraw node (/dev/hidrawN)");
     EXPECT_EQ(check_hidraw_node("/dev/ptmx", HidrawAccess::read).error().message, why("/dev/ptmx"));
     // query_hidraw says the same, and a FIFO does not make it wait for a writer.
     auto q = query_hidraw(dir + "/fifo");

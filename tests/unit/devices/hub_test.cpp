@@ -26,8 +26,8 @@ DeviceDescriptor tracker_descriptor(const std::string& path = "sim:tracker") {
 sims::SimulatedSource::Opener tracker_opener(Clock& clock, double rate = 1000) {
     return [&clock, rate]() -> Result<Transport> {
         Transport t;
-        t.pose = std::make_unique<sims::TrackerStream>(
-            "head", sims::SimulatedTracker::still({0, 0, 0.65}), rate, clock, 0);
+        t.pose =
+            std::make_unique<sims::TrackerStream>("head", sims::SimulatedTracker::still({0, 0, 0.65}), rate, clock, 0);
         return t;
     };
 }
@@ -124,8 +124,21 @@ TEST(Hub, AGenericPadAnswersInTheGamepadVocabulary) {
 }
 
 TEST(Gamepad, NamesAreSdlsAndRoundTrip) {
-    const char* buttons[] = {"a", "b", "x", "y", "back", "guide", "start", "leftstick", "rightstick",
-                             "leftshoulder", "rightshoulder", "dpup", "dpdown", "dpleft", "dpright"};
+    const char* buttons[] = {"a",
+                             "b",
+                             "x",
+                             "y",
+                             "back",
+                             "guide",
+                             "start",
+                             "leftstick",
+                             "rightstick",
+                             "leftshoulder",
+                             "rightshoulder",
+                             "dpup",
+                             "dpdown",
+                             "dpleft",
+                             "dpright"};
     const char* axes[] = {"leftx", "lefty", "rightx", "righty", "lefttrigger", "righttrigger"};
     for (const char* n : buttons) {
         const auto b = gamepad_button(n);

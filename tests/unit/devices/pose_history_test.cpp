@@ -104,4 +104,3 @@ TEST(PoseHistory, HoldsASecondAtOneKilohertzByDefault) {
 
 }  // namespace
 }  // namespace vergence::devices
-

@@ -37,8 +37,8 @@ TEST(UdevRules, TheGenericRuleMatchesControllersByTheirDescriptor) {
         // The binary descriptor, where sysfs would have it.
         const auto bytes = read_descriptor_file(test::source_dir() + "/tests/data/hid/" + name).value();
         const std::string file = dir + "/" + name + ".bin";
-        std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                    static_cast<std::streamsize>(bytes.size()));
+        std::ofstream(file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
         std::string c = command;
         c.replace(at, std::string("/sys%p/device/report_descriptor").size(), file);
         auto r = test::run_process({"/bin/sh", "-c", c});
@@ -49,10 +49,10 @@ TEST(UdevRules, TheGenericRuleMatchesControllersByTheirDescriptor) {
     };
     auto matches = [&](const std::string& name) { return fnmatch(pattern.c_str(), result_for(name).c_str(), 0) == 0; };
     EXPECT_TRUE(matches("PS4ControllerUSB.rdesc.bin"));  // 05 01 09 05: Gamepad
-    EXPECT_TRUE(matches("flight_stick.hex"));            // 09 04: Joystick
-    EXPECT_TRUE(matches("3dmouse_separate.hex"));        // 09 08: Multi-axis Controller
-    EXPECT_FALSE(matches("arrays.hex"));                 // 09 06: Keyboard
-    EXPECT_FALSE(matches("dk2_style.hex"));              // vendor page
+    EXPECT_TRUE(matches("flight_stick.hex"));  // 09 04: Joystick
+    EXPECT_TRUE(matches("3dmouse_separate.hex"));  // 09 08: Multi-axis Controller
+    EXPECT_FALSE(matches("arrays.hex"));  // 09 06: Keyboard
+    EXPECT_FALSE(matches("dk2_style.hex"));  // vendor page
     EXPECT_EQ(result_for("PS4ControllerUSB.rdesc.bin"), " 05 01 09 05");
 }
 

@@ -24,8 +24,10 @@ struct Mover {
         t = scene.root().add(std::make_unique<Transform>("mover"));
         shape = t->add(std::make_unique<Shape>("ball", std::make_shared<const Mesh>(moving), Material{}));
         // A wall: a box 1 wide in x (from 0 to 1), by default 4 high and deep.
-        Transform* w = scene.root().add(std::make_unique<Transform>("wall place", glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0, 0))));
-        wall = w->add(std::make_unique<Shape>("wall", std::make_shared<const Mesh>(make_box(wall_half.x, wall_half.y, wall_half.z)), Material{}));
+        Transform* w = scene.root().add(
+            std::make_unique<Transform>("wall place", glm::translate(glm::dmat4(1.0), glm::dvec3(0.5, 0, 0))));
+        wall = w->add(std::make_unique<Shape>(
+            "wall", std::make_shared<const Mesh>(make_box(wall_half.x, wall_half.y, wall_half.z)), Material{}));
     }
     // Runs steps 0..n-1 with the mover at x(t); returns the events.
     template <class F>
@@ -53,7 +55,8 @@ std::vector<CollisionEvent> only(const std::vector<CollisionEvent>& e, Collision
 // step in contact is ceil(3.5714 * 120) = 429; out again after centre x = 1.5, at
 // t = 4.5 / 0.7 = 6.4286 s, so the first step without contact is ceil(771.43) = 772.
 TEST(Collision, SphereBoundsEnterAndLeaveOnTheRightSteps) {
-    Mover m(make_box(0.5 / std::sqrt(3.0), 0.5 / std::sqrt(3.0), 0.5 / std::sqrt(3.0)));  // its bounding sphere: radius 0.5
+    Mover m(
+        make_box(0.5 / std::sqrt(3.0), 0.5 / std::sqrt(3.0), 0.5 / std::sqrt(3.0)));  // its bounding sphere: radius 0.5
     CollisionWorld w;
     w.arm(m.shape, CollisionPrecision::sphere);
     w.arm(m.wall, CollisionPrecision::box);
@@ -114,7 +117,8 @@ TEST(Collision, ASwitchedOffShapeLeaves) {
     Scene scene;
     auto* sw = scene.root().add(std::make_unique<Switch>("s"));
     Shape* a = sw->add(std::make_unique<Shape>("a", std::make_shared<const Mesh>(make_box(1, 1, 1)), Material{}));
-    Shape* b = scene.root().add(std::make_unique<Shape>("b", std::make_shared<const Mesh>(make_box(1, 1, 1)), Material{}));
+    Shape* b =
+        scene.root().add(std::make_unique<Shape>("b", std::make_shared<const Mesh>(make_box(1, 1, 1)), Material{}));
     CollisionWorld w;
     w.arm(a, CollisionPrecision::box);
     w.arm(b, CollisionPrecision::capsule);

@@ -22,9 +22,11 @@ struct Table {
     PickWorld world;
     explicit Table(const glm::dmat4& parent = glm::dmat4(1.0)) {
         Transform* p = scene.root().add(std::make_unique<Transform>("parent", parent));
-        place = p->add(std::make_unique<Transform>("cube place", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -5))));
+        place =
+            p->add(std::make_unique<Transform>("cube place", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -5))));
         place->set_writable(true);
-        cube = place->add(std::make_unique<Shape>("cube", std::make_shared<const Mesh>(make_box(0.5, 0.5, 0.5)), Material{}));
+        cube = place->add(
+            std::make_unique<Shape>("cube", std::make_shared<const Mesh>(make_box(0.5, 0.5, 0.5)), Material{}));
     }
     glm::dvec3 origin() const { return glm::dvec3(world_matrix(*place)[3]); }
 };
@@ -100,7 +102,8 @@ TEST(PickBehaviors, MouseRotateTurnsThirtyMilliradiansPerPixel) {
     b.update(t.scene, mouse({10, 5}, Manipulation::rotate), 2);
     // Rx(0.15) * Ry(0.3) applied to +z: Ry gives (sin 0.3, 0, cos 0.3); Rx turns y toward z:
     // (x, y cos - z sin, y sin + z cos) = (sin 0.3, -cos 0.3 sin 0.15, cos 0.3 cos 0.15).
-    expect_near(turn(*t.place, {0, 0, 1}), {std::sin(0.3), -std::cos(0.3) * std::sin(0.15), std::cos(0.3) * std::cos(0.15)});
+    expect_near(turn(*t.place, {0, 0, 1}),
+                {std::sin(0.3), -std::cos(0.3) * std::sin(0.15), std::cos(0.3) * std::cos(0.15)});
     expect_near(t.origin(), {0, 0, -5});
 }
 
@@ -148,7 +151,8 @@ TEST(PickBehaviors, ControllerRotateFollowsItsTurnAndZoomItsPush) {
 // turned the same. The transform sits under a parent that moves and turns it, so the local
 // matrix must undo the parent's.
 TEST(PickBehaviors, GrabCarriesTheObjectRigidlyUnderAnyParent) {
-    const glm::dmat4 parent = glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(10, 0, 0)), 0.7, glm::dvec3(0, 1, 0));
+    const glm::dmat4 parent =
+        glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(10, 0, 0)), 0.7, glm::dvec3(0, 1, 0));
     Table t(parent);
     // Put the cube back at (0, 0, -5) in the world under that parent.
     t.place->set_matrix(glm::inverse(parent) * glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -5)));
@@ -166,7 +170,8 @@ TEST(PickBehaviors, GrabCarriesTheObjectRigidlyUnderAnyParent) {
 // (under a transform that is not writable) takes the press, and nothing is picked.
 TEST(PickBehaviors, NothingWritableUnderTheRayPicksNothing) {
     Table t;
-    Transform* w = t.scene.root().add(std::make_unique<Transform>("wall place", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -2))));
+    Transform* w = t.scene.root().add(
+        std::make_unique<Transform>("wall place", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -2))));
     w->add(std::make_unique<Shape>("wall", std::make_shared<const Mesh>(make_box(1, 1, 0.1)), Material{}));
     PickBehaviors b(t.world);
     EXPECT_TRUE(b.update(t.scene, controller({0, 0, 0}, kIdentity, Manipulation::grab), 0).empty());
@@ -176,7 +181,9 @@ TEST(PickBehaviors, NothingWritableUnderTheRayPicksNothing) {
     // From (3, 0, 0) aimed at the cube's centre, direction (-3, 0, -5): past the wall's edge
     // (x = 1.8 at z = -2), into the cube's front face at x = 0.3: picked.
     b.update(t.scene, controller({3, 0, 0}, kIdentity, Manipulation::none), 2);
-    const auto e = b.update(t.scene, controller({3, 0, 0}, glm::angleAxis(std::atan2(3.0, 5.0), glm::dvec3(0, 1, 0)), Manipulation::grab), 3);
+    const auto e = b.update(
+        t.scene, controller({3, 0, 0}, glm::angleAxis(std::atan2(3.0, 5.0), glm::dvec3(0, 1, 0)), Manipulation::grab),
+        3);
     ASSERT_EQ(e.size(), 1u);
     EXPECT_EQ(e[0].shape, "cube");
     expect_near(e[0].point, {0.3, 0, -4.5}, 1e-6);

@@ -54,13 +54,15 @@ struct BoxScene {
     Shape* add(const std::string& name, const glm::dvec3& h, const glm::dmat4& m) {
         Transform* t = scene.root().add(std::make_unique<Transform>(name, m));
         places.push_back(t);
-        shapes.push_back(t->add(std::make_unique<Shape>(name, std::make_shared<const Mesh>(make_box(h.x, h.y, h.z)), Material{})));
+        shapes.push_back(
+            t->add(std::make_unique<Shape>(name, std::make_shared<const Mesh>(make_box(h.x, h.y, h.z)), Material{})));
         return shapes.back();
     }
 };
 
 glm::dmat4 placed(glm::dvec3 at, double yaw_deg, double pitch_deg = 0) {
-    return glm::translate(glm::dmat4(1.0), at) * glm::rotate(glm::dmat4(1.0), glm::radians(yaw_deg), glm::dvec3(0, 1, 0)) *
+    return glm::translate(glm::dmat4(1.0), at) *
+           glm::rotate(glm::dmat4(1.0), glm::radians(yaw_deg), glm::dvec3(0, 1, 0)) *
            glm::rotate(glm::dmat4(1.0), glm::radians(pitch_deg), glm::dvec3(1, 0, 0));
 }
 
@@ -73,7 +75,8 @@ TEST(Pick, RaysAtRotatedBoxesHitWhereTheSlabsSay) {
     s.add("box", h, m);
     PickWorld world;
     world.sync(s.scene);
-    for (const Ray& r : {Ray{{0, 0, 0}, {0, 0, -1}}, Ray{{0.5, 0.5, 1}, {0.02, -0.03, -1}}, Ray{{-6, 0.4, -9}, {1, 0, -0.2}}}) {
+    for (const Ray& r :
+         {Ray{{0, 0, 0}, {0, 0, -1}}, Ray{{0.5, 0.5, 1}, {0.02, -0.03, -1}}, Ray{{-6, 0.4, -9}, {1, 0, -0.2}}}) {
         const auto want = slab(m, h, r);
         ASSERT_TRUE(want);
         const auto hits = world.pick(r);
@@ -184,7 +187,9 @@ TEST(Pick, ASkinnedModelIsPickedAtItsPose) {
     animator->pose_at(1.25);
     std::ifstream in(test::source_dir() + "/tests/data/gltf/SimpleSkin.clip0.t1.25.json");
     const auto ref = nlohmann::json::parse(in)["meshes"][0]["positions"];
-    auto vertex = [&](std::uint32_t i) { return glm::dvec3(ref[3 * i].get<double>(), ref[3 * i + 1].get<double>(), ref[3 * i + 2].get<double>()); };
+    auto vertex = [&](std::uint32_t i) {
+        return glm::dvec3(ref[3 * i].get<double>(), ref[3 * i + 1].get<double>(), ref[3 * i + 2].get<double>());
+    };
     PickWorld world;
     world.sync(scene);
     for (const Ray& r : {Ray{{0.1, 1.2, 3}, {0, 0, -1}}, Ray{{-0.4, 0.6, 2}, {0.05, 0.1, -1}}}) {
@@ -258,9 +263,10 @@ TEST(PickRays, TheSameScreenPointPicksTheSameHitInEveryMode) {
     ASSERT_EQ(want.size(), 1u);
     EXPECT_EQ(want[0].node, "box");
     const stereo::Extent eye_size{960, 540};
-    for (stereo::OutputMode m : {stereo::OutputMode::mono, stereo::OutputMode::anaglyph, stereo::OutputMode::side_by_side,
-                                 stereo::OutputMode::side_by_side_half, stereo::OutputMode::top_bottom,
-                                 stereo::OutputMode::row_interlaced, stereo::OutputMode::checkerboard}) {
+    for (stereo::OutputMode m :
+         {stereo::OutputMode::mono, stereo::OutputMode::anaglyph, stereo::OutputMode::side_by_side,
+          stereo::OutputMode::side_by_side_half, stereo::OutputMode::top_bottom, stereo::OutputMode::row_interlaced,
+          stereo::OutputMode::checkerboard}) {
         const stereo::Extent window = stereo::composed_extent(m, eye_size);
         // The pixel that shows uv in this mode (the right eye's half for the split modes).
         glm::dvec2 px(uv.x * window.width - 0.5, (1 - uv.y) * window.height - 0.5);

@@ -29,8 +29,8 @@ TEST(Alpha, AcceleratingRamp) {
     p.increasing_ramp = ms(250);
     const Alpha a(p);
     EXPECT_NEAR(a.value(ms(125)), 0.5 * (16.0 / 3) * 0.125 * 0.125, 1e-12);  // 1/24
-    EXPECT_NEAR(a.value(ms(250)), 1.0 / 6, 1e-12);                            // end of ramp
-    EXPECT_NEAR(a.value(ms(500)), 0.5, 1e-12);                                // v (0.5 - 0.125)
+    EXPECT_NEAR(a.value(ms(250)), 1.0 / 6, 1e-12);  // end of ramp
+    EXPECT_NEAR(a.value(ms(500)), 0.5, 1e-12);  // v (0.5 - 0.125)
     EXPECT_NEAR(a.value(ms(875)), 1 - 1.0 / 24, 1e-12);
 }
 
@@ -65,17 +65,17 @@ TEST(Alpha, TriggerPhaseDelayAndLoopCount) {
     p.phase_delay = ms(500);
     p.increasing = ms(1000);
     const Alpha a(p);
-    EXPECT_DOUBLE_EQ(a.value(ms(700)), 0.0);       // before trigger + delay
+    EXPECT_DOUBLE_EQ(a.value(ms(700)), 0.0);  // before trigger + delay
     EXPECT_DOUBLE_EQ(a.value(ms(1000)), 0.25);
-    EXPECT_DOUBLE_EQ(a.value(ms(2000)), 0.25);     // second loop
+    EXPECT_DOUBLE_EQ(a.value(ms(2000)), 0.25);  // second loop
     EXPECT_TRUE(a.finished(ms(2750)));
-    EXPECT_DOUBLE_EQ(a.value(ms(5000)), 1.0);      // increasing only: ends at one
+    EXPECT_DOUBLE_EQ(a.value(ms(5000)), 1.0);  // increasing only: ends at one
     p.mode = Alpha::kDecreasing;
     p.decreasing = ms(1000);
     const Alpha d(p);
-    EXPECT_DOUBLE_EQ(d.value(ms(100)), 1.0);       // decreasing only starts at one
+    EXPECT_DOUBLE_EQ(d.value(ms(100)), 1.0);  // decreasing only starts at one
     EXPECT_DOUBLE_EQ(d.value(ms(1000)), 0.75);
-    EXPECT_DOUBLE_EQ(d.value(ms(5000)), 0.0);      // and ends at zero
+    EXPECT_DOUBLE_EQ(d.value(ms(5000)), 0.0);  // and ends at zero
 }
 
 TEST(Alpha, StartTimeShiftsEverything) {

@@ -47,7 +47,8 @@ std::vector<Birth> replay_emitter(const EmitterParams& e, std::uint64_t seed, in
     std::vector<Birth> births;
     double carry = 0;
     const glm::dvec3 dir = glm::normalize(glm::dvec3(e.direction));
-    const glm::dvec3 a = glm::normalize(glm::cross(dir, std::abs(dir.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0)));
+    const glm::dvec3 a =
+        glm::normalize(glm::cross(dir, std::abs(dir.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0)));
     const glm::dvec3 b = glm::cross(dir, a);
     for (int s = 1; s <= steps; ++s) {
         const double wanted = carry + std::max(0.0, (e.rate + d.r() * e.rate_variance) * kDt);
@@ -119,7 +120,8 @@ TEST(Particles, PositionsEqualTheEmittersEquationsInClosedForm) {
     double worst = 0;
     for (std::size_t i = 0; i < s.count(); ++i) {
         const Birth& b = births[p.id[i]];
-        const glm::dvec3 want = closed_form(glm::dvec3(e.position), b.v0, glm::dvec3(e.gravity), e.drag, (kSteps - b.step) * kDt);
+        const glm::dvec3 want =
+            closed_form(glm::dvec3(e.position), b.v0, glm::dvec3(e.gravity), e.drag, (kSteps - b.step) * kDt);
         worst = std::max(worst, glm::length(glm::dvec3(p.x[i], p.y[i], p.z[i]) - want));
         // Inside the cone about the direction.
         const glm::dvec3 v0 = b.v0;
@@ -190,7 +192,8 @@ TEST(DistanceLod, LevelsAcrossEachThresholdWithHysteresis) {
 // The centre eye decides, through the switch's world position (8 away, under a transform).
 TEST(DistanceLod, TheCentreEyeSetsTheSwitch) {
     Scene scene;
-    Transform* t = scene.root().add(std::make_unique<Transform>("at", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -8))));
+    Transform* t =
+        scene.root().add(std::make_unique<Transform>("at", glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0, -8))));
     Switch* sw = t->add(std::make_unique<Switch>("lod"));
     for (int i = 0; i < 4; ++i) sw->add(std::make_unique<Group>("level"));
     scene.add_view_behavior(std::make_unique<DistanceLod>(sw, std::vector<double>{5, 10, 20}));
@@ -206,7 +209,8 @@ TEST(DistanceLod, TheCentreEyeSetsTheSwitch) {
 // and points at the eye's horizontal direction; about a point it points at the eye itself.
 TEST(Billboard, NormalPointsAtTheCentreEye) {
     Scene scene;
-    Transform* parent = scene.root().add(std::make_unique<Transform>("parent", glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(1, 2, 3)), 0.4, glm::dvec3(0, 1, 0))));
+    Transform* parent = scene.root().add(std::make_unique<Transform>(
+        "parent", glm::rotate(glm::translate(glm::dmat4(1.0), glm::dvec3(1, 2, 3)), 0.4, glm::dvec3(0, 1, 0))));
     Transform* axis = parent->add(std::make_unique<Transform>("axis"));
     Transform* point = parent->add(std::make_unique<Transform>("point"));
     Billboard about_axis(axis, {0.5, 0, 0});

@@ -28,8 +28,9 @@ std::shared_ptr<const Mesh> tri(glm::vec3 a, glm::vec3 n, glm::vec4 c, glm::vec2
 }  // namespace
 
 TEST(Morph, BlendsPositionsNormalsColoursAndUvs) {
-    auto m = Morph::create({tri({0, 0, 0}, {0, 0, 1}, {1, 0, 0, 1}, {0, 0}), tri({0, 4, 0}, {1, 0, 0}, {0, 0, 1, 1}, {1, 1}),
-                            tri({0, 0, 8}, {0, 1, 0}, {0, 1, 0, 0}, {0, 1})});
+    auto m =
+        Morph::create({tri({0, 0, 0}, {0, 0, 1}, {1, 0, 0, 1}, {0, 0}), tri({0, 4, 0}, {1, 0, 0}, {0, 0, 1, 1}, {1, 1}),
+                       tri({0, 0, 8}, {0, 1, 0}, {0, 1, 0, 0}, {0, 1})});
     ASSERT_TRUE(m) << m.error().message;
     const double w[] = {0.5, 0.25, 0.25};
     ASSERT_TRUE(m->set_weights(w));
@@ -53,7 +54,8 @@ TEST(Morph, BlendsPositionsNormalsColoursAndUvs) {
 }
 
 TEST(Morph, WeightsMustSumToOneWithinJava3dsTolerance) {
-    auto m = Morph::create({tri({0, 0, 0}, {0, 0, 1}, {1, 1, 1, 1}, {0, 0}), tri({0, 1, 0}, {0, 0, 1}, {1, 1, 1, 1}, {0, 0})});
+    auto m = Morph::create(
+        {tri({0, 0, 0}, {0, 0, 1}, {1, 1, 1, 1}, {0, 0}), tri({0, 1, 0}, {0, 0, 1}, {1, 1, 1, 1}, {0, 0})});
     ASSERT_TRUE(m);
     const double near[] = {0.50005, 0.5};  // off by 5e-5: accepted
     EXPECT_TRUE(m->set_weights(near));

@@ -100,7 +100,8 @@ std::vector<DrawItem> items_for(Scene& s) {
 
 TEST(DepthRange, BoxInsideTheFrustum) {
     Scene s;
-    s.root().add(std::make_unique<Transform>("t", at(0, 0, -2.5)))
+    s.root()
+        .add(std::make_unique<Transform>("t", at(0, 0, -2.5)))
         ->add(std::make_unique<Shape>("b", box(0.5, 0.5, 0.5), Material{}));
     const auto r = visible_depth_range(items_for(s), glm::dmat4(1), k90);
     ASSERT_TRUE(r);
@@ -112,7 +113,8 @@ TEST(DepthRange, OnlyThePartInsideCounts) {
     // x from 2.5 to 5 at depth 2..3: at depth d the frustum reaches x = d, so only depths
     // 2.5..3 of the box are visible.
     Scene s;
-    s.root().add(std::make_unique<Transform>("t", at(3.75, 0, -2.5)))
+    s.root()
+        .add(std::make_unique<Transform>("t", at(3.75, 0, -2.5)))
         ->add(std::make_unique<Shape>("b", box(1.25, 0.1, 0.5), Material{}));
     const auto r = visible_depth_range(items_for(s), glm::dmat4(1), k90);
     ASSERT_TRUE(r);
@@ -124,7 +126,8 @@ TEST(DepthRange, GroundPlaneBelowTheEye) {
     // A slab 1 m below the eye, 100 m across: seen from depth 1 (where the bottom plane
     // y = -d meets it) to its far edge at 50 m.
     Scene s;
-    s.root().add(std::make_unique<Transform>("t", at(0, -1.005, 0)))
+    s.root()
+        .add(std::make_unique<Transform>("t", at(0, -1.005, 0)))
         ->add(std::make_unique<Shape>("ground", box(50, 0.005, 50), Material{}));
     const auto r = visible_depth_range(items_for(s), glm::dmat4(1), k90);
     ASSERT_TRUE(r);
@@ -144,7 +147,8 @@ TEST(DepthRange, EyeInsideABox) {
 
 TEST(DepthRange, NothingVisible) {
     Scene s;
-    s.root().add(std::make_unique<Transform>("t", at(0, 0, 5)))  // behind the eye
+    s.root()
+        .add(std::make_unique<Transform>("t", at(0, 0, 5)))  // behind the eye
         ->add(std::make_unique<Shape>("b", box(1, 1, 1), Material{}));
     EXPECT_FALSE(visible_depth_range(items_for(s), glm::dmat4(1), k90));
 }
@@ -152,7 +156,8 @@ TEST(DepthRange, NothingVisible) {
 TEST(DepthRange, FollowsTheViewMatrix) {
     // The same box seen from an eye moved 1 m back: 1 m deeper.
     Scene s;
-    s.root().add(std::make_unique<Transform>("t", at(0, 0, -2.5)))
+    s.root()
+        .add(std::make_unique<Transform>("t", at(0, 0, -2.5)))
         ->add(std::make_unique<Shape>("b", box(0.5, 0.5, 0.5), Material{}));
     const auto r = visible_depth_range(items_for(s), at(0, 0, -1), k90);
     ASSERT_TRUE(r);

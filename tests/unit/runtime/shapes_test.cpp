@@ -46,7 +46,8 @@ TEST(Shapes, Box) {
     EXPECT_FLOAT_EQ(b.max.x, 1);
     EXPECT_FLOAT_EQ(b.min.y, -2);
     EXPECT_FLOAT_EQ(b.max.z, 3);
-    check_outward(m, [](glm::vec3) { return glm::vec3(0); }, "box");
+    check_outward(
+        m, [](glm::vec3) { return glm::vec3(0); }, "box");
 }
 
 TEST(Shapes, Sphere) {
@@ -62,12 +63,13 @@ TEST(Shapes, Sphere) {
 TEST(Shapes, CylinderAndCone) {
     const Mesh c = make_cylinder(0.5, 2.0, 16);
     check_normals_and_winding(c, "cylinder");
-    check_outward(c, [](glm::vec3 p) { return glm::vec3(0, std::clamp(p.y, -0.999f, 0.999f), 0); },
-                  "cylinder");
+    check_outward(
+        c, [](glm::vec3 p) { return glm::vec3(0, std::clamp(p.y, -0.999f, 0.999f), 0); }, "cylinder");
     EXPECT_FLOAT_EQ(c.bounds().max.y, 1.0f);
     const Mesh k = make_cone(0.5, 2.0, 16);
     check_normals_and_winding(k, "cone");
-    check_outward(k, [](glm::vec3 p) { return glm::vec3(0, std::clamp(p.y, -0.999f, 0.5f), 0); }, "cone");
+    check_outward(
+        k, [](glm::vec3 p) { return glm::vec3(0, std::clamp(p.y, -0.999f, 0.5f), 0); }, "cone");
     // The side normal leans up by the slope: atan(r / h) from the horizontal.
     const glm::vec3 n = k.vertices[0].normal;
     EXPECT_NEAR(n.y / std::hypot(n.x, n.z), 0.5 / 2.0, 1e-5);
@@ -77,7 +79,8 @@ TEST(Shapes, Torus) {
     const Mesh m = make_torus(2.0, 0.5, 32, 16);
     check_normals_and_winding(m, "torus");
     // Outward from the tube's centre circle.
-    check_outward(m, [](glm::vec3 p) { return glm::normalize(glm::vec3(p.x, 0, p.z)) * 2.0f; }, "torus");
+    check_outward(
+        m, [](glm::vec3 p) { return glm::normalize(glm::vec3(p.x, 0, p.z)) * 2.0f; }, "torus");
     EXPECT_NEAR(m.bounds().max.x, 2.5f, 1e-5f);
     EXPECT_NEAR(m.bounds().max.y, 0.5f, 1e-5f);
 }

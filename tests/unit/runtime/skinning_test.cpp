@@ -59,7 +59,8 @@ TEST(Skinning, RigidSingleInfluenceVerticesAgreeInLbsAndDqs) {
     s.normals = {{0, 0, 1}, {1, 0, 0}};
     s.joints = {{{0, 0, 0, 0}, {1, 0, 0, 0}}};
     s.weights = {{{1, 0, 0, 0}, {1, 0, 0, 0}}};
-    const glm::mat4 j0 = glm::translate(glm::mat4(1.0f), {0.5f, -1, 2}) * glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(glm::vec3(1, 2, 3)));
+    const glm::mat4 j0 = glm::translate(glm::mat4(1.0f), {0.5f, -1, 2}) *
+                         glm::rotate(glm::mat4(1.0f), 0.7f, glm::normalize(glm::vec3(1, 2, 3)));
     const glm::mat4 j1 = glm::rotate(glm::mat4(1.0f), -2.5f, glm::vec3(0, 1, 0));
     const std::vector<glm::mat4> joints{j0, j1};
     SkinnedVertices lbs, dqs;
@@ -81,7 +82,8 @@ TEST(Skinning, RigidSingleInfluenceVerticesAgreeInLbsAndDqs) {
 // degrees and keeps its radius.
 TEST(Skinning, DqsKeepsTheVolumeOfATwistedCylinderWhereLbsCollapses) {
     const SkinData s = cylinder();
-    const std::vector<glm::mat4> joints{glm::mat4(1.0f), glm::rotate(glm::mat4(1.0f), glm::pi<float>() * 0.999f, glm::vec3(1, 0, 0))};
+    const std::vector<glm::mat4> joints{glm::mat4(1.0f),
+                                        glm::rotate(glm::mat4(1.0f), glm::pi<float>() * 0.999f, glm::vec3(1, 0, 0))};
     SkinnedVertices lbs, dqs;
     skin(s, joints, SkinningMethod::lbs, lbs);
     skin(s, joints, SkinningMethod::dqs, dqs);
@@ -238,8 +240,9 @@ TEST(Skinning, DqsBlendsThreeInfluencesAndTranslations) {
         SkinnedVertices out;
         skin(one_vertex({0.5f, 0.3f, 0.2f, 0.0f}, two_sets), turning_joints(), SkinningMethod::dqs, out);
         expect_near(out.positions[0], turned({0.5, 0.3, 0.2, 0.0}), 1e-5);
-        const std::vector<glm::mat4> lifts{glm::translate(glm::mat4(1.0f), {1, 0, 0}), glm::translate(glm::mat4(1.0f), {0, 2, 0}),
-                                           glm::translate(glm::mat4(1.0f), {0, 0, 4}), glm::translate(glm::mat4(1.0f), {8, 0, 0})};
+        const std::vector<glm::mat4> lifts{
+            glm::translate(glm::mat4(1.0f), {1, 0, 0}), glm::translate(glm::mat4(1.0f), {0, 2, 0}),
+            glm::translate(glm::mat4(1.0f), {0, 0, 4}), glm::translate(glm::mat4(1.0f), {8, 0, 0})};
         skin(one_vertex({0.1f, 0.2f, 0.3f, 0.4f}, two_sets), lifts, SkinningMethod::dqs, out);
         expect_near(out.positions[0], {1.0 + 3.3, 0.4, 1.2}, 1e-5);
     }
@@ -249,9 +252,9 @@ TEST(GltfSampling, LinearStepCubicAndClamping) {
     GltfSampler s;
     s.times = {1, 2, 4};
     s.values = {{0, 0, 0, 0}, {10, 20, 30, 0}, {30, 20, 10, 0}};
-    EXPECT_EQ(sample(s, 0.0, false), glm::dvec4(0));           // before the first key: the first
+    EXPECT_EQ(sample(s, 0.0, false), glm::dvec4(0));  // before the first key: the first
     EXPECT_EQ(sample(s, 9.0, false), glm::dvec4(30, 20, 10, 0));  // after the last: the last
-    const glm::dvec4 v = sample(s, 3.0, false);                // halfway between keys 2 and 4
+    const glm::dvec4 v = sample(s, 3.0, false);  // halfway between keys 2 and 4
     EXPECT_NEAR(v.x, 20, 1e-12);
     EXPECT_NEAR(v.y, 20, 1e-12);
     EXPECT_NEAR(v.z, 20, 1e-12);
@@ -286,7 +289,8 @@ std::string base64(const std::vector<std::uint8_t>& b) {
     static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     for (std::size_t i = 0; i < b.size(); i += 3) {
-        const std::uint32_t v = static_cast<std::uint32_t>(b[i]) << 16 | (i + 1 < b.size() ? b[i + 1] << 8 : 0) | (i + 2 < b.size() ? b[i + 2] : 0);
+        const std::uint32_t v = static_cast<std::uint32_t>(b[i]) << 16 | (i + 1 < b.size() ? b[i + 1] << 8 : 0) |
+                                (i + 2 < b.size() ? b[i + 2] : 0);
         out += k[v >> 18 & 63];
         out += k[v >> 12 & 63];
         out += i + 1 < b.size() ? k[v >> 6 & 63] : '=';
@@ -324,10 +328,12 @@ struct Tri {
           "nodes": [{"mesh": 0, "skin": 0}, {"name": "bone"}],
           "skins": [{"joints": [1]}],
           "meshes": [{"name": "tri", "primitives": [{"attributes": {"POSITION": 0, "JOINTS_0": 2, "WEIGHTS_0": 3}, "indices": 1}]}],
-          "buffers": [{"uri": ")" + uri + R"(", "byteLength": 104}],
+          "buffers": [{"uri": ")" +
+               uri + R"(", "byteLength": 104}],
           "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6},
                           {"buffer": 0, "byteOffset": 44, "byteLength": 12}, {"buffer": 0, "byteOffset": 56, "byteLength": 48}],
-          "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" + std::to_string(position_count) +
+          "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" +
+               std::to_string(position_count) +
                R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
                         {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"},
                         {"bufferView": 2, "componentType": 5121, "count": 3, "type": "VEC4"},
@@ -335,7 +341,8 @@ struct Tri {
     }
     Result<GltfModel> load() const {
         const std::string j = json();
-        return GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(j.data()), j.size()}, "/nonexistent", "tri.gltf");
+        return GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(j.data()), j.size()}, "/nonexistent",
+                                           "tri.gltf");
     }
 };
 
@@ -357,14 +364,16 @@ TEST(GltfLoad, MalformedFilesAreClearErrors) {
     bad_index.indices = {0, 1, 5};
     auto a = bad_index.load();
     ASSERT_FALSE(a);
-    EXPECT_EQ(a.error().message, "tri.gltf: mesh 0 (tri) primitive 0 indices (accessor 1) element 2 is 5, past the 3 vertices");
+    EXPECT_EQ(a.error().message,
+              "tri.gltf: mesh 0 (tri) primitive 0 indices (accessor 1) element 2 is 5, past the 3 vertices");
 
     Tri past;
     past.position_count = 4;  // 48 bytes from a 36-byte view
     auto b = past.load();
     ASSERT_FALSE(b);
-    EXPECT_NE(b.error().message.find("accessor 0 (mesh 0 (tri) primitive 0 POSITION) runs past the end of its buffer view"),
-              std::string::npos)
+    EXPECT_NE(
+        b.error().message.find("accessor 0 (mesh 0 (tri) primitive 0 POSITION) runs past the end of its buffer view"),
+        std::string::npos)
         << b.error().message;
 
     Tri joint;
@@ -387,7 +396,8 @@ TEST(GltfLoad, MalformedFilesAreClearErrors) {
     EXPECT_NE(e.error().message.find("missing.bin"), std::string::npos) << e.error().message;
 
     const std::string junk = "{\"asset\": ";
-    auto f = GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(junk.data()), junk.size()}, "", "junk.gltf");
+    auto f =
+        GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(junk.data()), junk.size()}, "", "junk.gltf");
     ASSERT_FALSE(f);
     EXPECT_EQ(f.error().message.rfind("junk.gltf: not a glTF file tinygltf can read", 0), 0u) << f.error().message;
 }
@@ -399,7 +409,8 @@ namespace {
 using Json = nlohmann::json;
 
 Result<GltfModel> load_text(const std::string& text, const std::string& origin = "tri.gltf") {
-    return GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, "/nonexistent", origin);
+    return GltfModel::load_from_memory({reinterpret_cast<const std::uint8_t*>(text.data()), text.size()},
+                                       "/nonexistent", origin);
 }
 
 // The triangle's JSON with `edit` applied, loaded.
@@ -416,10 +427,15 @@ std::string error_of(const std::function<void(Json&)>& edit) {
 
 // Appends a buffer holding `bytes` (as a data URI), a view of it and an accessor over it;
 // returns the accessor's index.
-int add_accessor(Json& j, const std::vector<std::uint8_t>& bytes, int component_type, const std::string& type, int count) {
-    j["buffers"].push_back({{"uri", "data:application/octet-stream;base64," + base64(bytes)}, {"byteLength", bytes.size()}});
+int add_accessor(Json& j, const std::vector<std::uint8_t>& bytes, int component_type, const std::string& type,
+                 int count) {
+    j["buffers"].push_back(
+        {{"uri", "data:application/octet-stream;base64," + base64(bytes)}, {"byteLength", bytes.size()}});
     j["bufferViews"].push_back({{"buffer", j["buffers"].size() - 1}, {"byteLength", bytes.size()}});
-    j["accessors"].push_back({{"bufferView", j["bufferViews"].size() - 1}, {"componentType", component_type}, {"type", type}, {"count", count}});
+    j["accessors"].push_back({{"bufferView", j["bufferViews"].size() - 1},
+                              {"componentType", component_type},
+                              {"type", type},
+                              {"count", count}});
     return static_cast<int>(j["accessors"].size()) - 1;
 }
 
@@ -430,11 +446,13 @@ int add_floats(Json& j, const std::vector<float>& values, const std::string& typ
 }
 
 // An animation of node 1 (the bone) along `path`, keys at `times` with `values`.
-void animate(Json& j, const std::vector<float>& times, const std::vector<float>& values, const std::string& path, int components) {
+void animate(Json& j, const std::vector<float>& times, const std::vector<float>& values, const std::string& path,
+             int components) {
     const int in = add_floats(j, times, "SCALAR", 1);
     const int out = add_floats(j, values, components == 4 ? "VEC4" : components == 3 ? "VEC3" : "SCALAR", components);
-    j["animations"] = Json::array({{{"samplers", Json::array({{{"input", in}, {"output", out}}})},
-                                    {"channels", Json::array({{{"sampler", 0}, {"target", {{"node", 1}, {"path", path}}}}})}}});
+    j["animations"] =
+        Json::array({{{"samplers", Json::array({{{"input", in}, {"output", out}}})},
+                      {"channels", Json::array({{{"sampler", 0}, {"target", {{"node", 1}, {"path", path}}}}})}}});
 }
 
 }  // namespace
@@ -443,10 +461,14 @@ void animate(Json& j, const std::vector<float>& times, const std::vector<float>&
 // The nesting is measured first: the 256th array inside the outer object opens level 257.
 TEST(GltfLoad, DeepNestingIsRefusedBeforeTheParse) {
     const std::string prefix = R"({"asset":{"version":"2.0"},"extras":)";
-    auto nested = [&](int depth) { return prefix + std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']') + "}"; };
+    auto nested = [&](int depth) {
+        return prefix + std::string(static_cast<std::size_t>(depth), '[') +
+               std::string(static_cast<std::size_t>(depth), ']') + "}";
+    };
     auto deep = load_text(nested(30000), "deep.gltf");
     ASSERT_FALSE(deep);
-    EXPECT_EQ(deep.error().message, "deep.gltf:1:" + std::to_string(prefix.size() + 256) + ": JSON nested deeper than 256 levels");
+    EXPECT_EQ(deep.error().message,
+              "deep.gltf:1:" + std::to_string(prefix.size() + 256) + ": JSON nested deeper than 256 levels");
     EXPECT_TRUE(load_text(nested(255), "deep.gltf")) << "256 levels in all are allowed";
     // The same inside a .glb: its JSON chunk (glTF 2.0 section 4.4: 12-byte header, then the
     // chunk's length, its type "JSON", its bytes padded to 4 with spaces).
@@ -460,7 +482,8 @@ TEST(GltfLoad, DeepNestingIsRefusedBeforeTheParse) {
     glb.insert(glb.end(), json.begin(), json.end());
     auto binary = GltfModel::load_from_memory(glb, "/nonexistent", "deep.glb");
     ASSERT_FALSE(binary);
-    EXPECT_EQ(binary.error().message, "deep.glb (JSON chunk):1:" + std::to_string(prefix.size() + 256) + ": JSON nested deeper than 256 levels");
+    EXPECT_EQ(binary.error().message, "deep.glb (JSON chunk):1:" + std::to_string(prefix.size() + 256) +
+                                          ": JSON nested deeper than 256 levels");
 }
 
 // tinygltf replaced each of these with its default and loaded another model (a byteOffset
@@ -477,23 +500,39 @@ TEST(GltfLoad, IndicesAndCountsOutsideTheSchemaAreErrors) {
               "tri.gltf: bufferView 0: byteLength 0 is not a whole number from 1");
     EXPECT_EQ(error_of([](Json& j) { j["accessors"][0]["byteOffset"] = -12; }),
               "tri.gltf: accessor 0: byteOffset -12 is not a whole number from 0");
-    EXPECT_EQ(error_of([](Json& j) { j["accessors"][0]["count"] = 0; }), "tri.gltf: accessor 0: count 0 is not a whole number from 1");
-    EXPECT_EQ(error_of([](Json& j) { j["accessors"][1]["bufferView"] = -1; }), "tri.gltf: accessor 1: bufferView -1 " + index);
+    EXPECT_EQ(error_of([](Json& j) { j["accessors"][0]["count"] = 0; }),
+              "tri.gltf: accessor 0: count 0 is not a whole number from 1");
+    EXPECT_EQ(error_of([](Json& j) { j["accessors"][1]["bufferView"] = -1; }),
+              "tri.gltf: accessor 1: bufferView -1 " + index);
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["mesh"] = 1.5; }), "tri.gltf: node 0: mesh 1.5 " + index);
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["mesh"] = 4294967296; }), "tri.gltf: node 0: mesh 4294967296 " + index);
+    EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["mesh"] = 4294967296; }),
+              "tri.gltf: node 0: mesh 4294967296 " + index);
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["skin"] = "0"; }), "tri.gltf: node 0: skin \"0\" " + index);
-    EXPECT_EQ(error_of([](Json& j) { j["skins"][0]["joints"] = {-1}; }), "tri.gltf: skin 0: joints element 0 -1 " + index);
-    EXPECT_EQ(error_of([](Json& j) { j["scenes"][0]["nodes"] = {0, 1.0}; }), "tri.gltf: scene 0: nodes element 1 1.0 " + index);
+    EXPECT_EQ(error_of([](Json& j) { j["skins"][0]["joints"] = {-1}; }),
+              "tri.gltf: skin 0: joints element 0 -1 " + index);
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["scenes"][0]["nodes"] = {0, 1.0};
+              }),
+              "tri.gltf: scene 0: nodes element 1 1.0 " + index);
     EXPECT_EQ(error_of([](Json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = -3; }),
               "tri.gltf: mesh 0 primitive 0: attributes POSITION -3 " + index);
     EXPECT_EQ(error_of([](Json& j) { j["meshes"][0]["primitives"][0]["mode"] = 9; }),
               "tri.gltf: mesh 0 primitive 0: mode 9 is not a primitive mode from 0 to 6");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["translation"] = {1, "x", 3}; }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["translation"] = {1, "x", 3};
+              }),
               "tri.gltf: node 1: translation [1,\"x\",3] is not 3 numbers");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["scale"] = {1, 1}; }), "tri.gltf: node 1: scale [1,1] is not 3 numbers");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["rotation"] = {2, 0, 0, 0}; }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["scale"] = {1, 1};
+              }),
+              "tri.gltf: node 1: scale [1,1] is not 3 numbers");
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["rotation"] = {2, 0, 0, 0};
+              }),
               "tri.gltf: node 1: rotation [2,0,0,0] is not 4 numbers from -1 to 1 (a unit quaternion x, y, z, w)");
-    EXPECT_EQ(error_of([](Json& j) { j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorFactor", {2, 0, 0, 1}}}}}}; }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorFactor", {2, 0, 0, 1}}}}}};
+              }),
               "tri.gltf: material 0 pbrMetallicRoughness: baseColorFactor [2,0,0,1] is not 4 numbers from 0 to 1");
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][1] = 7; }), "tri.gltf: node 1: is not a JSON object");
     // The values the schema allows still load.
@@ -508,15 +547,24 @@ TEST(GltfLoad, IndicesAndCountsOutsideTheSchemaAreErrors) {
 // glTF 2.0 section 5.25: a rotation is a unit quaternion (glTF-Validator allows 0.00769 off),
 // a matrix is decomposable to TRS (its last row 0 0 0 1); every number fits a 32-bit float.
 TEST(GltfLoad, NodeTransformsAreCheckedWhereRead) {
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["rotation"] = {0, 0, 0, 0}; }),
-              "tri.gltf: node 1 (bone) has rotation (0, 0, 0, 0) of length 0.000000; a rotation is a unit quaternion (x, y, z, w)");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["rotation"] = {0.5, 0, 0, 0}; }),
-              "tri.gltf: node 1 (bone) has rotation (0.5, 0, 0, 0) of length 0.500000; a rotation is a unit quaternion (x, y, z, w)");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["translation"] = {1e39, 0, 0}; }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["rotation"] = {0, 0, 0, 0};
+              }),
+              "tri.gltf: node 1 (bone) has rotation (0, 0, 0, 0) of length 0.000000; a rotation is a unit quaternion "
+              "(x, y, z, w)");
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["rotation"] = {0.5, 0, 0, 0};
+              }),
+              "tri.gltf: node 1 (bone) has rotation (0.5, 0, 0, 0) of length 0.500000; a rotation is a unit quaternion "
+              "(x, y, z, w)");
+    EXPECT_EQ(error_of([](Json& j) {
+                  j["nodes"][1]["translation"] = {1e39, 0, 0};
+              }),
               "tri.gltf: node 1 (bone) has translation (1e+39, 0, 0), which is not finite in 32-bit floats");
-    EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2}; }),
-              "tri.gltf: node 1 (bone) has a matrix whose last row is (0, 0, 0, 2), not (0, 0, 0, 1): a node's matrix is a "
-              "translation, rotation and scale");
+    EXPECT_EQ(
+        error_of([](Json& j) { j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2}; }),
+        "tri.gltf: node 1 (bone) has a matrix whose last row is (0, 0, 0, 2), not (0, 0, 0, 1): a node's matrix is a "
+        "translation, rotation and scale");
     // Off unit length by less than the tolerance: loaded, normalized.
     auto m = load_edited([](Json& j) { j["nodes"][1]["rotation"] = {0, 0, 0.003, 0.999}; });  // length 0.999005
     ASSERT_TRUE(m) << m.error().message;
@@ -529,24 +577,27 @@ TEST(GltfLoad, NodeTransformsAreCheckedWhereRead) {
 TEST(GltfLoad, TheNodeHierarchyIsAForest) {
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][1]["children"] = {1}; }),
               "tri.gltf: node 1 (bone) is its own child (glTF nodes form trees: no node is its own descendant)");
-    EXPECT_EQ(error_of([](Json& j) {
-                  j["nodes"][1]["children"] = {2};
-                  j["nodes"].push_back({{"children", {3}}});
-                  j["nodes"].push_back({{"children", {1}}});
-                  j["scenes"][0]["nodes"] = {0};
-              }),
-              "tri.gltf: node 1 (bone) is its own descendant (a cycle of children: 1 -> 2 -> 3 -> 1); glTF nodes form trees");
+    EXPECT_EQ(
+        error_of([](Json& j) {
+            j["nodes"][1]["children"] = {2};
+            j["nodes"].push_back({{"children", {3}}});
+            j["nodes"].push_back({{"children", {1}}});
+            j["scenes"][0]["nodes"] = {0};
+        }),
+        "tri.gltf: node 1 (bone) is its own descendant (a cycle of children: 1 -> 2 -> 3 -> 1); glTF nodes form trees");
     EXPECT_EQ(error_of([](Json& j) {
                   j["nodes"][0]["children"] = {1};
                   j["nodes"].push_back({{"children", {1}}});
               }),
-              "tri.gltf: node 1 (bone) has two parents, node 0 and node 2 (glTF nodes form disjoint trees: a node has one parent at "
+              "tri.gltf: node 1 (bone) has two parents, node 0 and node 2 (glTF nodes form disjoint trees: a node has "
+              "one parent at "
               "most)");
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["children"] = {1, 1}; }), "tri.gltf: node 0 lists child 1 twice");
     EXPECT_EQ(error_of([](Json& j) { j["nodes"][0]["children"] = {1}; }),
               "tri.gltf: scene 0 lists node 1, a child of node 0 (a scene lists the roots of its trees)");
     EXPECT_EQ(error_of([](Json& j) { j["scenes"][0]["nodes"] = {0, 1, 0}; }), "tri.gltf: scene 0 lists node 0 twice");
-    EXPECT_EQ(error_of([](Json& j) { j["scene"] = 3; }), "tri.gltf: the default scene 3 does not exist (the file has 1)");
+    EXPECT_EQ(error_of([](Json& j) { j["scene"] = 3; }),
+              "tri.gltf: the default scene 3 does not exist (the file has 1)");
     // A chain of n nodes below node 1: the last lies n levels below its root.
     auto chain = [](int n) {
         return [n](Json& j) {
@@ -564,22 +615,42 @@ TEST(GltfLoad, TheNodeHierarchyIsAForest) {
 // glTF 2.0 section 3.11: key times from 0, strictly increasing; an output value per key of
 // the path's size; rotations unit quaternions.
 TEST(GltfLoad, AnimationKeysAreCheckedWhereRead) {
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1, 2}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3); }), "(loaded)");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1, 0.5f}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1, 2}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3);
+              }),
+              "(loaded)");
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1, 0.5f}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3);
+              }),
               "tri.gltf: animation 0 sampler 0 key times do not increase: key 2 at 0.500000 s after 1.000000 s");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0}, "translation", 3);
+              }),
               "tri.gltf: animation 0 sampler 0 key times do not increase: key 2 at 1.000000 s after 1.000000 s");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {-1, 0}, {0, 0, 0, 1, 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {-1, 0}, {0, 0, 0, 1, 0, 0}, "translation", 3);
+              }),
               "tri.gltf: animation 0 sampler 0 key 0 is at -1.000000 s; key times start at 0 or later");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, std::nanf("")}, {0, 0, 0, 1, 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, std::nanf("")}, {0, 0, 0, 1, 0, 0}, "translation", 3);
+              }),
               "tri.gltf: accessor 4 (animation 0 sampler 0 input) holds NaN or infinity (element 1)");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1}, {0, 0, 0, std::numeric_limits<float>::infinity(), 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1}, {0, 0, 0, std::numeric_limits<float>::infinity(), 0, 0}, "translation", 3);
+              }),
               "tri.gltf: accessor 5 (animation 0 sampler 0 output) holds NaN or infinity (element 1)");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1}, {0, 0, 0, 1, 0, 0, 0, 1}, "translation", 4); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1}, {0, 0, 0, 1, 0, 0, 0, 1}, "translation", 4);
+              }),
               "tri.gltf: animation 0 channel 0 (translation, sampler 0): output values have 4 components, expected 3");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1}, {0, 0, 0, 1, 0, 0, 0, 0}, "rotation", 4); }),
-              "tri.gltf: animation 0 channel 0 (rotation, sampler 0): key 1 rotation has length 0.000000; a rotation is a unit quaternion");
-    EXPECT_EQ(error_of([](Json& j) { animate(j, {0, 1}, {0, 0, 0}, "translation", 3); }),
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1}, {0, 0, 0, 1, 0, 0, 0, 0}, "rotation", 4);
+              }),
+              "tri.gltf: animation 0 channel 0 (rotation, sampler 0): key 1 rotation has length 0.000000; a rotation "
+              "is a unit quaternion");
+    EXPECT_EQ(error_of([](Json& j) {
+                  animate(j, {0, 1}, {0, 0, 0}, "translation", 3);
+              }),
               "tri.gltf: animation 0 channel 0 (translation, sampler 0): 1 output values for 2 keys");
     // A channel without a node targets what an extension says (section 5.6): not animated.
     auto m = load_edited([](Json& j) {
@@ -599,9 +670,12 @@ TEST(GltfLoad, SparseAccessorsReplaceTheElementsTheyName) {
             for (auto i : indices) put(b, i);
             const int idx = add_accessor(j, b, 5123, "SCALAR", static_cast<int>(indices.size()));
             const int val = add_floats(j, values, "VEC3", 3);
-            j["accessors"][0]["sparse"] = {{"count", indices.size()},
-                                           {"indices", {{"bufferView", j["accessors"][static_cast<std::size_t>(idx)]["bufferView"]}, {"componentType", 5123}}},
-                                           {"values", {{"bufferView", j["accessors"][static_cast<std::size_t>(val)]["bufferView"]}}}};
+            j["accessors"][0]["sparse"] = {
+                {"count", indices.size()},
+                {"indices",
+                 {{"bufferView", j["accessors"][static_cast<std::size_t>(idx)]["bufferView"]},
+                  {"componentType", 5123}}},
+                {"values", {{"bufferView", j["accessors"][static_cast<std::size_t>(val)]["bufferView"]}}}};
         };
     };
     auto m = load_edited(sparse({2}, {5, 6, 7}));
@@ -610,12 +684,15 @@ TEST(GltfLoad, SparseAccessorsReplaceTheElementsTheyName) {
     EXPECT_EQ(p[0], glm::vec3(0, 0, 0));
     EXPECT_EQ(p[1], glm::vec3(1, 0, 0));
     EXPECT_EQ(p[2], glm::vec3(5, 6, 7));
-    EXPECT_EQ(error_of(sparse({3}, {5, 6, 7})),
-              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse index 0 is 3, past the accessor's 3 elements");
+    EXPECT_EQ(
+        error_of(sparse({3}, {5, 6, 7})),
+        "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse index 0 is 3, past the accessor's 3 elements");
     EXPECT_EQ(error_of(sparse({2, 1}, {5, 6, 7, 8, 9, 10})),
-              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse indices do not increase: index 1 is 1 after 2");
-    EXPECT_EQ(error_of(sparse({0, 1, 2, 2}, std::vector<float>(12, 1.0f))),
-              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse count 4 is not from 1 to the accessor's 3");
+              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse indices do not increase: index 1 is 1 "
+              "after 2");
+    EXPECT_EQ(
+        error_of(sparse({0, 1, 2, 2}, std::vector<float>(12, 1.0f))),
+        "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse count 4 is not from 1 to the accessor's 3");
     EXPECT_EQ(error_of([&](Json& j) {
                   sparse({2}, {5, 6, 7})(j);
                   j["accessors"][0]["sparse"]["indices"]["byteOffset"] = -2;
@@ -625,7 +702,8 @@ TEST(GltfLoad, SparseAccessorsReplaceTheElementsTheyName) {
                   sparse({2}, {5, 6, 7})(j);
                   j["accessors"][0]["sparse"]["values"]["bufferView"] = 99;
               }),
-              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse values names buffer view 99, which does not exist");
+              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) sparse values names buffer view 99, which does "
+              "not exist");
 }
 
 // Section 3.6.2.1: without a buffer view an accessor's elements are zeros. Nothing in the
@@ -639,7 +717,8 @@ TEST(GltfLoad, AnAccessorWithoutABufferViewIsZerosUpToABound) {
                   j["accessors"][0].erase("bufferView");
                   j["accessors"][0]["count"] = 5592406;
               }),
-              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) has no buffer view and claims 5592406 elements; Vergence reads up "
+              "tri.gltf: accessor 0 (mesh 0 (tri) primitive 0 POSITION) has no buffer view and claims 5592406 "
+              "elements; Vergence reads up "
               "to 16777216 values from none");
 }
 

@@ -52,14 +52,14 @@ TEST(OutputMode, CyclingVisitsEveryModeButQuadBuffer) {
 // the paper) and hx2A/Camera3D's AnaglyphConstants.java (in thousandths).
 TEST(OutputMode, DuboisMatricesAsPublished) {
     constexpr std::array<float, 9> left = {
-        0.437f,  0.449f,  0.164f,   // red out of the left eye's red, green, blue
+        0.437f,  0.449f,  0.164f,  // red out of the left eye's red, green, blue
         -0.062f, -0.062f, -0.024f,  // green
         -0.048f, -0.050f, -0.017f,  // blue
     };
     constexpr std::array<float, 9> right = {
         -0.011f, -0.032f, -0.007f,  // red out of the right eye's red, green, blue
-        0.377f,  0.761f,  0.009f,   // green
-        -0.026f, -0.093f, 1.234f,   // blue
+        0.377f,  0.761f,  0.009f,  // green
+        -0.026f, -0.093f, 1.234f,  // blue
     };
     for (std::size_t i = 0; i < 9; ++i) {
         EXPECT_FLOAT_EQ(kDuboisRedCyanLeft[i], left[i]) << "left row " << i / 3 << " column " << i % 3;

@@ -26,8 +26,8 @@ TEST(Parallax, ValueInAllUnits) {
     EXPECT_NEAR(p.px, 50.4, 1e-9);
     EXPECT_NEAR(p.percent_width, 5.25, 1e-12);
     EXPECT_NEAR(p.degrees, 2.776098397, 1e-8);
-    EXPECT_NEAR(screen_parallax_m(desk(), 0.65), 0.0, 1e-15);   // on the screen: none
-    EXPECT_LT(screen_parallax_m(desk(), 0.4), 0.0);             // in front: crossed
+    EXPECT_NEAR(screen_parallax_m(desk(), 0.65), 0.0, 1e-15);  // on the screen: none
+    EXPECT_LT(screen_parallax_m(desk(), 0.4), 0.0);  // in front: crossed
 }
 
 TEST(Parallax, BudgetEdgeForTheCrossedSide) {

@@ -15,12 +15,22 @@ namespace {
 
 // From tests/reference/threejs_stereo.mjs (three.js 0.160.0, StereoCamera.update):
 // W, H, D, ipd, near, far = 0.6, 0.3375, 0.65, 0.063, 0.05, 100; focus 0.65 and 0.5.
-constexpr double k_screen_focus_left_projection[16] = {2.1666666666666665, 0, 0, 0, 0, 3.8518518518518512, 0, 0, 0.10500000000000000, 0, -1.0010005002501250, -1, 0, 0, -0.10005002501250625, 0};
-constexpr double k_screen_focus_right_projection[16] = {2.1666666666666665, 0, 0, 0, 0, 3.8518518518518512, 0, 0, -0.10500000000000000, 0, -1.0010005002501250, -1, 0, 0, -0.10005002501250625, 0};
-constexpr double k_screen_focus_left_view[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.031500000000000000, 0, -0.65000000000000002, 1};
-constexpr double k_screen_focus_right_view[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.031500000000000000, 0, -0.65000000000000002, 1};
-constexpr double k_focus_0_5_left_projection[16] = {2.1666666666666665, 0, 0, 0, 0, 3.8518518518518512, 0, 0, 0.13649999999999998, 0, -1.0010005002501250, -1, 0, 0, -0.10005002501250625, 0};
-constexpr double k_focus_0_5_right_projection[16] = {2.1666666666666665, 0, 0, 0, 0, 3.8518518518518512, 0, 0, -0.13649999999999998, 0, -1.0010005002501250, -1, 0, 0, -0.10005002501250625, 0};
+constexpr double k_screen_focus_left_projection[16] = {
+    2.1666666666666665,   0, 0, 0, 0, 3.8518518518518512, 0, 0, 0.10500000000000000, 0, -1.0010005002501250, -1, 0, 0,
+    -0.10005002501250625, 0};
+constexpr double k_screen_focus_right_projection[16] = {
+    2.1666666666666665,   0, 0, 0, 0, 3.8518518518518512, 0, 0, -0.10500000000000000, 0, -1.0010005002501250, -1, 0, 0,
+    -0.10005002501250625, 0};
+constexpr double k_screen_focus_left_view[16] = {
+    1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.031500000000000000, 0, -0.65000000000000002, 1};
+constexpr double k_screen_focus_right_view[16] = {
+    1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.031500000000000000, 0, -0.65000000000000002, 1};
+constexpr double k_focus_0_5_left_projection[16] = {
+    2.1666666666666665,   0, 0, 0, 0, 3.8518518518518512, 0, 0, 0.13649999999999998, 0, -1.0010005002501250, -1, 0, 0,
+    -0.10005002501250625, 0};
+constexpr double k_focus_0_5_right_projection[16] = {
+    2.1666666666666665,   0, 0, 0, 0, 3.8518518518518512, 0, 0, -0.13649999999999998, 0, -1.0010005002501250, -1, 0, 0,
+    -0.10005002501250625, 0};
 
 constexpr double kW = 0.6, kH = 0.3375, kD = 0.65, kIpd = 0.063, kNear = 0.05, kFar = 100;
 
@@ -164,9 +174,9 @@ TEST(ScreenRig, SeveralScreensSeenFromOneHead) {
         const glm::dvec4 cf = ef.projection * ef.view * glm::dvec4(corner, 1);
         const glm::dvec4 cl = el.projection * el.view * glm::dvec4(corner, 1);
         EXPECT_NEAR(cf.x / cf.w, -1.0, 1e-12);  // left edge of the front wall's image
-        EXPECT_NEAR(cl.x / cl.w, 1.0, 1e-12);   // right edge of the left wall's image
+        EXPECT_NEAR(cl.x / cl.w, 1.0, 1e-12);  // right edge of the left wall's image
         EXPECT_NEAR(cf.y / cf.w, cl.y / cl.w, 1e-12);
-        EXPECT_EQ(ef.position, el.position);    // the same eyes, two windows
+        EXPECT_EQ(ef.position, el.position);  // the same eyes, two windows
     }
     EXPECT_THROW(StereoRig::for_screens({}), std::invalid_argument);
 }
@@ -213,11 +223,11 @@ TEST(HmdRig, ProjectionIsOpenXrsFormula) {
     const glm::dquat yaw = glm::angleAxis(rad(30), glm::dvec3(0, 1, 0));
     const EyeViews eyes = rig.eyes({0.2, 1.6, -0.4}, yaw);
     double expected[16];
-    xr_projection(std::tan(left.left), std::tan(left.right), std::tan(left.up), std::tan(left.down), 0.05,
-                  100, expected);
+    xr_projection(std::tan(left.left), std::tan(left.right), std::tan(left.up), std::tan(left.down), 0.05, 100,
+                  expected);
     expect_matrix(eyes.left.projection, expected, 1e-12, "left");
-    xr_projection(std::tan(right.left), std::tan(right.right), std::tan(right.up), std::tan(right.down),
-                  0.05, 100, expected);
+    xr_projection(std::tan(right.left), std::tan(right.right), std::tan(right.up), std::tan(right.down), 0.05, 100,
+                  expected);
     expect_matrix(eyes.right.projection, expected, 1e-12, "right");
     // Eyes at the head -+ ipd/2 along its rotated x axis: (cos 30, 0, -sin 30) * ipd/2.
     EXPECT_NEAR(eyes.left.position.x, 0.2 - std::cos(rad(30)) * kIpd / 2, 1e-15);

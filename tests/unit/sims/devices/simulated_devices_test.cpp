@@ -17,7 +17,8 @@ namespace {
 using namespace devices;
 
 TEST(ControllerScript, ParsesAndReportsErrorsByLine) {
-    auto s = parse_controller_script("# comment\n0.5 axis x -1\n1 press 3 # inline\n1.25 hat ne\n2 release 3\n", "pad.txt");
+    auto s =
+        parse_controller_script("# comment\n0.5 axis x -1\n1 press 3 # inline\n1.25 hat ne\n2 release 3\n", "pad.txt");
     ASSERT_TRUE(s) << s.error().message;
     ASSERT_EQ(s->size(), 4u);
     EXPECT_EQ((*s)[0].t, 500'000'000);
@@ -54,8 +55,10 @@ TEST(ControllerScript, EveryMalformedShapeSaysWhatIsWrong) {
         // A word too many, for each command.
         {"0 press 1 2\n", "pad.txt:1: unexpected '2' after a button number 1..16 ('press' takes one word)"},
         {"0 release 16 x\n", "pad.txt:1: unexpected 'x' after a button number 1..16 ('release' takes one word)"},
-        {"0 hat n e\n", "pad.txt:1: unexpected 'e' after a direction (n, ne, e, se, s, sw, w, nw or centre) ('hat' takes one word)"},
-        {"0 axis x 0.5 7\n", "pad.txt:1: unexpected '7' after an axis (x, y, z, rz) and a value in -1..1 ('axis' takes 2 words)"},
+        {"0 hat n e\n",
+         "pad.txt:1: unexpected 'e' after a direction (n, ne, e, se, s, sw, w, nw or centre) ('hat' takes one word)"},
+        {"0 axis x 0.5 7\n",
+         "pad.txt:1: unexpected '7' after an axis (x, y, z, rz) and a value in -1..1 ('axis' takes 2 words)"},
         // A word missing.
         {"0\n", "pad.txt:1: expected a command after the time: axis, press, release or hat"},
         {"0 press\n", "pad.txt:1: 'press' needs a button number 1..16, and the line ends before it"},
@@ -82,7 +85,8 @@ TEST(ControllerScript, EveryMalformedShapeSaysWhatIsWrong) {
         {"# pad\n\n0 press 1\n1 press 1 1\n", "pad.txt:4: unexpected '1'"},
         {"2 press 1\n1 release 1\n", "pad.txt:2: time goes backwards: 1 s comes after a step at 2 s"},
     };
-    for (const Case& c : cases) EXPECT_NE(err(c.text).find(c.message), std::string::npos) << c.text << " -> " << err(c.text);
+    for (const Case& c : cases)
+        EXPECT_NE(err(c.text).find(c.message), std::string::npos) << c.text << " -> " << err(c.text);
     // The edges of each range are accepted: 0 and 9e9 s, buttons 1 and 16, axis values -1 and 1.
     auto ok = parse_controller_script("0 press 1\n0 axis x -1\n0 axis y 1\n9e9 release 16\n", "pad.txt");
     ASSERT_TRUE(ok) << ok.error().message;
@@ -153,7 +157,7 @@ TEST(GenericDriver, MapsAxesButtonsAndTheHat) {
     EXPECT_NEAR(got["y"], (-16384.0 + 32767) / 65534 * 2 - 1, 1e-12);  // -0.5 -> -16384 of -32767..32767
     EXPECT_DOUBLE_EQ(got["button 2"], 1.0);
     EXPECT_DOUBLE_EQ(got.at("button 1"), 0.0);  // the first report sets every channel
-    EXPECT_DOUBLE_EQ(got["hat x"], 1.0);     // east
+    EXPECT_DOUBLE_EQ(got["hat x"], 1.0);  // east
     EXPECT_DOUBLE_EQ(got["hat y"], 0.0);
     // The script has no more steps: no more reports.
     clock.set(1);
