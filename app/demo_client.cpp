@@ -229,7 +229,7 @@ void DemoClient::render(const devices::PoseSample& head, const stereo::EyeViews&
     display_->finish();
     clock.finished = stopwatch_.now();
 
-    if (const runtime::Image* image = display_->frame_image()) {
+    if (const runtime::Image* image = display_->frame_image(0)) {
         rec.hash = runtime::image_hash(*image);
         if (out_ && o_.write_frames) {
             write(runtime::write_png(out_->file(numbered("frame", index)), *image));

@@ -270,7 +270,7 @@ int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient&
     ri.eye_height = o.size.height;
     // A window's framebuffer as it is; otherwise the frame of the mode the run started in.
     const stereo::Extent fs =
-        display && display->has_window() ? display->output_extent() : stereo::composed_extent(o.mode, o.size);
+        display && display->has_window() ? display->output_extent(0) : stereo::composed_extent(o.mode, o.size);
     ri.frame_width = fs.width;
     ri.frame_height = fs.height;
     ri.display_rate_hz = o.rate_hz;

@@ -94,18 +94,25 @@ std::span<const GamepadBinding> described_gamepad_table() {
 
 GamepadLayout::GamepadLayout(std::span<const GamepadBinding> table, const std::vector<ChannelInfo>& channels) {
     for (const GamepadBinding& g : table) {
+        const auto button = gamepad_button(g.control);
+        const auto axis = button ? std::nullopt : gamepad_axis(g.control);
+        if (!button && !axis) continue;
+        // A button is read from a button channel, or from half of an axis (a hat's); an axis
+        // from an axis channel or a button one (a generic pad's trigger buttons). So a
+        // described device's stick named "x" is never the x button.
+        const auto fits = [&](ChannelKind k) {
+            if (button) return g.sign == 0 ? k == ChannelKind::button : k == ChannelKind::axis;
+            return k == ChannelKind::axis || k == ChannelKind::button;
+        };
         int index = -1;
         for (std::size_t i = 0; i < channels.size(); ++i)
-            if (channels[i].name == g.channel &&
-                (channels[i].kind == ChannelKind::button || channels[i].kind == ChannelKind::axis)) {
+            if (channels[i].name == g.channel && fits(channels[i].kind)) {
                 index = static_cast<int>(i);
                 break;
             }
         if (index < 0) continue;
-        Source* slot = nullptr;
-        if (const auto b = gamepad_button(g.control)) slot = &buttons_[static_cast<std::size_t>(*b)];
-        else if (const auto a = gamepad_axis(g.control)) slot = &axes_[static_cast<std::size_t>(*a)];
-        if (slot && slot->channel < 0) *slot = {index, g.sign};
+        Source& slot = button ? buttons_[static_cast<std::size_t>(*button)] : axes_[static_cast<std::size_t>(*axis)];
+        if (slot.channel < 0) slot = {index, g.sign};
     }
 }
 

@@ -1,5 +1,5 @@
 # Picking (Bullet's collision world mirroring the scene); collision events; pick behaviours.
 vergence_module(interaction
   SOURCES pick_world.cpp collision_world.cpp pick_rays.cpp pick_behaviors.cpp
-  MODULES base stereo runtime
+  MODULES stereo runtime
   PRIVATE_LIBS PkgConfig::BULLET)

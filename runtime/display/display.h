@@ -7,17 +7,20 @@
 // - OpenXR (issue 16): xrWaitFrame's predicted display time (converted to CLOCK_MONOTONIC)
 //   becomes the loop's T, so that display paces the loop and hands it T (a FrameLoop change
 //   that path brings); begin_frame is xrBeginFrame; views() are xrLocateViews' poses and
-//   asymmetric FOVs at T, their targets the acquired swapchain images; compose releases them
-//   and present is xrEndFrame with one projection layer (shouldRender false: no views, an
-//   empty submission); set_output_mode has nothing to set.
+//   asymmetric FOVs at T (wait_frame gives T, should_render the runtime's shouldRender); the
+//   targets are the display's own eye targets at the recommended size, which compose copies
+//   into the acquired swapchain images (or RenderTarget learns to wrap an outside texture)
+//   and releases them; present is xrEndFrame with one projection layer (should_render false:
+//   no views, an empty submission); set_output_mode has nothing to set.
 // - Multi-screen (issue 18): views() makes each screen's eyes from the one head pose with a
 //   rig per screen (Kooima's frustum from its corners), each with its targets; compose and
-//   present do each screen's output mode into its window or image folder, and the read-back
-//   names its screen.
+//   present do each screen's output mode into its window or image folder; each view says its
+//   screen, and the read-back and output size are per screen (screen_count, screen_name).
 // A view carries a pose, never a device: runtime/ knows no devices/.
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -38,6 +41,7 @@ namespace vergence::runtime {
 struct View {
     stereo::Eye eye;  // position (tracking metres), view, projection, frustum
     RenderTarget* target = nullptr;  // owned by the display, valid until the next views()
+    std::size_t screen = 0;  // which of the display's screens (outputs) the view is for
 };
 
 // What a frame's views are made from: the head pose latched at the frame's display time
@@ -54,8 +58,15 @@ public:
 
     // What draws: "EGL surfaceless: llvmpipe ..." or "GLFW window: ..." (stats.json's context).
     virtual std::string description() const = 0;
+    // A display that paces the frames itself (OpenXR's xrWaitFrame) waits for the next one and
+    // gives its predicted display time; nullopt where the frame loop's clock paces (headless,
+    // a window with its own pacing), as today.
+    virtual std::optional<Time> wait_frame() { return std::nullopt; }
     // The frame to be seen at display_time begins (a window takes its input events here).
     virtual void begin_frame(Time display_time) = 0;
+    // Whether this frame is drawn at all (OpenXR's shouldRender); false: no views are asked
+    // for and the submission is empty.
+    virtual bool should_render() const { return true; }
     // The stereo output mode of the frames from now on (stereo/output_mode.h): which eyes are
     // rendered and how they are composed.
     virtual void set_output_mode(stereo::OutputMode mode) = 0;
@@ -65,16 +76,20 @@ public:
     virtual void compose() = 0;
     // Waits until the GPU has finished the frame (glFinish): the end of the frame's GPU time.
     virtual void finish() = 0;
-    // The composed frame read back (RGBA8, sRGB bytes, top row first), or nullptr where the
-    // frame is not read (a window without capture). Reused from frame to frame.
-    virtual const Image* frame_image() = 0;
+    // The screens (outputs) the display drives: one for headless and a window, one per wall
+    // of a multi-screen display; a screen's name names its image folder ("" for the one).
+    virtual std::size_t screen_count() const { return 1; }
+    virtual std::string screen_name(std::size_t screen) const { return screen == 0 ? "" : std::to_string(screen); }
+    // A screen's composed frame read back (RGBA8, sRGB bytes, top row first), or nullptr where
+    // the frame is not read (a window without capture). Reused from frame to frame.
+    virtual const Image* frame_image(std::size_t screen) = 0;
     // View i of this frame as an image (RGBA8 sRGB, the eye's size). Reused.
     virtual const Image& view_image(std::size_t i) = 0;
     // Shows the frame: a window swaps its buffers.
     virtual void present() = 0;
 
-    // The output's size in pixels: a window's framebuffer, or the composed frame.
-    virtual stereo::Extent output_extent() const = 0;
+    // A screen's output size in pixels: a window's framebuffer, or the composed frame.
+    virtual stereo::Extent output_extent(std::size_t screen) const = 0;
     // A window's: whether there is one, its mouse as of begin_frame, and whether it was asked
     // to close.
     virtual bool has_window() const { return false; }

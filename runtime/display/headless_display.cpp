@@ -25,7 +25,7 @@ void HeadlessDisplay::compose() {
 
 void HeadlessDisplay::finish() { glFinish(); }
 
-const Image* HeadlessDisplay::frame_image() {
+const Image* HeadlessDisplay::frame_image(std::size_t) {
     read_pixels(frame_->framebuffer(), frame_->size(), frame_image_, GL_COLOR_ATTACHMENT0);
     return &frame_image_;
 }

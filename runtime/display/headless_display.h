@@ -23,10 +23,10 @@ public:
     std::span<const View> views(const ViewRequest& request) override { return output_.views(request.eyes); }
     void compose() override;
     void finish() override;
-    const Image* frame_image() override;
+    const Image* frame_image(std::size_t screen) override;
     const Image& view_image(std::size_t i) override { return output_.view_image(i); }
     void present() override {}
-    stereo::Extent output_extent() const override { return output_.frame_size(); }
+    stereo::Extent output_extent(std::size_t) const override { return output_.frame_size(); }
 
 private:
     HeadlessDisplay(std::unique_ptr<GlContext> context, StereoOutput output);

@@ -21,7 +21,7 @@ WindowDisplay::~WindowDisplay() = default;
 
 void WindowDisplay::finish() { glFinish(); }
 
-const Image* WindowDisplay::frame_image() {
+const Image* WindowDisplay::frame_image(std::size_t) {
     if (!capture_) return nullptr;
     // A quad-buffer frame is read from its left back buffer.
     const GLenum buffer = output_.mode() == stereo::OutputMode::quad_buffer ? GL_BACK_LEFT : GL_BACK;

@@ -29,10 +29,10 @@ public:
     std::span<const View> views(const ViewRequest& request) override { return output_.views(request.eyes); }
     void compose() override { output_.compose(0, context_->framebuffer_extent(), true); }
     void finish() override;
-    const Image* frame_image() override;
+    const Image* frame_image(std::size_t screen) override;
     const Image& view_image(std::size_t i) override { return output_.view_image(i); }
     void present() override { context_->swap_buffers(); }
-    stereo::Extent output_extent() const override { return context_->framebuffer_extent(); }
+    stereo::Extent output_extent(std::size_t) const override { return context_->framebuffer_extent(); }
     bool has_window() const override { return true; }
     MouseState mouse() const override { return context_->mouse(); }
     bool close_requested() const override { return context_->close_requested(); }

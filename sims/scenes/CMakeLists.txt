@@ -2,4 +2,4 @@
 vergence_module(sims/scenes
   SOURCES demo_scenes.cpp helicopter.cpp landscape.cpp dynamic_surfaces.cpp interaction_scenes.cpp
           effects_scenes.cpp scene_sounds.cpp
-  MODULES base stereo runtime interaction)
+  MODULES base runtime interaction)

@@ -185,6 +185,22 @@ TEST(Gamepad, ADescribedDeviceTakesControlNamesThenNumberedOnes) {
     EXPECT_EQ(g.axis(GamepadAxis::leftx).channel, -1);  // a wheel's steering is no stick
 }
 
+// A button is never read from a whole axis: a described device whose stick axes are named "x"
+// and "y" (as a generic pad's are) has them as leftx and lefty, not as the x and y buttons.
+TEST(Gamepad, AStickNamedXIsNoXButton) {
+    const std::vector<ChannelInfo> channels = {{ChannelKind::axis, "x", "", -1, 1},
+                                               {ChannelKind::axis, "y", "", -1, 1},
+                                               {ChannelKind::button, "button 2", "", 0, 1}};
+    const GamepadLayout g(described_gamepad_table(), channels);
+    EXPECT_EQ(g.axis(GamepadAxis::leftx).channel, 0);
+    EXPECT_EQ(g.axis(GamepadAxis::lefty).channel, 1);
+    EXPECT_EQ(g.button(GamepadButton::x).channel, 2);  // from "button 2", not the axis "x"
+    EXPECT_EQ(g.button(GamepadButton::y).channel, -1);
+    // And a half-axis binding needs an axis: a button channel named "hat x" is no dpad.
+    const std::vector<ChannelInfo> odd = {{ChannelKind::button, "hat x", "", 0, 1}};
+    EXPECT_EQ(GamepadLayout(numbered_gamepad_table(), odd).button(GamepadButton::dpleft).channel, -1);
+}
+
 // A driver that makes devices which only say who made them, and one that bursts samples.
 struct TagDriver final : Driver {
     std::string tag;

@@ -65,7 +65,16 @@ TEST(Xbox360, DriverDecodesAndSendsOutputs) {
         EXPECT_GE(g.button(static_cast<GamepadButton>(i)).channel, 0) << gamepad_name(static_cast<GamepadButton>(i));
     for (std::size_t i = 0; i < kGamepadAxes; ++i)
         EXPECT_GE(g.axis(static_cast<GamepadAxis>(i)).channel, 0) << gamepad_name(static_cast<GamepadAxis>(i));
-    EXPECT_EQ((*dev)->channels()[static_cast<std::size_t>(g.button(GamepadButton::leftshoulder).channel)].name, "lb");
+    const auto channel = [&](GamepadLayout::Source src) {
+        return src.channel < 0 ? std::string("-") : (*dev)->channels()[static_cast<std::size_t>(src.channel)].name;
+    };
+    EXPECT_EQ(channel(g.button(GamepadButton::leftshoulder)), "lb");
+    EXPECT_EQ(channel(g.button(GamepadButton::a)), "a");
+    EXPECT_EQ(channel(g.button(GamepadButton::b)), "b");
+    EXPECT_EQ(channel(g.axis(GamepadAxis::lefttrigger)), "lt");
+    // xpad's d-pad up is ABS_HAT0Y -1: dpup is the hat's negative half.
+    EXPECT_EQ(channel(g.button(GamepadButton::dpup)), "hat y");
+    EXPECT_EQ(g.button(GamepadButton::dpup).sign, -1);
     std::vector<std::map<std::string, double>> states(1);
     clock.set(kNanosPerMilli);
     auto read_all = [&] {
