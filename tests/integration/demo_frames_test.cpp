@@ -107,9 +107,12 @@ protected:
         auto ctx = runtime::create_headless_context();
         if (!ctx) GTEST_SKIP() << "no headless OpenGL context: " << ctx.error().message;
     }
-    // One frame of the pick scene in `mode`, with the eye images of the same run.
+    // One frame of the pick scene in `mode`, with the eye images of the same run. The folder
+    // is the test's own: ctest runs these tests side by side, and a run replaces the folder
+    // it writes.
     static Frames run(const std::string& mode) {
-        const std::string dir = scratch_dir("demo_frames_" + mode);
+        const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+        const std::string dir = scratch_dir("demo_frames_" + test + "_" + mode);
         const auto r = run_process({vergence_binary(), "demo", "pick", "--headless", "--stereo", mode, "--save-eyes",
                                     "--frames", "1", "--size", std::to_string(kWidth) + "x" + std::to_string(kHeight),
                                     "--tracker", "sim:still", "--ipd", std::to_string(kIpd * 1000), "--out", dir});
