@@ -49,10 +49,11 @@ int DeviceProxy::index_of(std::string_view channel) const {
     return -1;
 }
 
-std::optional<Sample> DeviceProxy::last(std::string_view channel) const {
-    const int i = index_of(channel);
-    return i < 0 ? std::nullopt : last_[static_cast<std::size_t>(i)];
+std::optional<Sample> DeviceProxy::last_at(int i) const {
+    return i < 0 || static_cast<std::size_t>(i) >= last_.size() ? std::nullopt : last_[static_cast<std::size_t>(i)];
 }
+
+std::optional<Sample> DeviceProxy::last(std::string_view channel) const { return last_at(index_of(channel)); }
 
 std::optional<double> DeviceProxy::axis(std::string_view channel) const {
     const auto s = last(channel);
@@ -68,15 +69,9 @@ bool DeviceProxy::button(std::string_view channel) const {
     return s && s->value != 0;
 }
 
-std::optional<Sample> DeviceProxy::last(GamepadButton b) const {
-    const int i = gamepad_.button(b).channel;
-    return i < 0 || static_cast<std::size_t>(i) >= last_.size() ? std::nullopt : last_[static_cast<std::size_t>(i)];
-}
+std::optional<Sample> DeviceProxy::last(GamepadButton b) const { return last_at(gamepad_.button(b).channel); }
 
-std::optional<Sample> DeviceProxy::last(GamepadAxis a) const {
-    const int i = gamepad_.axis(a).channel;
-    return i < 0 || static_cast<std::size_t>(i) >= last_.size() ? std::nullopt : last_[static_cast<std::size_t>(i)];
-}
+std::optional<Sample> DeviceProxy::last(GamepadAxis a) const { return last_at(gamepad_.axis(a).channel); }
 
 bool DeviceProxy::pressed(GamepadButton b) const {
     const auto s = last(b);

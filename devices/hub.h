@@ -74,6 +74,7 @@ private:
               const GamepadLayout& gamepad);
     void apply(const Sample& s);
     int index_of(std::string_view channel) const;
+    std::optional<Sample> last_at(int channel) const;  // nullopt for -1 or out of range
 
     DeviceMatch match_;
     bool connected_ = false;
