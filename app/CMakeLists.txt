@@ -1,11 +1,10 @@
 # The vergence executable: the CLI over every module, the top of the DAG. The commands live in
-# the library vergence_app, one file each (commands.h); main.cpp only dispatches.
+# the library vergence_app, one file each (commands.h); main.cpp only dispatches. The demo
+# command picks a demo scene (sims/scenes) and runs it as an application (application/).
 vergence_module(app
-  SOURCES options.cpp cli_flags.cpp output_dir.cpp stats_report.cpp expected.cpp
-          demo_command.cpp demo_run.cpp demo_client.cpp demo_controls.cpp demo_pointers.cpp demo_audio.cpp demo_devices.cpp
-          record_command.cpp replay_command.cpp rig_command.cpp devices_command.cpp
+  SOURCES demo_command.cpp record_command.cpp replay_command.cpp rig_command.cpp devices_command.cpp
           hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
-  MODULES base stereo devices runtime interaction sims/devices sims/scenes
+  MODULES base stereo devices runtime interaction sims/devices application sims/scenes
   LIBS nlohmann_json::nlohmann_json CLI11::CLI11)
 add_executable(vergence main.cpp)
 target_link_libraries(vergence PRIVATE vergence_app CLI11::CLI11 vergence_warnings)

@@ -16,9 +16,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_flags.h"
 #include "app/commands.h"
-#include "app/options.h"
+#include "application/cli_flags.h"
+#include "application/options.h"
 #include "base/clock.h"
 #include "base/input_file.h"
 #include "base/stop_request.h"
@@ -29,6 +29,8 @@
 #include "devices/record/candump.h"
 
 namespace vergence::app {
+
+using namespace vergence::application;
 namespace {
 
 // The paths and interface as typed (absent when not given), checked by run_can_decode: an

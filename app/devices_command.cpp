@@ -1,6 +1,5 @@
 // `vergence devices`: what the hub sees; and the copy of a CAN description a recorded session keeps.
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include <CLI/CLI.hpp>
@@ -10,10 +9,8 @@
 #include <unistd.h>
 
 #include "app/commands.h"
-#include "app/demo_devices.h"
-#include "app/options.h"
-#include "base/input_file.h"
-#include "base/json_nesting.h"
+#include "application/options.h"
+#include "application/run_devices.h"
 #include "base/text_lines.h"
 #include "devices/can/can_device.h"
 #include "devices/device_identity.h"
@@ -24,7 +21,8 @@
 
 namespace vergence::app {
 
-namespace fs = std::filesystem;
+using namespace vergence::application;
+
 
 namespace {
 
@@ -96,14 +94,14 @@ int list_usb(bool json) {
 
 // hid, usb: list the hidraw devices, the USB interfaces, and their drivers instead of the
 // demo's devices.
-int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
+int run_devices(const RunOptions& o, bool json, bool hid, bool usb) {
     if (hid || usb) {
         if (hid) list_hid(json);
         if (usb) list_usb(json);
         return 0;
     }
     VirtualClock clock(0);
-    auto devices = make_demo_devices(o, clock, true, 0, kDefaultScreen[2]);
+    auto devices = make_run_devices(o, clock, true, 0, kDefaultScreen[2]);
     if (!devices) return fail(devices.error().message);
     devices->hub->update(0);
     for (const std::string& m : devices->hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
@@ -152,7 +150,7 @@ int run_devices(const DemoOptions& o, bool json, bool hid, bool usb) {
 Command add_devices_command(CLI::App& cli) {
     struct State {
         bool json = false, hid = false, usb = false;
-        DemoOptions options;
+        RunOptions options;
         std::string session;
     };
     auto s = std::make_shared<State>();
@@ -173,22 +171,6 @@ Command add_devices_command(CLI::App& cli) {
                 }
                 return run_devices(s->options, s->json, s->hid, s->usb);
             }};
-}
-
-Result<std::vector<SessionFolder::File>> session_can_files(const std::string& description) {
-    auto config = devices::can::load_can_device(description);
-    if (!config) return config.error();
-    // Read again to keep the user's own keys; the file may have changed since the load.
-    auto text = read_input_file(description);
-    if (!text) return text.error();
-    if (auto deep = check_json_nesting(*text, description); !deep) return deep.error();
-    nlohmann::json j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object()) return Error{description + ": changed while being read; try again"};
-    auto dbc = read_input_file(config->dbc_path);
-    if (!dbc) return Error{"cannot copy the DBC into the session: " + dbc.error().message};
-    const std::string dbc_name = fs::path(config->dbc_path).filename().string();
-    j["dbc"] = dbc_name;
-    return std::vector<SessionFolder::File>{{dbc_name, std::move(*dbc)}, {kSessionCanDevice, j.dump(2) + "\n"}};
 }
 
 }  // namespace vergence::app

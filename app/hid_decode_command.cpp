@@ -19,9 +19,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_flags.h"
 #include "app/commands.h"
-#include "app/options.h"
+#include "application/cli_flags.h"
+#include "application/options.h"
 #include "base/input_file.h"
 #include "base/stop_request.h"
 #include "base/text_lines.h"
@@ -33,6 +33,8 @@
 #include "devices/record/hid_recorder.h"
 
 namespace vergence::app {
+
+using namespace vergence::application;
 namespace {
 
 struct HidDecodeOptions {

@@ -10,14 +10,16 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_flags.h"
 #include "app/commands.h"
-#include "app/options.h"
+#include "application/cli_flags.h"
+#include "application/options.h"
 #include "interaction/pick_world.h"
 #include "runtime/gltf/gltf_scene.h"
 #include "sims/scenes/demo_scenes.h"
 
 namespace vergence::app {
+
+using namespace vergence::application;
 namespace {
 
 struct PickOptions {

@@ -8,12 +8,14 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_flags.h"
 #include "app/commands.h"
-#include "app/options.h"
+#include "application/cli_flags.h"
+#include "application/options.h"
 #include "stereo/rig.h"
 
 namespace vergence::app {
+
+using namespace vergence::application;
 namespace {
 
 struct RigOptions {

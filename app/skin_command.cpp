@@ -7,12 +7,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "app/cli_flags.h"
 #include "app/commands.h"
-#include "app/options.h"
+#include "application/cli_flags.h"
+#include "application/options.h"
 #include "runtime/gltf/gltf_model.h"
 
 namespace vergence::app {
+
+using namespace vergence::application;
 namespace {
 
 struct SkinOptions {

@@ -62,7 +62,8 @@ vergence_test(integration_render
           integration/skinning_render_test.cpp integration/text_render_test.cpp
   LIBS vergence_runtime LABELS render)
 # Demo frames checked for what they show (the pick scene's colours at projected positions).
-vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp LIBS vergence_runtime LABELS render)
+vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp integration/demo_hashes_test.cpp
+  LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
           integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp

@@ -102,7 +102,7 @@ vergence_fuzz(fuzz_script
           ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
 vergence_fuzz(fuzz_options
-  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_options.cpp ${PROJECT_SOURCE_DIR}/app/options.cpp
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_options.cpp ${PROJECT_SOURCE_DIR}/application/options.cpp
           ${PROJECT_SOURCE_DIR}/stereo/output_mode.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_options
   MAX_LEN 256)

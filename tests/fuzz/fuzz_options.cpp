@@ -1,4 +1,4 @@
-// libFuzzer target for the command line's numbers (app/options.h): the input is one
+// libFuzzer target for the command line's numbers (application/options.h): the input is one
 // flag's text, read as every kind of numeric value a flag takes. Whatever is accepted is a
 // finite number inside its range (a whole number for counts, sides 16..8192 for a size, each
 // component in its own range), and every refusal names the flag and repeats the text (else
@@ -9,9 +9,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "app/options.h"
+#include "application/options.h"
 
-using namespace vergence::app;
+using namespace vergence::application;
 
 namespace {
 

@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "app/demo_options.h"
-#include "app/output_dir.h"
+#include "application/output_dir.h"
+#include "application/run_options.h"
 #include "base/clock.h"
 #include "devices/can/can_device.h"
 #include "devices/hub.h"
@@ -16,9 +16,9 @@
 #include "devices/replay/replay_source.h"
 #include "sims/devices/simulated_source.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
-struct DemoDevices {
+struct RunDevices {
     std::unique_ptr<devices::DeviceHub> hub;
     sims::SimulatedSource* sims = nullptr;  // owned by the hub
     devices::replay::ReplaySource* replay = nullptr;  // owned by the hub
@@ -37,7 +37,7 @@ inline constexpr double kTrackerRateHz = 1000.0;
 // with a real one. `epoch` is the run's start on the timeline; `screen_distance_m` places
 // the simulated trackers.
 // --controller hid, hid:/dev/hidrawN; --tracker the same: real HID devices through hidraw.
-bool uses_real_devices(const DemoOptions& o);
+bool uses_real_devices(const RunOptions& o);
 
 // `dir` must be a folder (a session's): `spec` is the flag and value as typed, for the error.
 Status check_session_folder(const std::string& spec, const std::string& dir);
@@ -46,12 +46,12 @@ Status check_session_folder(const std::string& spec, const std::string& dir);
 // no permission: the udev rule to install) is an error; a device picked by kind (hid, usb)
 // that is not plugged in is a notice on stderr that the run waits for it.
 // The recorder is not among them: it is made when the recording starts (SessionFolder).
-Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
-                                      double screen_distance_m);
+Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
+                                    double screen_distance_m);
 
 // The files a recording keeps of a CAN description: its DBC, and the description as
 // kSessionCanDevice with "dbc" naming the copy, so the session replays wherever it goes.
 // Read and checked now; written when the recording starts.
 Result<std::vector<SessionFolder::File>> session_can_files(const std::string& description);
 
-}  // namespace vergence::app
+}  // namespace vergence::application

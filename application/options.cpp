@@ -1,11 +1,11 @@
-#include "app/options.h"
+#include "application/options.h"
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-namespace vergence::app {
+namespace vergence::application {
 namespace {
 
 // "%g" without a trailing exponent surprise for whole values: 1000, not 1e+03.
@@ -151,4 +151,4 @@ Result<stereo::OutputMode> parse_mode(const std::string& text) {
     return Error{"unknown output mode '" + text + "'; choose one of: " + stereo::output_mode_list()};
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

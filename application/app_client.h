@@ -1,9 +1,10 @@
-// One demo run as the frame loop drives it (runtime/frame_loop.h): at each slot's opening the
-// devices are drained and the controller's buttons acted on; each fixed step the pointers,
-// the scene and the flying viewer move; each frame the head pose is latched at the predicted
-// display time, the stereo rig makes the eyes, the display gives the views to render, and the
-// frame is composed, read back, written and presented. What the run keeps (records, outputs,
-// pick events, audio) is handed to the end of run_demo.
+// One application's run as the frame loop drives it (runtime/frame_loop.h): at each slot's
+// opening the devices are drained and the controller's bindings acted on; each fixed step the
+// pointers, the scene's behaviours and the application's own step run; each frame the
+// application's frame hook runs, the head pose is latched at the predicted display time, the
+// stereo rig makes the eyes, the display gives the views to render, and the frame is composed,
+// read back, written and presented. What the run keeps (records, outputs, pick events, audio)
+// is handed to the end of run_application.
 #pragma once
 
 #include <cstdint>
@@ -11,23 +12,24 @@
 #include <optional>
 #include <vector>
 
-#include "app/demo_audio.h"
-#include "app/demo_controls.h"
-#include "app/demo_devices.h"
-#include "app/demo_options.h"
-#include "app/demo_pointers.h"
-#include "app/expected.h"
-#include "app/output_dir.h"
-#include "app/stats_report.h"
+#include "application/application.h"
+#include "application/device_outputs.h"
+#include "application/expected.h"
+#include "application/output_dir.h"
+#include "application/pointers.h"
+#include "application/run_audio.h"
+#include "application/run_context.h"
+#include "application/run_devices.h"
+#include "application/run_options.h"
+#include "application/stats_report.h"
 #include "runtime/display/display.h"
 #include "runtime/frame_loop.h"
 #include "runtime/frame_stats.h"
 #include "runtime/render/renderer.h"
-#include "sims/scenes/demo_scenes.h"
 #include "stereo/parallax.h"
 #include "stereo/rig.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 // A line of # on stderr for a long headless run at a terminal.
 class ProgressBar {
@@ -42,12 +44,12 @@ private:
     bool enabled_;
 };
 
-// What a demo run is made of, handed to its client.
-struct DemoSetup {
-    const DemoOptions& options;
-    sims::DemoScene demo;
-    DemoDevices& devices;
-    stereo::StereoRig rig;
+// What a run is made of, handed to its client.
+struct ClientSetup {
+    const RunOptions& options;
+    Application& app;
+    RunContext& context;  // the application's scene, rig, bindings and pointers
+    RunDevices& devices;
     runtime::Display* display = nullptr;  // null: --no-render
     std::unique_ptr<runtime::Renderer> renderer;  // with a display
     std::optional<OutputDir> out;  // frames and stats.json go here
@@ -55,17 +57,19 @@ struct DemoSetup {
     std::int64_t frame_count = 0;  // for the progress bar
     Time epoch = 0;  // the run's start: scene time 0
     double screen_distance_m = 0;  // where the head rests before a tracker speaks
-    std::unique_ptr<DemoAudio> audio;  // --audio
+    std::unique_ptr<RunAudio> audio;  // --audio
 };
 
-class DemoClient final : public runtime::FrameClient {
+class AppClient final : public runtime::FrameClient {
 public:
-    explicit DemoClient(DemoSetup setup);
+    explicit AppClient(ClientSetup setup);
 
     void begin_frame(const runtime::FrameTiming&) override;
     void fixed_update(std::int64_t step, Time t, double dt) override;
     void frame(const runtime::FrameTiming& timing) override;
-    bool running() const override { return !quit_ && !error_ && !(window() && display_->close_requested()); }
+    bool running() const override {
+        return !quit_ && !ctx_.quit_requested() && !error_ && !(window() && display_->close_requested());
+    }
 
     // A key typed in the window.
     void on_key(runtime::Key k);
@@ -73,8 +77,8 @@ public:
     // Every frame's record when there is an output folder (for stats.json), else none.
     const std::vector<runtime::FrameRecord>& records() const { return records_; }
     const FrameSummary& summary() const { return summary_; }
-    const std::vector<PickEventRecord>& pick_events() const { return pointers_.pick_events(); }
-    std::vector<MovedNode> moved() const { return pointers_.moved(); }
+    const std::vector<PickEventRecord>& pick_events() const { return ctx_.pointers().pick_events(); }
+    std::vector<MovedNode> moved() const { return ctx_.pointers().moved(); }
     // Every frame's outputs with --write-expected or --check, else none.
     const std::vector<FrameOutput>& outputs() const { return outputs_; }
     Status finish_audio() { return audio_->finish(); }
@@ -90,7 +94,6 @@ private:
         Duration cpu_start = 0, cpu_submitted = 0;
     };
     bool window() const { return display_ && display_->has_window(); }
-    void fly(double dt);
     devices::PoseSample latch_head(Time display_time) const;
     void update_viewer(const stereo::EyeViews& eyes);
     stereo::ParallaxViewing check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
@@ -103,24 +106,22 @@ private:
     }
     void warn_budget(const stereo::ParallaxReport& r);
 
-    const DemoOptions& o_;
+    const RunOptions& o_;
     Time epoch_;
-    sims::DemoScene demo_;
-    DemoDevices& devices_;
-    stereo::StereoRig rig_;
+    Application& app_;
+    RunContext& ctx_;
+    RunDevices& devices_;
+    stereo::StereoRig& rig_;
     runtime::Display* display_;  // null: --no-render
     std::unique_ptr<runtime::Renderer> renderer_;
     std::optional<OutputDir> out_;
     Clock& stopwatch_;
-    stereo::OutputMode mode_;
     bool auto_parallax_;
     double rest_distance_m_;
     bool keep_outputs_;
     FrameSummary summary_;
-    ControllerMapping controls_;
     DeviceOutputs device_outputs_;
-    DemoPointers pointers_;
-    std::unique_ptr<DemoAudio> audio_;
+    std::unique_ptr<RunAudio> audio_;
     glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
     double pixels_per_radian_ = 1000;  // of an eye image at the centre eye, at the last frame
     std::vector<FrameOutput> outputs_;
@@ -137,4 +138,4 @@ private:
     std::optional<Error> error_;
 };
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,22 +1,22 @@
-#include "app/demo_audio.h"
+#include "application/run_audio.h"
 
 #include <cmath>
 
 #include "runtime/scene/node.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
-Result<std::unique_ptr<DemoAudio>> DemoAudio::create(const std::string& path, const runtime::Scene& scene,
-                                                     double display_rate_hz) {
+Result<std::unique_ptr<RunAudio>> RunAudio::create(const std::string& path, const runtime::Scene& scene,
+                                                   double display_rate_hz) {
     auto a = runtime::AudioRenderer::create_loopback();
     if (!a) return a.error();
     auto wav = runtime::WavWriter::create(path, (*a)->rate());
     if (!wav) return Error{"--audio: " + wav.error().message};
     for (const runtime::SceneSound& s : scene.sounds) (*a)->add(s.sound);
-    return std::unique_ptr<DemoAudio>(new DemoAudio(std::move(*a), std::move(*wav), display_rate_hz));
+    return std::unique_ptr<RunAudio>(new RunAudio(std::move(*a), std::move(*wav), display_rate_hz));
 }
 
-Status DemoAudio::mix(std::int64_t index, const runtime::Scene& scene) {
+Status RunAudio::mix(std::int64_t index, const runtime::Scene& scene) {
     for (std::size_t i = 0; i < scene.sounds.size(); ++i) {
         const runtime::SceneSound& s = scene.sounds[i];
         const glm::dmat4 m = s.at ? runtime::world_matrix(*s.at) : glm::dmat4(1.0);
@@ -31,4 +31,4 @@ Status DemoAudio::mix(std::int64_t index, const runtime::Scene& scene) {
     return wav_.append(samples_);
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

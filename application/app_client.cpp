@@ -1,4 +1,4 @@
-#include "app/demo_client.h"
+#include "application/app_client.h"
 
 #include <unistd.h>
 
@@ -8,11 +8,11 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "app/signal_block.h"
+#include "application/signal_block.h"
 #include "devices/pose.h"
 #include "runtime/scene/depth_range.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 using stereo::OutputMode;
 
@@ -29,65 +29,41 @@ void ProgressBar::stopped(std::int64_t done) {
     if (enabled_ && done != total_) std::fprintf(stderr, "\n");
 }
 
-DemoClient::DemoClient(DemoSetup setup)
-    : o_(setup.options), epoch_(setup.epoch), demo_(std::move(setup.demo)), devices_(setup.devices),
-      rig_(std::move(setup.rig)), display_(setup.display), renderer_(std::move(setup.renderer)),
-      out_(std::move(setup.out)), stopwatch_(setup.stopwatch), mode_(o_.mode), auto_parallax_(o_.auto_parallax),
-      rest_distance_m_(setup.screen_distance_m),
+AppClient::AppClient(ClientSetup setup)
+    : o_(setup.options), epoch_(setup.epoch), app_(setup.app), ctx_(setup.context), devices_(setup.devices),
+      rig_(ctx_.rig()), display_(setup.display), renderer_(std::move(setup.renderer)), out_(std::move(setup.out)),
+      stopwatch_(setup.stopwatch), auto_parallax_(o_.auto_parallax), rest_distance_m_(setup.screen_distance_m),
       keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
       summary_(out_ ? FrameSummary::kUnbounded : FrameSummary::kDefaultCapacity), audio_(std::move(setup.audio)),
       progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {}
 
-// The slot has opened: drain the devices, then act on controller buttons (on press).
-void DemoClient::begin_frame(const runtime::FrameTiming&) {
+// The slot has opened: drain the devices, then act on the controller's bindings.
+void AppClient::begin_frame(const runtime::FrameTiming&) {
     {
         const StopSignalsBlocked blocked;  // a device bound now starts its reader thread
         devices_.hub->update(devices_.hub->clock().now());
     }
     for (const std::string& m : devices_.hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
-    const ControllerPresses pressed = controls_.presses(*devices_.controller);
-    if (pressed.next_mode) mode_ = stereo::next_output_mode(mode_);
-    if (pressed.ipd_down) rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001));
-    if (pressed.ipd_up) rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001));
-    pointers_.hold(ControllerMapping::held(*devices_.controller));
+    ctx_.apply_bindings();
 }
 
-void DemoClient::fixed_update(std::int64_t step, Time t, double dt) {
+void AppClient::fixed_update(std::int64_t step, Time t, double dt) {
     const Duration t0 = thread_cpu_time();
     // Pick behaviours move objects first,
     if (window()) {
-        const MousePointer mouse{display_->mouse(), rig_.screen(), centre_eye_, mode_, pixels_per_radian_};
-        pointers_.update(step, t, demo_, *devices_.hand, &mouse);
+        const MousePointer mouse{display_->mouse(), rig_.screen(), centre_eye_, ctx_.output_mode(), pixels_per_radian_};
+        ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, &mouse);
     } else {
-        pointers_.update(step, t, demo_, *devices_.hand, nullptr);
+        ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, nullptr);
     }
-    demo_.scene->update(
-        t - epoch_);  // then the scene animates (and tests collisions); its time counts from the run's start
-    fly(dt);
+    // then the scene animates (and tests collisions), its time counted from the run's start,
+    ctx_.scene().update(t - epoch_);
+    // then the application takes its own step.
+    app_.fixed_update(ctx_, {step, t - epoch_, dt});
     update_ns_ += thread_cpu_time() - t0;
 }
 
-// 0.5 m/s and 45 degrees/s of the tracking space at full deflection.
-void DemoClient::fly(double dt) {
-    const std::optional<FlyCommand> f = ControllerMapping::fly(*devices_.controller);
-    if (!f) return;
-    runtime::ViewPlatform& p = demo_.platform;
-    const double speed = 0.5 * p.world_units_per_metre * dt;
-    const glm::dvec3 delta = p.orientation * (f->move * speed);
-    if (o_.collide && glm::length(delta) > 0) {
-        // The viewer is a capsule 0.25 m in radius and 1 m tall (in tracking metres)
-        // around the tracking origin, sliding along what it meets.
-        interaction::PickWorld& world = pointers_.world();
-        world.sync(*demo_.scene);
-        p.origin = world.slide(p.origin, delta, 0.25 * p.world_units_per_metre, 0.5 * p.world_units_per_metre);
-    } else {
-        p.origin += delta;
-    }
-    const double turn = f->yaw_rate * glm::radians(45.0) * dt;
-    if (turn != 0) p.orientation = glm::normalize(glm::angleAxis(turn, glm::dvec3(0, 1, 0)) * p.orientation);
-}
-
-void DemoClient::frame(const runtime::FrameTiming& timing) {
+void AppClient::frame(const runtime::FrameTiming& timing) {
     FrameClock clock;
     clock.start = stopwatch_.now();
     clock.cpu_start = thread_cpu_time();
@@ -102,11 +78,12 @@ void DemoClient::frame(const runtime::FrameTiming& timing) {
     last_start_ = clock.start;
 
     if (display_) display_->begin_frame(timing.display_time);
+    app_.frame(ctx_, {timing.index, timing.display_time - epoch_});
     const devices::PoseSample head = latch_head(timing.display_time);
     device_outputs_.feed(devices_, head.pose);
     stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
     update_viewer(eyes);
-    demo_.scene->collect(items_);
+    ctx_.scene().collect(items_);
     const stereo::ParallaxViewing viewing = check_parallax(head, eyes, rec);
 
     clock.finished = stopwatch_.now();
@@ -120,8 +97,8 @@ void DemoClient::frame(const runtime::FrameTiming& timing) {
     rec.gpu_ms = std::max(0.0, to_millis(clock.finished - clock.start) - rec.render_cpu_ms);
     rec.output_ms = to_millis(end - clock.finished);
     rec.frame_ms = to_millis(end - clock.start) + rec.update_ms;
-    rec.mode = std::string(stereo::mode_name(mode_));
-    rec.fog = std::string(runtime::fog_mode_name(demo_.scene->fog.mode));
+    rec.mode = std::string(stereo::mode_name(ctx_.output_mode()));
+    rec.fog = std::string(runtime::fog_mode_name(ctx_.scene().fog.mode));
     rec.ipd_mm = rig_.ipd() * 1000.0;
     rec.eye_separation_mm = eyes.eye_separation_m * 1000.0;
     rec.convergence_m = viewing.convergence_m;
@@ -131,13 +108,13 @@ void DemoClient::frame(const runtime::FrameTiming& timing) {
     summary_.add(rec);
     if (out_) records_.push_back(rec);
     if (keep_outputs_) outputs_.push_back(frame_output(timing, head, rec.hash));
-    if (audio_) write(audio_->mix(timing.index, *demo_.scene));
+    if (audio_) write(audio_->mix(timing.index, ctx_.scene()));
     progress_.update(timing.index + 1);
 }
 
 // Latched as late as possible: at the predicted display time. Until a tracker has said
 // anything, the head rests in front of the screen.
-devices::PoseSample DemoClient::latch_head(Time display_time) const {
+devices::PoseSample AppClient::latch_head(Time display_time) const {
     devices::PoseSample head;
     if (const devices::PoseHistory* h = devices_.head->poses()) head = h->at(display_time);
     // A 3-DOF tracker (an IMU) gives orientation only: its head rests there and turns.
@@ -150,26 +127,26 @@ devices::PoseSample DemoClient::latch_head(Time display_time) const {
 
 // Billboards, levels of detail and particle quads follow the centre eye, so both eyes see
 // the same; the view's axes are the screen's (Kooima's projection). The listener too.
-void DemoClient::update_viewer(const stereo::EyeViews& eyes) {
+void AppClient::update_viewer(const stereo::EyeViews& eyes) {
     centre_eye_ = eyes.centre.position;
-    const glm::dmat4 w = demo_.platform.world_from_tracking();
+    const glm::dmat4 w = ctx_.platform().world_from_tracking();
     const glm::dmat3 axes = glm::transpose(glm::dmat3(eyes.centre.view));  // tracking axes of the view
     runtime::Viewer viewer;
     viewer.eye = glm::dvec3(w * glm::dvec4(eyes.centre.position, 1.0));
-    viewer.right = glm::normalize(demo_.platform.orientation * axes[0]);
-    viewer.up = glm::normalize(demo_.platform.orientation * axes[1]);
+    viewer.right = glm::normalize(ctx_.platform().orientation * axes[0]);
+    viewer.up = glm::normalize(ctx_.platform().orientation * axes[1]);
     viewer.pixels_per_radian =
         o_.size.width * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) / rig_.screen().width_m();
     pixels_per_radian_ = viewer.pixels_per_radian;
-    demo_.scene->update_view(viewer);
-    if (audio_) audio_->listen(viewer.eye, -glm::normalize(demo_.platform.orientation * axes[2]), viewer.up);
+    ctx_.scene().update_view(viewer);
+    if (audio_) audio_->listen(viewer.eye, -glm::normalize(ctx_.platform().orientation * axes[2]), viewer.up);
 }
 
 // Parallax of what the centre eye sees; in automatic mode the eye separation shrinks until
 // the scene fits the budget (and the eyes are made again).
-stereo::ParallaxViewing DemoClient::check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
-                                                   runtime::FrameRecord& rec) {
-    const glm::dmat4 tracking_from_world = demo_.platform.tracking_from_world();
+stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
+                                                  runtime::FrameRecord& rec) {
+    const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
     stereo::ParallaxViewing viewing;
     viewing.ipd_m = rig_.ipd();
     viewing.screen_distance_m = std::max(rig_.screen().distance(eyes.centre.position), 1e-3);
@@ -209,17 +186,17 @@ std::string numbered(const char* stem, std::int64_t i) {
 
 // The display's views rendered, composed and finished; then what the user asked for is read
 // back and written, and the frame is presented.
-void DemoClient::render(const devices::PoseSample& head, const stereo::EyeViews& eyes, std::int64_t index,
-                        runtime::FrameRecord& rec, FrameClock& clock) {
-    display_->set_output_mode(mode_);
-    const glm::dmat4 tracking_from_world = demo_.platform.tracking_from_world();
+void AppClient::render(const devices::PoseSample& head, const stereo::EyeViews& eyes, std::int64_t index,
+                       runtime::FrameRecord& rec, FrameClock& clock) {
+    display_->set_output_mode(ctx_.output_mode());
+    const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
     const std::span<const runtime::View> views = display_->views({head.pose.position, head.pose.orientation, eyes});
     for (const runtime::View& v : views) {
         runtime::EyeCamera cam;
         cam.view_from_world = v.eye.view * tracking_from_world;
         cam.projection = v.eye.projection;
-        cam.eye_world = glm::dvec3(demo_.platform.world_from_tracking() * glm::dvec4(v.eye.position, 1.0));
-        const auto counts = renderer_->render(*demo_.scene, items_, cam, *v.target);
+        cam.eye_world = glm::dvec3(ctx_.platform().world_from_tracking() * glm::dvec4(v.eye.position, 1.0));
+        const auto counts = renderer_->render(ctx_.scene(), items_, cam, *v.target);
         rec.drawn += counts.drawn;
         rec.culled += counts.culled;
         rec.triangles += counts.triangles;
@@ -244,7 +221,7 @@ void DemoClient::render(const devices::PoseSample& head, const stereo::EyeViews&
     display_->present();
 }
 
-void DemoClient::on_key(runtime::Key k) {
+void AppClient::on_key(runtime::Key k) {
     switch (k) {
         case runtime::Key::ipd_down: rig_.set_ipd(std::max(0.0, rig_.ipd() - 0.001)); break;
         case runtime::Key::ipd_up: rig_.set_ipd(std::min(0.1, rig_.ipd() + 0.001)); break;
@@ -255,14 +232,14 @@ void DemoClient::on_key(runtime::Key k) {
             rig_.set_convergence(k == runtime::Key::convergence_near ? current / 1.1 : current * 1.1);
             break;
         }
-        case runtime::Key::next_mode: mode_ = stereo::next_output_mode(mode_); break;
+        case runtime::Key::next_mode: ctx_.set_output_mode(stereo::next_output_mode(ctx_.output_mode())); break;
         case runtime::Key::auto_parallax:
             auto_parallax_ = !auto_parallax_;
             if (!auto_parallax_) rig_.set_separation_scale(1.0);
             break;
         case runtime::Key::next_fog: {
             // none -> linear -> exp -> exp2 -> none
-            runtime::FogMode& f = demo_.scene->fog.mode;
+            runtime::FogMode& f = ctx_.scene().fog.mode;
             f = static_cast<runtime::FogMode>((static_cast<int>(f) + 1) % 4);
             break;
         }
@@ -270,8 +247,8 @@ void DemoClient::on_key(runtime::Key k) {
     }
 }
 
-FrameOutput DemoClient::frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head,
-                                     std::uint64_t hash) {
+FrameOutput AppClient::frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head,
+                                    std::uint64_t hash) {
     FrameOutput f;
     f.index = timing.index;
     f.display_time = timing.display_time - epoch_;
@@ -291,7 +268,7 @@ FrameOutput DemoClient::frame_output(const runtime::FrameTiming& timing, const d
     return f;
 }
 
-void DemoClient::warn_budget(const stereo::ParallaxReport& r) {
+void AppClient::warn_budget(const stereo::ParallaxReport& r) {
     if (r.over_budget() && !warned_) {
         std::fprintf(stderr,
                      "vergence: warning: parallax over budget (crossed %.1f mm / %.2f deg, "
@@ -302,4 +279,4 @@ void DemoClient::warn_budget(const stereo::ParallaxReport& r) {
     }
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -12,7 +12,7 @@
 #include "interaction/pick_behaviors.h"
 #include "runtime/frame_stats.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 struct PickEventRecord {
     std::string pointer;  // "hand" or "mouse"
@@ -72,4 +72,4 @@ private:
 Status write_stats_json(const std::string& path, const RunInfo& info, const std::vector<runtime::FrameRecord>& frames);
 void print_summary(const RunInfo& info, const FrameSummary& frames);
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,5 +1,5 @@
-// The demo's pointers and their behaviours: a tracked hand (its ray drawn, its manipulation
-// held on the controller) and, in a window, the mouse (left rotates, right translates, middle
+// A run's pointers and their behaviours: a tracked hand (its ray drawn, its manipulation
+// held on the controller's bindings, AppContext::hold) and, in a window, the mouse (left rotates, right translates, middle
 // zooms, as in Java 3D), each driving pick behaviours over one pick world; the pick and drop
 // events they report, and what they moved.
 #pragma once
@@ -11,18 +11,25 @@
 
 #include <glm/vec3.hpp>
 
-#include "app/demo_controls.h"
-#include "app/stats_report.h"
+#include "application/stats_report.h"
 #include "base/clock.h"
 #include "devices/hub.h"
 #include "interaction/pick_behaviors.h"
 #include "interaction/pick_world.h"
 #include "runtime/render/gl_context.h"
-#include "sims/scenes/demo_scenes.h"
+#include "runtime/scene/scene.h"
+#include "runtime/view_platform.h"
 #include "stereo/output_mode.h"
 #include "stereo/rig.h"
 
-namespace vergence::app {
+namespace vergence::application {
+
+// The manipulation the hand holds on the controller, and from when (the latest arrival among
+// the channels it is read from: the change takes effect from the fixed step at that time).
+struct HeldManipulation {
+    interaction::Manipulation held = interaction::Manipulation::none;
+    Time since = 0;
+};
 
 // The mouse over a window and what turns its cursor into a ray: the screen, the centre eye and
 // the output mode of the last frame, and an eye image's pixels per radian (the pick tolerance).
@@ -34,18 +41,18 @@ struct MousePointer {
     double pixels_per_radian = 1000;
 };
 
-class DemoPointers {
+class Pointers {
 public:
-    DemoPointers() = default;
-    DemoPointers(const DemoPointers&) = delete;
-    DemoPointers& operator=(const DemoPointers&) = delete;
+    Pointers() = default;
+    Pointers(const Pointers&) = delete;
+    Pointers& operator=(const Pointers&) = delete;
 
     // What the hand holds from now on (the controller's buttons as of this frame): applied
     // from the fixed step at its time, since the frame's steps may lie before it.
     void hold(const HeldManipulation& h);
     // This fixed step's pointers: the hand at time t, and the mouse when there is a window.
-    void update(std::int64_t step, Time t, sims::DemoScene& demo, const devices::DeviceProxy& hand,
-                const MousePointer* mouse);
+    void update(std::int64_t step, Time t, runtime::Scene& scene, const runtime::ViewPlatform& platform,
+                const devices::DeviceProxy& hand, const MousePointer* mouse);
 
     // The world the pointers pick in; --collide slides the viewer along it too.
     interaction::PickWorld& world() { return pick_world_; }
@@ -54,9 +61,11 @@ public:
     std::vector<MovedNode> moved() const;
 
 private:
-    void update_hand(std::int64_t step, Time t, sims::DemoScene& demo, const devices::DeviceProxy& hand);
-    void update_mouse(std::int64_t step, sims::DemoScene& demo, const MousePointer& mouse);
-    void show_pointer(sims::DemoScene& demo, const interaction::Pointer& p);
+    void update_hand(std::int64_t step, Time t, runtime::Scene& scene, const runtime::ViewPlatform& platform,
+                     const devices::DeviceProxy& hand);
+    void update_mouse(std::int64_t step, runtime::Scene& scene, const runtime::ViewPlatform& platform,
+                      const MousePointer& mouse);
+    void show_pointer(runtime::Scene& scene, const runtime::ViewPlatform& platform, const interaction::Pointer& p);
     void report(const char* pointer, const std::vector<interaction::ManipulationEvent>& events,
                 const runtime::Transform* target);
 
@@ -69,4 +78,4 @@ private:
     runtime::Transform* pointer_ = nullptr;  // the hand's ray, once a hand is seen
 };
 
-}  // namespace vergence::app
+}  // namespace vergence::application

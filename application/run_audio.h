@@ -13,13 +13,13 @@
 #include "runtime/audio/spatial_sound.h"
 #include "runtime/scene/scene.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
-class DemoAudio {
+class RunAudio {
 public:
     // The mixer with the scene's sounds, and the WAV file at `path` (it appears when finished).
-    static Result<std::unique_ptr<DemoAudio>> create(const std::string& path, const runtime::Scene& scene,
-                                                     double display_rate_hz);
+    static Result<std::unique_ptr<RunAudio>> create(const std::string& path, const runtime::Scene& scene,
+                                                    double display_rate_hz);
 
     // The listener: the centre eye in world coordinates, looking along `forward`.
     void listen(const glm::dvec3& eye, const glm::dvec3& forward, const glm::dvec3& up) {
@@ -33,7 +33,7 @@ public:
     std::uint64_t frames() const { return mixed_; }  // sample frames so far
 
 private:
-    DemoAudio(std::unique_ptr<runtime::AudioRenderer> audio, runtime::WavWriter wav, double display_rate_hz)
+    RunAudio(std::unique_ptr<runtime::AudioRenderer> audio, runtime::WavWriter wav, double display_rate_hz)
         : audio_(std::move(audio)), wav_(std::move(wav)), display_rate_hz_(display_rate_hz) {}
 
     std::unique_ptr<runtime::AudioRenderer> audio_;
@@ -43,4 +43,4 @@ private:
     std::uint64_t mixed_ = 0;
 };
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,4 +1,4 @@
-#include "app/output_dir.h"
+#include "application/output_dir.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -15,7 +15,7 @@
 
 #include "base/input_file.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 namespace fs = std::filesystem;
 
@@ -215,4 +215,4 @@ void SessionFolder::abandon() const {
     fs::remove(path_, ec);  // only succeeds while empty
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -13,7 +13,7 @@
 
 #include "base/result.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 // Whether a file can be written at `path` later in the run: nothing there or a regular file
 // (left as it is), in a folder that exists and may be written. `via`: the file the writer
@@ -69,4 +69,4 @@ private:
     bool created_ = false;
 };
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/options.h"
+#include "application/options.h"
 #include "base/result.h"
 
 namespace CLI {
@@ -18,7 +18,7 @@ class App;
 class Option;
 }  // namespace CLI
 
-namespace vergence::app {
+namespace vergence::application {
 
 // Numeric flags are taken as text and converted after the parse by the one check in
 // options.h (parse_number, parse_whole_number): finite, in range, and an error that repeats
@@ -78,4 +78,4 @@ std::string one_line(std::string s);
 // Whether `flag` is among the words typed ("--flag VALUE" or "--flag=VALUE").
 bool names_flag(const std::vector<std::string>& words, const std::string& flag);
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -15,7 +15,7 @@
 #include "base/result.h"
 #include "base/time.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 struct FrameOutput {
     std::int64_t index = 0;
@@ -41,4 +41,4 @@ Result<std::vector<FrameOutput>> read_expected(const std::string& path);
 std::optional<std::string> first_difference(const std::vector<FrameOutput>& expected,
                                             const std::vector<FrameOutput>& actual);
 
-}  // namespace vergence::app
+}  // namespace vergence::application

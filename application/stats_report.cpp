@@ -1,4 +1,4 @@
-#include "app/stats_report.h"
+#include "application/stats_report.h"
 
 #include <cstdio>
 #include <fstream>
@@ -8,7 +8,7 @@
 
 #include "base/version.h"
 
-namespace vergence::app {
+namespace vergence::application {
 namespace {
 
 using Field = double (*)(const runtime::FrameRecord&);
@@ -222,4 +222,4 @@ void print_summary(const RunInfo& info, const FrameSummary& frames) {
     }
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,4 +1,4 @@
-#include "app/expected.h"
+#include "application/expected.h"
 
 #include <charconv>
 #include <cstdio>
@@ -7,12 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/output_dir.h"
+#include "application/output_dir.h"
 #include "base/input_file.h"
 #include "devices/record/json_fields.h"
 #include "runtime/frame_stats.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 using nlohmann::json;
 
@@ -147,4 +147,4 @@ std::optional<std::string> first_difference(const std::vector<FrameOutput>& expe
     return std::nullopt;
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,10 +1,10 @@
-#include "app/cli_flags.h"
+#include "application/cli_flags.h"
 
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
-namespace vergence::app {
+namespace vergence::application {
 namespace {
 
 std::string format(double v) {
@@ -69,4 +69,4 @@ bool names_flag(const std::vector<std::string>& words, const std::string& flag) 
     return false;
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -10,7 +10,7 @@
 #include "base/result.h"
 #include "stereo/output_mode.h"
 
-namespace vergence::app {
+namespace vergence::application {
 
 // The screen a demo and `vergence rig` assume: W, H, D metres (0.6 m wide, 0.65 m away).
 inline constexpr std::array<double, 3> kDefaultScreen = {0.60, 0.3375, 0.65};
@@ -77,4 +77,4 @@ Result<stereo::OutputMode> parse_mode(const std::string& text);
 // The one-line error every command prints for bad input; returns the exit status 2.
 int fail(const std::string& message);
 
-}  // namespace vergence::app
+}  // namespace vergence::application

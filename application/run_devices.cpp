@@ -1,8 +1,12 @@
-#include "app/demo_devices.h"
+#include "application/run_devices.h"
 
 #include <algorithm>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "base/input_file.h"
+#include "base/json_nesting.h"
 #include "devices/can/socketcan.h"
 #include "devices/device_identity.h"
 #include "devices/hid/dk2_driver.h"
@@ -17,7 +21,7 @@
 #include "sims/devices/simulated_controller.h"
 #include "sims/devices/tracker_stream.h"
 
-namespace vergence::app {
+namespace vergence::application {
 namespace {
 
 Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, double d) {
@@ -61,14 +65,14 @@ Status check_session_folder(const std::string& spec, const std::string& dir) {
                                               : "no such folder")};
 }
 
-bool uses_real_devices(const DemoOptions& o) {
+bool uses_real_devices(const RunOptions& o) {
     return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller) || o.controller == "usb" ||
                                     (!o.can_device.empty() && o.can_log.empty()));
 }
 
-Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool virtual_clock, Time epoch,
-                                      double screen_distance_m) {
-    DemoDevices dd;
+Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
+                                    double screen_distance_m) {
+    RunDevices dd;
     dd.hub = std::make_unique<devices::DeviceHub>(
         clock, virtual_clock ? devices::DeviceHub::Mode::pumped : devices::DeviceHub::Mode::threaded);
     dd.hub->add_driver(std::make_unique<devices::PoseStreamDriver>());
@@ -249,4 +253,21 @@ Result<DemoDevices> make_demo_devices(const DemoOptions& o, Clock& clock, bool v
     return dd;
 }
 
-}  // namespace vergence::app
+Result<std::vector<SessionFolder::File>> session_can_files(const std::string& description) {
+    namespace fs = std::filesystem;
+    auto config = devices::can::load_can_device(description);
+    if (!config) return config.error();
+    // Read again to keep the user's own keys; the file may have changed since the load.
+    auto text = read_input_file(description);
+    if (!text) return text.error();
+    if (auto deep = check_json_nesting(*text, description); !deep) return deep.error();
+    nlohmann::json j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object()) return Error{description + ": changed while being read; try again"};
+    auto dbc = read_input_file(config->dbc_path);
+    if (!dbc) return Error{"cannot copy the DBC into the session: " + dbc.error().message};
+    const std::string dbc_name = fs::path(config->dbc_path).filename().string();
+    j["dbc"] = dbc_name;
+    return std::vector<SessionFolder::File>{{dbc_name, std::move(*dbc)}, {kSessionCanDevice, j.dump(2) + "\n"}};
+}
+
+}  // namespace vergence::application

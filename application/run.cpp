@@ -1,8 +1,8 @@
-// `vergence demo` run (and `record` and `replay`, which are demo runs): the options checked
-// against each other and every file the run touches checked before anything runs; the clocks,
-// the devices, the display and the renderer; the frame loop over a DemoClient; then what the
-// run writes at its end (stats.json, the audio, the expected outputs, the summary, a replay's
-// check).
+// An application's run (a program's own, `vergence demo`'s, and record and replay, which are
+// runs too): the options checked against each other and every file the run touches checked
+// before anything runs; the clocks, the devices, the application's scene, the display and the
+// renderer; the frame loop over an AppClient; then what the run writes at its end (stats.json,
+// the audio, the expected outputs, the summary, a replay's check).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,47 +12,33 @@
 #include <string>
 #include <vector>
 
-#include "app/demo_client.h"
-#include "app/demo_devices.h"
-#include "app/demo_options.h"
-#include "app/expected.h"
-#include "app/options.h"
-#include "app/output_dir.h"
-#include "app/signal_block.h"
-#include "app/stats_report.h"
+#include "application/app_client.h"
+#include "application/expected.h"
+#include "application/options.h"
+#include "application/output_dir.h"
+#include "application/run_context.h"
+#include "application/run_devices.h"
+#include "application/run_options.h"
+#include "application/signal_block.h"
+#include "application/stats_report.h"
 #include "base/clock.h"
 #include "base/stop_request.h"
 #include "runtime/display/headless_display.h"
 #include "runtime/display/window_display.h"
 #include "runtime/frame_loop.h"
 #include "runtime/render/renderer.h"
-#include "sims/scenes/demo_scenes.h"
 #include "stereo/rig.h"
 
-namespace vergence::app {
+namespace vergence::application {
 namespace {
 
 using stereo::OutputMode;
 
 constexpr std::int64_t kDefaultHeadlessFrames = 180;
 
-// What the options say of the scene, checked before anything opens; the error to print.
-std::optional<std::string> scene_problem(const DemoOptions& o, const sims::DemoInfo* info) {
-    if (!info && o.scene != "gltf") {
-        std::string names;
-        for (const auto& d : sims::demo_scenes()) names += (names.empty() ? "" : ", ") + std::string(d.name);
-        return "unknown scene '" + o.scene + "'; choose one of: " + names + ", gltf (vergence demo --list)";
-    }
-    if (o.scene == "gltf" && o.model.empty()) return "demo gltf needs --model FILE (a .gltf or .glb)";
-    if (o.scene != "gltf" && (!o.model.empty() || !o.clip.empty())) return "--model and --clip are for demo gltf";
-    if (o.particles && o.scene != "sparkler") return "--particles is for demo sparkler";
-    if (o.particles > 10'000'000) return "--particles " + std::to_string(o.particles) + ": at most 10000000";
-    return std::nullopt;
-}
-
 // The physical set-up: a screen W x H at distance D; by default 0.6 m wide with the eye
 // images' aspect, 0.65 m away.
-std::array<double, 3> demo_screen(const DemoOptions& o) {
+std::array<double, 3> demo_screen(const RunOptions& o) {
     std::array<double, 3> screen = o.screen.value_or(
         std::array<double, 3>{kDefaultScreen[0], kDefaultScreen[0] * o.size.height / o.size.width, kDefaultScreen[2]});
     if (o.screen &&
@@ -64,7 +50,7 @@ std::array<double, 3> demo_screen(const DemoOptions& o) {
     return screen;
 }
 
-stereo::StereoRig demo_rig(const DemoOptions& o, const std::array<double, 3>& screen) {
+stereo::StereoRig demo_rig(const RunOptions& o, const std::array<double, 3>& screen) {
     auto rig = stereo::StereoRig::for_screen(stereo::centred_screen(screen[0], screen[1]));
     rig.set_ipd(o.ipd_mm / 1000.0);
     rig.set_convergence(o.convergence_m);
@@ -90,7 +76,7 @@ struct RunFiles {
     }
 };
 
-Status check_run_files(const DemoOptions& o, RunFiles& f) {
+Status check_run_files(const RunOptions& o, RunFiles& f) {
     if (!o.check_expected.empty()) {
         auto e = read_expected(o.check_expected);
         if (!e) return Error{"--check: " + e.error().message};
@@ -119,7 +105,7 @@ Status check_run_files(const DemoOptions& o, RunFiles& f) {
 // machine allows); headless runs on a virtual one; windows and real devices (hid), which live
 // in real time, on the steady clock. The stopwatch times each frame's work.
 struct RunClocks {
-    RunClocks(const DemoOptions& o, bool on_virtual_time)
+    RunClocks(const RunOptions& o, bool on_virtual_time)
         : virtual_time(on_virtual_time), paced(0, o.replay_speed > 0 ? o.replay_speed : 1.0),
           timeline(!o.replay_dir.empty() && o.replay_speed > 0 ? static_cast<Clock&>(paced)
                    : on_virtual_time                           ? static_cast<Clock&>(virtual_clock)
@@ -134,11 +120,11 @@ struct RunClocks {
 
 // The run's devices (the hub, its sources, the proxies the demo reads); a replay's warnings
 // said, and its frame count made the session's length at this rate (`frames`).
-Result<DemoDevices> open_devices(const DemoOptions& o, RunClocks& clocks, Time epoch, double screen_distance_m,
-                                 bool window, std::int64_t& frames) {
+Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epoch, double screen_distance_m,
+                                bool window, std::int64_t& frames) {
     auto devices = [&] {
         const StopSignalsBlocked blocked;  // sources may start threads (libusb's events)
-        return make_demo_devices(o, clocks.timeline, clocks.virtual_time, epoch, screen_distance_m);
+        return make_run_devices(o, clocks.timeline, clocks.virtual_time, epoch, screen_distance_m);
     }();
     if (!devices || !devices->replay) return devices;
     for (const std::string& w : devices->replay->warnings()) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
@@ -151,17 +137,12 @@ Result<DemoDevices> open_devices(const DemoOptions& o, RunClocks& clocks, Time e
     return devices;
 }
 
-// The scene the options ask for (a glTF model's was built and checked before anything opened).
-sims::DemoScene build_scene(const DemoOptions& o, const sims::DemoInfo* info, std::optional<sims::DemoScene>& gltf) {
-    sims::DemoScene demo = gltf          ? std::move(*gltf)
-                           : o.particles ? sims::build_sparkler_with(o.particles)
-                                         : info->build();
-    if (!o.fog.empty()) {
-        for (int m = 0; m < 4; ++m)
-            if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog)
-                demo.scene->fog.mode = static_cast<runtime::FogMode>(m);
-    }
-    return demo;
+// --fog: the scene's fog mode, whatever the application set.
+void apply_fog(const RunOptions& o, runtime::Scene& scene) {
+    if (o.fog.empty()) return;
+    for (int m = 0; m < 4; ++m)
+        if (runtime::fog_mode_name(static_cast<runtime::FogMode>(m)) == o.fog)
+            scene.fog.mode = static_cast<runtime::FogMode>(m);
 }
 
 // The display path (a window or headless) and the renderer, the scene's meshes and programs
@@ -170,13 +151,13 @@ struct Drawing {
     std::unique_ptr<runtime::Display> display;
     std::unique_ptr<runtime::Renderer> renderer;
 };
-Result<Drawing> open_display(const DemoOptions& o, bool window, bool capture, runtime::Scene& scene,
-                             std::function<void(runtime::Key)> on_key) {
+Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool window, bool capture,
+                             runtime::Scene& scene, std::function<void(runtime::Key)> on_key) {
     Drawing d;
     if (window) {
         runtime::WindowDisplayOptions wo;
         wo.window.size = stereo::composed_extent(o.mode, o.size);
-        wo.window.title = "Vergence: " + o.scene;
+        wo.window.title = "Vergence: " + name;
         wo.window.on_key = std::move(on_key);
         wo.eye_size = o.size;
         wo.mode = o.mode;
@@ -200,7 +181,7 @@ Result<Drawing> open_display(const DemoOptions& o, bool window, bool capture, ru
 
 // A window or headless: --window, --headless, or a window where a display server is reachable;
 // none with --no-render. The error to print when the flags do not fit.
-Result<bool> choose_window(const DemoOptions& o) {
+Result<bool> choose_window(const RunOptions& o) {
     bool window = o.display == DisplayKind::window;
     if (o.display == DisplayKind::automatic) window = runtime::display_available();
     if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
@@ -217,7 +198,7 @@ Result<bool> choose_window(const DemoOptions& o) {
 // and the recording begins, an earlier session in its folder giving way to it. (A stop asked
 // for already ends the run before its first frame: nothing is recorded then, and an earlier
 // session stays.)
-Status start_outputs(const DemoOptions& o, RunFiles& files, DemoDevices& devices, Clock& timeline, Time epoch) {
+Status start_outputs(const RunOptions& o, RunFiles& files, RunDevices& devices, Clock& timeline, Time epoch) {
     if (files.session && stop_requested()) {
         files.session->abandon();
         files.session.reset();
@@ -238,7 +219,7 @@ Status start_outputs(const DemoOptions& o, RunFiles& files, DemoDevices& devices
 
 // The devices close first: their reader threads end and the streams they were recording are
 // complete before the session says how long it was.
-Status close_devices(DemoDevices& devices, const runtime::FrameLoop& loop) {
+Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
     devices.hub.reset();
     if (!devices.recorder) return {};
     const Status finished = devices.recorder->finish(loop.last_display_time(), loop.frames());
@@ -251,16 +232,16 @@ Status close_devices(DemoDevices& devices, const runtime::FrameLoop& loop) {
 
 // After the loop: what the run writes and prints, and a replay's check; the exit status. From
 // here on a failure takes back the output folder; a recording is complete and stays.
-int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient& client, const RunClocks& clocks,
-               const runtime::Display* display, const std::optional<OutputDir>& out, std::vector<FrameOutput> expected,
-               int stop_signal) {
+int finish_run(const RunOptions& o, const std::string& name, const runtime::FrameLoop& loop, AppClient& client,
+               const RunClocks& clocks, const runtime::Display* display, const std::optional<OutputDir>& out,
+               std::vector<FrameOutput> expected, int stop_signal) {
     auto fail_after_run = [&](const std::string& message) {
         if (out) out->abandon();
         return fail(message);
     };
     if (client.error()) return fail_after_run(client.error()->message);
     RunInfo ri;
-    ri.scene = o.scene;
+    ri.scene = name;
     ri.mode = std::string(stereo::mode_name(o.mode));
     ri.tracker = o.tracker;
     ri.clock = clocks.virtual_time ? "virtual" : "steady";
@@ -313,27 +294,15 @@ int finish_run(const DemoOptions& o, const runtime::FrameLoop& loop, DemoClient&
 
 }  // namespace
 
-void list_demos() {
-    for (const auto& d : sims::demo_scenes())
-        std::printf("%-12s %s\n", std::string(d.name).c_str(), std::string(d.description).c_str());
-    std::printf("%-12s %s\n", "gltf", "any glTF 2.0 model (--model FILE [--clip NAME]), animated");
-}
-
 // The steps of a run in the order that keeps a failure from costing the user anything: each
 // check before what it guards, the user's earlier outputs replaced only once the run starts.
 // Long, because it is that order, written out once.
-int run_demo(const DemoOptions& o) {
+int run_application(Application& app, const RunOptions& o) {
     // From here a first SIGINT or SIGTERM only asks the run to end (a second ends it at once).
     install_stop_handlers();
-    const sims::DemoInfo* info = sims::find_demo(o.scene);
-    if (auto problem = scene_problem(o, info)) return fail(*problem);
-    // The model first: a bad file fails before any window opens.
-    std::optional<sims::DemoScene> gltf_scene;
-    if (o.scene == "gltf") {
-        auto s = sims::build_gltf(o.model, o.clip, o.skinning == "dqs");
-        if (!s) return fail(s.error().message);
-        gltf_scene = std::move(*s);
-    }
+    const std::string name = app.name();
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+        return fail("the application's name() is '" + name + "': it must be one word (no '/'), for its output folder");
     Result<bool> in_window = choose_window(o);
     if (!in_window) return fail(in_window.error().message);
     const bool window = *in_window;
@@ -362,29 +331,33 @@ int run_demo(const DemoOptions& o) {
 
     // Output folder: always headless, only with --out in a window.
     if (!window || !o.out_dir.empty()) {
-        auto dir = OutputDir::prepare(o.out_dir.empty() ? "vergence-out/" + o.scene : o.out_dir);
+        auto dir = OutputDir::prepare(o.out_dir.empty() ? "vergence-out/" + name : o.out_dir);
         if (!dir) return files.fail_before_run(dir.error().message);
         files.out = std::move(*dir);
     }
 
-    DemoClient* client_ptr = nullptr;
-    sims::DemoScene demo = build_scene(o, info, gltf_scene);
+    // The application builds its scene and binds its inputs; then the renderer prepares it.
+    RunContext context(*devices, std::move(rig), o.mode, o.collide);
+    if (Status built = app.build(context); !built) return files.fail_before_run(built.error().message);
+    apply_fog(o, context.scene());
+    AppClient* client_ptr = nullptr;
     Drawing drawing;
     if (o.render) {
-        auto d = open_display(o, window, files.out.has_value(), *demo.scene, [&client_ptr](runtime::Key k) {
+        auto d = open_display(o, name, window, files.out.has_value(), context.scene(), [&client_ptr](runtime::Key k) {
             if (client_ptr) client_ptr->on_key(k);
         });
         if (!d) return files.fail_before_run(d.error().message);
         drawing = std::move(*d);
     }
-    std::unique_ptr<DemoAudio> audio;
+    context.seal();
+    std::unique_ptr<RunAudio> audio;
     if (!o.audio.empty()) {
-        auto a = DemoAudio::create(o.audio, *demo.scene, o.rate_hz);
+        auto a = RunAudio::create(o.audio, context.scene(), o.rate_hz);
         if (!a) return files.fail_before_run(a.error().message);
         audio = std::move(*a);
     }
-    DemoClient client({o, std::move(demo), *devices, std::move(rig), drawing.display.get(), std::move(drawing.renderer),
-                       files.out, clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio)});
+    AppClient client({o, app, context, *devices, drawing.display.get(), std::move(drawing.renderer), files.out,
+                      clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio)});
     client_ptr = &client;
 
     // Everything before the first frame has passed: the run starts.
@@ -408,8 +381,8 @@ int run_demo(const DemoOptions& o) {
         if (files.out) files.out->abandon();
         return fail(s.error().message);
     }
-    return finish_run(o, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected),
+    return finish_run(o, name, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected),
                       stop_signal);
 }
 
-}  // namespace vergence::app
+}  // namespace vergence::application

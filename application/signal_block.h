@@ -9,7 +9,7 @@
 
 #include <csignal>
 
-namespace vergence::app {
+namespace vergence::application {
 
 class StopSignalsBlocked {
 public:
@@ -28,4 +28,4 @@ private:
     sigset_t saved_;
 };
 
-}  // namespace vergence::app
+}  // namespace vergence::application

@@ -1,0 +1,123 @@
+// The run's flags (every program's, `vergence demo`'s among them): registered, checked and
+// turned into RunOptions, and a run command given as words parsed.
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "application/run_options.h"
+#include "runtime/frame_loop.h"
+
+namespace vergence::application {
+namespace {
+
+// The display rate and the fixed update rate; FrameLoop runs at most max_steps_per_frame
+// updates a frame, so a faster update rate drops steps in every frame (and counts them).
+constexpr NumberRange kRateRange{1, 1000, "Hz"};
+constexpr NumberRange kUpdateRateRange{1, 10000, "Hz"};
+constexpr int kMaxStepsPerFrame = runtime::FrameLoopConfig{}.max_steps_per_frame;
+
+}  // namespace
+
+void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f) {
+    auto last = [](CLI::Option* opt) { opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast); };
+    last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str());
+    f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange, "Interpupillary distance, mm");
+    f.numbers.number(d, "--convergence", o.convergence_m, kConvergenceRange,
+                     "Zero-parallax distance from the eyes, m (default: the screen)");
+    last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
+    last(d.add_option(
+              "--tracker", o.tracker,
+              "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
+             ->capture_default_str());
+    last(d.add_option("--controller", o.controller,
+                      "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
+                      "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
+    last(d.add_option("--hand", o.hand,
+                      "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, seconds "
+                      "from the start); it points, and the application's bindings (the demo's: shoulders and "
+                      "triggers) grab, translate, rotate and zoom what it points at"));
+    last(d.add_option("--can", o.can_device,
+                      "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
+    last(d.add_option("--can-log", o.can_log,
+                      "With --can: play this candump log on the device's interface instead of the live bus"));
+    last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
+    f.numbers.whole(d, "--frames", o.frames, 0, kMaxFrames,
+                    "Frames to run (headless default 180; window: until closed)");
+    f.numbers.number(d, "--rate", o.rate_hz, kRateRange, "Display rate, Hz");
+    f.update_rate = f.numbers.number(d, "--update-rate", o.update_rate_hz, kUpdateRateRange,
+                                     "Fixed update rate, Hz (given: at most 12 times --rate)");
+    auto* hl = d.add_flag("--headless", f.headless, "Render offscreen through EGL, write PNG frames");
+    auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
+    hl->excludes(wn);
+    last(d.add_option("--out", o.out_dir, "Output folder (default vergence-out/<name>)"));
+    last(d.add_option("--fog", o.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
+             ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));
+    last(d.add_option(
+        "--audio", o.audio,
+        "Render the scene's sounds (spatial, heard from the centre eye) into this WAV file, in step with the frames"));
+    d.add_flag("--collide", o.collide, "The viewer (a capsule) stops at what it flies into and slides along it");
+    d.add_flag("--auto-parallax", o.auto_parallax, "Scale the eye separation to fit the parallax budget");
+    d.add_flag("--save-eyes", o.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
+    d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
+    d.add_flag("--no-render", f.no_render,
+               "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)");
+    last(d.add_option("--clock", f.clock, "virtual (headless default) or steady (window default)"));
+}
+
+Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typed) {
+    if (auto s = f.numbers.check(); !s) return s;
+    auto m = parse_mode(f.mode);
+    if (!m) return m.error();
+    o.mode = *m;
+    if (!f.size.empty()) {
+        auto s = parse_size("--size", f.size);
+        if (!s) return s.error();
+        o.size = *s;
+    }
+    if (!f.screen.empty()) {
+        auto s = parse_numbers<3>("--screen", f.screen, kScreenComponents);
+        if (!s) return s.error();
+        o.screen = *s;
+    }
+    if (update_rate_typed && o.update_rate_hz > kMaxStepsPerFrame * o.rate_hz) {
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "--update-rate %g with --rate %g: at most %d fixed updates run per frame, so the update rate "
+                      "may be at most %g Hz; give --update-rate %g or less, or --rate %g or more (or leave "
+                      "--update-rate out: the loop then drops the steps beyond %d a frame and counts them)",
+                      o.update_rate_hz, o.rate_hz, kMaxStepsPerFrame, kMaxStepsPerFrame * o.rate_hz,
+                      kMaxStepsPerFrame * o.rate_hz, o.update_rate_hz / kMaxStepsPerFrame, kMaxStepsPerFrame);
+        return Error{buf};
+    }
+    if (!o.can_log.empty() && o.can_device.empty()) return Error{"--can-log needs --can (the device the log is for)"};
+    o.write_frames = !f.no_frames && !f.no_render;
+    o.render = !f.no_render;
+    o.display = f.headless ? DisplayKind::headless : (f.window ? DisplayKind::window : DisplayKind::automatic);
+    if (f.clock == "virtual") o.clock = ClockKind::virtual_clock;
+    else if (f.clock == "steady") o.clock = ClockKind::steady;
+    else if (!f.clock.empty()) return Error{"--clock " + f.clock + ": choose virtual or steady"};
+    return {};
+}
+
+Result<RunOptions> parse_run_words(std::vector<std::string> words, const std::string& context,
+                                   const std::vector<std::string>& typed, const std::function<void(CLI::App&)>& extra,
+                                   const std::function<Status()>& check) {
+    RunOptions o;
+    RunFlags f;
+    CLI::App d{"run"};
+    add_run_options(d, o, f);
+    if (extra) extra(d);
+    std::vector<std::string> reversed(words.rbegin(), words.rend());  // CLI11 takes them last first
+    try {
+        d.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        return Error{context + ": " + one_line(e.what())};
+    }
+    if (check)
+        if (auto s = check(); !s) return Error{context + ": " + s.error().message};
+    if (auto s = finish_run_options(o, f, names_flag(typed, "--update-rate")); !s)
+        return Error{context + ": " + s.error().message};
+    return o;
+}
+
+}  // namespace vergence::application
