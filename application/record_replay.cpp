@@ -79,11 +79,11 @@ int run_replay(const ReplayFlags& f, const std::vector<std::string>& typed, cons
     // Sessions from before sessions kept their command ran the default demo.
     if (words.empty() && program == "demo") words = {"demo", "helicopter"};
     if (words.empty() || words.front() != program) {
-        const std::string by = words.empty() ? "no program" : "'" + words.front() + "'";
-        const std::string with =
-            words.empty() || words.front() == "demo" ? "vergence replay " : words.front() + " replay ";
-        return fail("replay " + f.dir + ": the session was recorded by " + by + ", not by '" + program +
-                    "': replay it with that program (" + with + f.dir + ")");
+        auto program_name = [](const std::string& w) { return w == "demo" ? "vergence demo" : "'" + w + "'"; };
+        const std::string by = words.empty() ? "no program" : program_name(words.front());
+        const std::string with = words.empty() || words.front() == "demo" ? "vergence" : words.front();
+        return fail("replay " + f.dir + ": the session was recorded by " + by + ", not by " + program_name(program) +
+                    ": replay it with that program (" + with + " replay " + f.dir + ")");
     }
     words.insert(words.end(), typed.begin(), typed.end());
     auto parsed = parse(words, "replay", typed);
