@@ -8,4 +8,6 @@ vergence_module(devices
           record/usb_log.cpp record/json_fields.cpp record/session.cpp record/recorder.cpp replay/replay_source.cpp
   MODULES base
   LIBS glm::glm Threads::Threads
-  PRIVATE_LIBS nlohmann_json::nlohmann_json PkgConfig::HIDAPI PkgConfig::UDEV PkgConfig::LIBUSB)
+  PRIVATE_LIBS nlohmann_json::nlohmann_json PkgConfig::HIDAPI PkgConfig::UDEV PkgConfig::LIBUSB
+  PUBLIC_HEADERS can_transport.h device.h gamepad.h hid_transport.h hub.h pose.h pose_history.h pose_stream.h
+                 sample.h spsc_ring.h usb_transport.h)

@@ -14,4 +14,9 @@ vergence_module(runtime
   MODULES base stereo
   LIBS glm::glm PkgConfig::EPOXY
   PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF
-               nlohmann_json::nlohmann_json)
+               nlohmann_json::nlohmann_json
+  PUBLIC_HEADERS
+    view_platform.h
+    scene/behavior.h scene/bounds.h scene/depth_range.h scene/mesh.h scene/node.h scene/scene.h scene/shapes.h
+    animation/alpha.h animation/interpolators.h audio/spatial_sound.h dynamic/morph.h dynamic/skinning.h
+    effects/billboard.h effects/lod.h effects/particles.h effects/text.h gltf/gltf_model.h gltf/gltf_scene.h)
