@@ -53,3 +53,6 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# What `cmake --install` puts under the prefix: after every module, so that each is known.
+include(cmake/install.cmake)

@@ -10,3 +10,4 @@ vergence_module(app
 add_executable(vergence main.cpp)
 target_link_libraries(vergence PRIVATE vergence_app CLI11::CLI11 vergence_warnings)
 set_target_properties(vergence PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS vergence RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
