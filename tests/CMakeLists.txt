@@ -84,6 +84,7 @@ add_executable(png_compare support/png_compare.cpp)
 target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
 
 add_subdirectory(bench)
+add_subdirectory(install)
 
 # The real hidraw path under umockdev: hidapi's hidraw backend against emulated nodes. The
 # binary runs under umockdev-wrapper as one ctest entry (gtest discovery would run it

@@ -1,0 +1,34 @@
+# The installed package, as a user sees it (label install): `install_tree` installs this build
+# into a scratch prefix (the fixture vergence_install); the others read only that prefix.
+set(prefix ${VERGENCE_SCRATCH}/install/install-prefix)
+set(check -DPREFIX=${prefix} -DVERSION=${PROJECT_VERSION})
+# An ASan build's libraries need the sanitizer runtimes in whatever links them.
+set(flags "")
+if(VERGENCE_SANITIZE)
+  set(flags -fsanitize=address,undefined)
+endif()
+
+add_test(NAME install_tree
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.cmake)
+set_tests_properties(install_tree PROPERTIES FIXTURES_SETUP vergence_install)
+
+# Every installed header compiles alone against the installed tree, includes only installed
+# headers, and a find_package(Vergence) consumer links.
+add_test(NAME installed_headers
+         COMMAND ${CMAKE_COMMAND} ${check} -DWORK_DIR=${VERGENCE_SCRATCH}/install/installed_headers
+                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} "-DFLAGS=${flags}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_headers.cmake)
+# pkg-config --cflags --libs --static vergence builds and links a program that prints the
+# version.
+add_test(NAME installed_pkg_config
+         COMMAND ${CMAKE_COMMAND} ${check} -DWORK_DIR=${VERGENCE_SCRATCH}/install/installed_pkg_config
+                 -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${flags}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_pkg_config.cmake)
+# The package's version file and what the install leaves out.
+add_test(NAME installed_layout
+         COMMAND ${CMAKE_COMMAND} ${check} -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_layout.cmake)
+set_tests_properties(installed_headers installed_pkg_config installed_layout PROPERTIES
+                     FIXTURES_REQUIRED vergence_install)
+set_tests_properties(install_tree installed_headers installed_pkg_config installed_layout PROPERTIES
+                     LABELS install)

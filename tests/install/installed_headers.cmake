@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+# Two checks of the headers installed under PREFIX/include/vergence:
+# 1. every `#include "..."` in an installed header names another installed header (an
+#    internal header is not installed, so a public header that includes one is unusable);
+# 2. every installed header compiles alone, in a translation unit of its own, against the
+#    installed tree only (the project in headers/, which also links a find_package consumer).
+# Run as:
+#   cmake -DPREFIX=<prefix> -DWORK_DIR=<scratch> -DCXX=<c++> [-DLAUNCHER=ccache]
+#         [-DFLAGS=<compile and link flags>]
+#         -P installed_headers.cmake
+set(include_dir ${PREFIX}/include/vergence)
+file(GLOB_RECURSE headers RELATIVE ${include_dir} ${include_dir}/*.h)
+if(NOT headers)
+  message(FATAL_ERROR "no headers installed under ${include_dir}: did install_tree run?")
+endif()
+
+set(bad "")
+foreach(header IN LISTS headers)
+  file(STRINGS ${include_dir}/${header} lines REGEX "^[ \t]*#[ \t]*include[ \t]+\"")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]+\"([^\"]+)\".*" "\\1" included "${line}")
+    if(NOT included IN_LIST headers)
+      string(APPEND bad "\n  ${header} includes \"${included}\", which is not installed (internal, "
+                        "or missing from its module's PUBLIC_HEADERS)")
+    endif()
+  endforeach()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "installed headers include headers that are not installed:${bad}")
+endif()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+set(launcher "")
+if(LAUNCHER)
+  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/headers -B ${WORK_DIR} -G Ninja
+                        -DCMAKE_CXX_COMPILER=${CXX} ${launcher} "-DCMAKE_CXX_FLAGS=${FLAGS}"
+                        "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
+                        -DCMAKE_PREFIX_PATH=${PREFIX} -DVERGENCE_PREFIX=${PREFIX}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configuring the header project against ${PREFIX} failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR} -j2 RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "an installed header does not compile on its own, or the consumer does "
+                      "not link (the compiler's message is above)")
+endif()
