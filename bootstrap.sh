@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Vergence set-up on Debian 12: installs what is missing (apt, idempotent), configures and
-# builds, then either runs the default demo or the whole test suite.
+# builds, then runs the default demo or the whole test suite, or installs Vergence.
 #
 #   ./bootstrap.sh demo [vergence demo flags...]   build the vergence executable, then the helicopter demo
 #   ./bootstrap.sh test [--preset release|debug|asan] [ctest args...]  build everything, then ctest
 #   ./bootstrap.sh build [--preset ...]            build everything, run nothing
+#   ./bootstrap.sh install [--prefix P] [--preset ...]  build everything, then install it under P
+#                                                  (default /usr/local; sudo when P is not writable)
 #
 # Safe to repeat: packages already installed are left alone and the build is incremental.
 set -euo pipefail
@@ -85,8 +87,31 @@ case "$command" in
     install_missing
     build "$preset"
     ;;
+  install)
+    prefix=/usr/local
+    while [ $# -gt 0 ]; do
+      case "$1" in
+        --prefix) prefix=${2:?--prefix needs a folder}; shift 2 ;;
+        --preset) preset=${2:?--preset needs a name: release, debug or asan}; shift 2 ;;
+        *) say "install takes --prefix P and --preset NAME, not '$1'"; exit 2 ;;
+      esac
+    done
+    install_missing
+    build "$preset"
+    # The nearest existing folder of the prefix tells whether we may write there.
+    probe=$prefix
+    while [ ! -e "$probe" ]; do probe=$(dirname "$probe"); done
+    sudo=()
+    if [ ! -w "$probe" ] && [ "$(id -u)" -ne 0 ]; then
+      command -v sudo >/dev/null || { say "cannot write $prefix: run as root, or pick --prefix"; exit 1; }
+      sudo=(sudo)
+    fi
+    "${sudo[@]}" cmake --install "build/$preset" --prefix "$prefix"
+    say "installed under $prefix: find_package(Vergence) with CMAKE_PREFIX_PATH=$prefix, or pkg-config vergence"
+    [ "$prefix" = /usr ] || say "udev rule: copy $prefix/lib/udev/rules.d/70-vergence.rules to /etc/udev/rules.d/"
+    ;;
   *)
-    echo "usage: ./bootstrap.sh demo [vergence demo flags] | test [--preset release|debug|asan] | build" >&2
+    echo "usage: ./bootstrap.sh demo [vergence demo flags] | test [--preset release|debug|asan] | build | install [--prefix P] [--preset release|debug|asan]" >&2
     exit 2
     ;;
 esac
