@@ -1,7 +1,7 @@
 # The installed package, as a user sees it (label install): `install_tree` installs this build
 # into a scratch prefix (the fixture vergence_install); the others read only that prefix.
 set(prefix ${VERGENCE_SCRATCH}/install/install-prefix)
-set(check -DPREFIX=${prefix} -DVERSION=${PROJECT_VERSION})
+set(check -DPREFIX=${prefix} -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DVERSION=${PROJECT_VERSION})
 # An ASan build's libraries need the sanitizer runtimes in whatever links them.
 set(flags "")
 if(VERGENCE_SANITIZE)
@@ -18,6 +18,7 @@ set_tests_properties(install_tree PROPERTIES FIXTURES_SETUP vergence_install)
 add_test(NAME installed_headers
          COMMAND ${CMAKE_COMMAND} ${check} -DWORK_DIR=${VERGENCE_SCRATCH}/install/installed_headers
                  -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} "-DFLAGS=${flags}"
+                 "-DGENERATOR=${CMAKE_GENERATOR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_headers.cmake)
 # pkg-config --cflags --libs --static vergence builds and links a program that prints the
 # version.

@@ -5,7 +5,8 @@ cmake_minimum_required(VERSION 3.25)
 # 2. every installed header compiles alone, in a translation unit of its own, against the
 #    installed tree only (the project in headers/, which also links a find_package consumer).
 # Run as:
-#   cmake -DPREFIX=<prefix> -DWORK_DIR=<scratch> -DCXX=<c++> [-DLAUNCHER=ccache]
+#   cmake -DPREFIX=<prefix> -DWORK_DIR=<scratch> -DCXX=<c++> -DGENERATOR=<cmake generator>
+#         [-DLAUNCHER=ccache]
 #         [-DFLAGS=<compile and link flags>]
 #         -P installed_headers.cmake
 set(include_dir ${PREFIX}/include/vergence)
@@ -34,7 +35,7 @@ set(launcher "")
 if(LAUNCHER)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/headers -B ${WORK_DIR} -G Ninja
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/headers -B ${WORK_DIR} -G ${GENERATOR}
                         -DCMAKE_CXX_COMPILER=${CXX} ${launcher} "-DCMAKE_CXX_FLAGS=${FLAGS}"
                         "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
                         -DCMAKE_PREFIX_PATH=${PREFIX} -DVERGENCE_PREFIX=${PREFIX}

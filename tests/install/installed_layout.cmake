@@ -1,10 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 # The install under PREFIX: the package version file answers for VERSION, the executable,
 # the udev rule and vergence.pc are there, and internal headers are not. Run as:
-#   cmake -DPREFIX=<prefix> -DVERSION=<x.y.z> -P installed_layout.cmake
+#   cmake -DPREFIX=<prefix> -DLIBDIR=<lib> -DVERSION=<x.y.z> -P installed_layout.cmake
 set(errors "")
 
-set(version_file ${PREFIX}/lib/cmake/Vergence/VergenceConfigVersion.cmake)
+set(version_file ${PREFIX}/${LIBDIR}/cmake/Vergence/VergenceConfigVersion.cmake)
 if(NOT EXISTS ${version_file})
   string(APPEND errors "\n  no ${version_file}")
 else()
@@ -21,8 +21,8 @@ else()
   endif()
 endif()
 
-foreach(file bin/vergence lib/udev/rules.d/70-vergence.rules lib/pkgconfig/vergence.pc
-             lib/cmake/Vergence/VergenceConfig.cmake include/vergence/base/version.h
+foreach(file bin/vergence lib/udev/rules.d/70-vergence.rules ${LIBDIR}/pkgconfig/vergence.pc
+             ${LIBDIR}/cmake/Vergence/VergenceConfig.cmake include/vergence/base/version.h
              include/vergence/runtime/scene/scene.h)
   if(NOT EXISTS ${PREFIX}/${file})
     string(APPEND errors "\n  ${file} is not installed")

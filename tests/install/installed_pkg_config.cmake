@@ -1,10 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 # Builds pkg_config_main.cpp with `pkg-config --cflags --libs --static vergence` from the
-# installed PREFIX/lib/pkgconfig alone, runs it, and checks that it prints the version. Run as:
-#   cmake -DPREFIX=<prefix> -DVERSION=<x.y.z> -DWORK_DIR=<scratch> -DCXX=<c++>
+# installed PREFIX/LIBDIR/pkgconfig alone, runs it, and checks that it prints the version. Run as:
+#   cmake -DPREFIX=<prefix> -DLIBDIR=<lib> -DVERSION=<x.y.z> -DWORK_DIR=<scratch> -DCXX=<c++>
 #         [-DFLAGS=<compile and link flags>] -P installed_pkg_config.cmake
 find_program(PKG_CONFIG pkg-config REQUIRED)
-set(ENV{PKG_CONFIG_PATH} ${PREFIX}/lib/pkgconfig)
+set(ENV{PKG_CONFIG_PATH} ${PREFIX}/${LIBDIR}/pkgconfig)
 execute_process(COMMAND ${PKG_CONFIG} --cflags --libs --static vergence
                 OUTPUT_VARIABLE pc_flags ERROR_VARIABLE error RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT rc EQUAL 0)
