@@ -23,7 +23,6 @@ namespace vergence::app {
 
 using namespace vergence::application;
 
-
 namespace {
 
 // Every hidraw node hidapi sees, the driver that would take it, and whether this user may

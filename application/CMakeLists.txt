@@ -5,4 +5,5 @@ vergence_module(application
           device_outputs.cpp pointers.cpp run_audio.cpp run_devices.cpp options.cpp cli_flags.cpp output_dir.cpp
           stats_report.cpp expected.cpp
   MODULES base stereo devices runtime interaction sims/devices
-  LIBS nlohmann_json::nlohmann_json CLI11::CLI11)
+  LIBS nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC_HEADERS application.h standard_controls.h)
