@@ -107,7 +107,7 @@ Command add_demo_command(CLI::App& cli) {
     auto s = std::make_shared<State>();
     auto* d = cli.add_subcommand("demo", "Run a demo scene in stereo, in a window or headless to PNG");
     add_scene_options(*d, s->choice);
-    add_run_options(*d, s->options, s->flags);
+    add_run_options(*d, s->options, s->flags, "<scene>");
     return {d, [s] {
                 if (s->choice.list) {
                     list_demos();

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "application/options.h"
 #include "application/signal_block.h"
 #include "devices/pose.h"
 #include "runtime/scene/depth_range.h"
@@ -43,7 +44,8 @@ void AppClient::begin_frame(const runtime::FrameTiming&) {
         const StopSignalsBlocked blocked;  // a device bound now starts its reader thread
         devices_.hub->update(devices_.hub->clock().now());
     }
-    for (const std::string& m : devices_.hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
+    for (const std::string& m : devices_.hub->take_messages())
+        std::fprintf(stderr, "%s: %s\n", program_name(), m.c_str());
     ctx_.apply_bindings();
 }
 
@@ -271,10 +273,11 @@ FrameOutput AppClient::frame_output(const runtime::FrameTiming& timing, const de
 void AppClient::warn_budget(const stereo::ParallaxReport& r) {
     if (r.over_budget() && !warned_) {
         std::fprintf(stderr,
-                     "vergence: warning: parallax over budget (crossed %.1f mm / %.2f deg, "
+                     "%s: warning: parallax over budget (crossed %.1f mm / %.2f deg, "
                      "uncrossed %.1f mm / %.2f deg; limits %.1f deg each): use --auto-parallax, "
                      "--convergence or a smaller --ipd\n",
-                     r.nearest.mm, r.nearest.degrees, r.farthest.mm, r.farthest.degrees, budget_.crossed_deg);
+                     program_name(), r.nearest.mm, r.nearest.degrees, r.farthest.mm, r.farthest.degrees,
+                     budget_.crossed_deg);
         warned_ = true;
     }
 }

@@ -33,6 +33,10 @@
 #include "runtime/view_platform.h"
 #include "stereo/output_mode.h"
 
+namespace CLI {
+class App;
+}  // namespace CLI
+
 namespace vergence {
 
 // A fixed update: step number `step` (from 1), at scene time `t` (nanoseconds from the run's
@@ -55,9 +59,10 @@ class AppContext {
 public:
     virtual ~AppContext() = default;
 
-    // The scene graph the run renders: an empty one (black, no lights) until the application
-    // fills it or hands over its own with set_scene (in build() only: the renderer prepares
-    // the scene's meshes after build).
+    // The scene graph the run renders: an empty one (black background, ambient light 0.2, no
+    // other light) until the application fills it or hands over its own with set_scene (in
+    // build() only: the renderer prepares the scene's meshes after build).
+    // set_scene destroys the scene it replaces: references into it dangle from then on.
     virtual runtime::Scene& scene() = 0;
     virtual void set_scene(std::unique_ptr<runtime::Scene> scene) = 0;
     // Where tracking space sits in the world: its origin, orientation and world units per
@@ -85,6 +90,8 @@ public:
     virtual void hold(devices::GamepadAxis trigger, interaction::Manipulation manipulation) = 0;
 
     // The stereo output: the mode the next frame is composed in, and the eye separation.
+    // quad_buffer needs the stereo window it was started in (--stereo quad-buffer): asked for
+    // in any other run it is ignored.
     virtual stereo::OutputMode output_mode() const = 0;
     virtual void set_output_mode(stereo::OutputMode mode) = 0;
     virtual double ipd_m() const = 0;
@@ -103,9 +110,15 @@ public:
 class Application {
 public:
     virtual ~Application() = default;
-    // The application's name, one word: the window's title, the default output folder
-    // (vergence-out/<name>), the first word of the command its recordings keep.
+    // The application's name, one word (no spaces or '/'): the window's title, the default
+    // output folder (vergence-out/<name>), the first word of the command its recordings keep,
+    // and how its errors and warnings start ("<name>: error: ...").
     virtual std::string name() const = 0;
+    // Flags of its own, beside the run's (CLI11, <CLI/CLI.hpp>): bound to the application's
+    // members, parsed before build(), recorded in its sessions and parsed again by replay.
+    // check_options() then says whether they fit (an error: one line, exit status 2).
+    virtual void add_options(CLI::App&) {}
+    virtual Status check_options() { return {}; }
     // Builds the scene and binds the inputs, once, before the first frame (the devices are
     // open, the window not yet). An error ends the run before it starts, its message printed.
     virtual Status build(AppContext& app) = 0;
@@ -117,11 +130,16 @@ public:
 };
 
 // Runs `app` with its command line, the exit status for main() (0; 1 a replay check failed;
-// 2 bad input, said in one line on stderr):
-//   PROGRAM [options]                                  run (the demo's options: PROGRAM --help)
-//   PROGRAM record --out DIR [--duration S] [options]  run, recording every device's stream
+// 2 bad input, said in one line on stderr; an exception out of the application's hooks is
+// said the same way, the run's outputs taken back as for any failed run):
+//   PROGRAM [options]                                     run (the demo's options and the
+//                                                         application's: PROGRAM --help)
+//   PROGRAM record --out DIR [--duration S] [--] [options]  run, recording every device's stream
 //   PROGRAM replay DIR [--check FILE] [--write-expected FILE] [--speed X | --max-speed] [options]
-//                                                      run again from a recorded session
+//                                                         run again from a recorded session
+// It sets the process up as the vergence executable does: glibc's mmap and trim thresholds at
+// 1 GiB (frame-sized buffers are reused, not mapped afresh) and Mesa's GL thread on
+// (mesa_glthread=true, MESA_DEBUG=silent) unless the environment sets mesa_glthread.
 int run(Application& app, int argc, char** argv);
 
 }  // namespace vergence

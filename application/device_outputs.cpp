@@ -4,6 +4,8 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "application/options.h"
+
 namespace vergence::application {
 
 void DeviceOutputs::feed(RunDevices& devices, const devices::Pose& head) {
@@ -21,7 +23,7 @@ void DeviceOutputs::feed(RunDevices& devices, const devices::Pose& head) {
         else if (out.from == "head.roll") v = glm::degrees(-e.z);
         if (!v) continue;
         if (Status st = devices.hub->set_output(c.handle(), out.name, *v); !st && !warned_) {
-            std::fprintf(stderr, "vergence: %s\n", st.error().message.c_str());
+            std::fprintf(stderr, "%s: %s\n", program_name(), st.error().message.c_str());
             warned_ = true;
         }
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 namespace vergence::application {
 namespace {
@@ -37,6 +38,16 @@ std::string number_problem(std::string_view text, const NumberRange& r, double& 
 
 }  // namespace
 
+namespace {
+std::string& program() {
+    static std::string name = "vergence";
+    return name;
+}
+}  // namespace
+
+const char* program_name() { return program().c_str(); }
+void set_program_name(std::string name) { program() = std::move(name); }
+
 int fail(const std::string& message) {
     // One line, whatever was typed: a line break or other control character inside a value
     // (a flag's text, a file name) is written as \n, \r or \xNN; a tab stays.
@@ -53,7 +64,7 @@ int fail(const std::string& message) {
             line += c;
         }
     }
-    std::fprintf(stderr, "vergence: error: %s\n", line.c_str());
+    std::fprintf(stderr, "%s: error: %s\n", program_name(), line.c_str());
     return 2;
 }
 

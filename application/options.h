@@ -74,7 +74,12 @@ Result<std::int64_t> frames_for_duration(const std::string& what, double duratio
 Result<stereo::Extent> parse_size(const std::string& flag, const std::string& text);
 Result<stereo::OutputMode> parse_mode(const std::string& text);
 
-// The one-line error every command prints for bad input; returns the exit status 2.
+// The one-line error every command prints for bad input ("<program>: error: ..."); returns
+// the exit status 2.
 int fail(const std::string& message);
+// The program that speaks in errors and warnings: "vergence", or an application's name
+// (vergence::run sets it).
+const char* program_name();
+void set_program_name(std::string name);
 
 }  // namespace vergence::application

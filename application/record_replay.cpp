@@ -142,8 +142,8 @@ Result<std::int64_t> replay_frames(const devices::replay::ReplaySource& replay, 
     if (!s.finished()) {
         char when[32];
         std::snprintf(when, sizeof when, "%.3f", to_seconds(end));
-        std::fprintf(stderr, "vergence: warning: %s ends at %s s; the session was cut short: replaying %lld frames\n",
-                     replay.last_stream().c_str(), when, static_cast<long long>(covered));
+        std::fprintf(stderr, "%s: warning: %s ends at %s s; the session was cut short: replaying %lld frames\n",
+                     program_name(), replay.last_stream().c_str(), when, static_cast<long long>(covered));
     }
     return covered;
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -44,9 +45,9 @@ std::array<double, 3> demo_screen(const RunOptions& o) {
     if (o.screen &&
         std::abs(screen[0] / screen[1] - double(o.size.width) / o.size.height) > 0.01 * screen[0] / screen[1])
         std::fprintf(stderr,
-                     "vergence: warning: --size %dx%d does not have the screen's aspect "
+                     "%s: warning: --size %dx%d does not have the screen's aspect "
                      "(%.3f x %.3f m): pixels will not be square\n",
-                     o.size.width, o.size.height, screen[0], screen[1]);
+                     program_name(), o.size.width, o.size.height, screen[0], screen[1]);
     return screen;
 }
 
@@ -127,7 +128,8 @@ Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epo
         return make_run_devices(o, clocks.timeline, clocks.virtual_time, epoch, screen_distance_m);
     }();
     if (!devices || !devices->replay) return devices;
-    for (const std::string& w : devices->replay->warnings()) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
+    for (const std::string& w : devices->replay->warnings())
+        std::fprintf(stderr, "%s: warning: %s\n", program_name(), w.c_str());
     if (!o.replay_dir.empty()) {
         auto n = replay_frames(*devices->replay, frames, o.rate_hz, o.replay_dir);
         if (!n) return n.error();
@@ -224,7 +226,7 @@ Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
     if (!devices.recorder) return {};
     const Status finished = devices.recorder->finish(loop.last_display_time(), loop.frames());
     for (const std::string& m : devices.recorder->take_messages())
-        std::fprintf(stderr, "vergence: warning: %s\n", m.c_str());
+        std::fprintf(stderr, "%s: warning: %s\n", program_name(), m.c_str());
     if (!finished)
         return Error{finished.error().message + " (the streams are complete; the session replays as one cut short)"};
     return {};
@@ -282,7 +284,7 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
         const std::vector<FrameOutput>& actual = client.outputs();
         if (stop_signal && expected.size() > actual.size()) expected.resize(actual.size());
         if (auto diff = first_difference(expected, actual)) {
-            std::fprintf(stderr, "vergence: replay check failed against %s: %s\n", o.check_expected.c_str(),
+            std::fprintf(stderr, "%s: replay check failed against %s: %s\n", program_name(), o.check_expected.c_str(),
                          diff->c_str());
             return 1;
         }
@@ -301,8 +303,9 @@ int run_application(Application& app, const RunOptions& o) {
     // From here a first SIGINT or SIGTERM only asks the run to end (a second ends it at once).
     install_stop_handlers();
     const std::string name = app.name();
-    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
-        return fail("the application's name() is '" + name + "': it must be one word (no '/'), for its output folder");
+    if (name.empty() || name.find_first_of("/ \t\n") != std::string::npos || name == "." || name == "..")
+        return fail("the application's name() is '" + name +
+                    "': it must be one word (no spaces or '/'), for its output folder");
     Result<bool> in_window = choose_window(o);
     if (!in_window) return fail(in_window.error().message);
     const bool window = *in_window;
@@ -338,7 +341,13 @@ int run_application(Application& app, const RunOptions& o) {
 
     // The application builds its scene and binds its inputs; then the renderer prepares it.
     RunContext context(*devices, std::move(rig), o.mode, o.collide);
-    if (Status built = app.build(context); !built) return files.fail_before_run(built.error().message);
+    Status built;
+    try {
+        built = app.build(context);
+    } catch (const std::exception& e) {
+        built = Error{name + ": build() threw: " + e.what()};
+    }
+    if (!built) return files.fail_before_run(built.error().message);
     apply_fog(o, context.scene());
     AppClient* client_ptr = nullptr;
     Drawing drawing;
@@ -365,16 +374,30 @@ int run_application(Application& app, const RunOptions& o) {
         return files.fail_before_run(s.error().message);
 
     // SIGINT or SIGTERM ends the run before its next frame, and it closes as at its end.
-    const runtime::LoopEnd end = loop.run(client, [] { return stop_requested() != 0; });
+    // An exception out of the application's hooks ends the run as an error does: the devices
+    // close (a recording is complete as far as it went), the output folder is taken back.
+    runtime::LoopEnd end = runtime::LoopEnd::client;
+    std::optional<std::string> thrown;
+    try {
+        end = loop.run(client, [] { return stop_requested() != 0; });
+    } catch (const std::exception& e) {
+        thrown = e.what();
+    }
     client_ptr = nullptr;
+    if (thrown) {
+        const Status closed = close_devices(*devices, loop);
+        if (files.out) files.out->abandon();
+        return fail(name + ": an exception at frame " + std::to_string(loop.frames()) + ": " + *thrown +
+                    (closed ? "" : "; " + closed.error().message));
+    }
     const int stop_signal = end == runtime::LoopEnd::stopped ? stop_requested() : 0;
     if (stop_signal) {
         client.stopped(loop.frames());
         const std::string of = frames > 0 ? " of " + std::to_string(frames) : "";
         std::fprintf(
             stderr,
-            "vergence: stopped by %s at frame %lld%s; the %lld frames run are written and closed as at a normal end\n",
-            stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
+            "%s: stopped by %s at frame %lld%s; the %lld frames run are written and closed as at a normal end\n",
+            program_name(), stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
             static_cast<long long>(loop.frames()));
     }
     if (Status s = close_devices(*devices, loop); !s) {

@@ -7,7 +7,7 @@ namespace vergence::application {
 
 RunContext::RunContext(RunDevices& devices, stereo::StereoRig rig, stereo::OutputMode mode, bool collide)
     : devices_(devices), scene_(std::make_unique<runtime::Scene>()), rig_(std::move(rig)), mode_(mode),
-      collide_(collide) {}
+      start_mode_(mode), collide_(collide) {}
 
 void RunContext::set_scene(std::unique_ptr<runtime::Scene> scene) {
     if (sealed_) throw std::logic_error("AppContext::set_scene after build(): the renderer has prepared the scene");
@@ -25,6 +25,13 @@ void RunContext::hold(devices::GamepadButton button, interaction::Manipulation m
 
 void RunContext::hold(devices::GamepadAxis trigger, interaction::Manipulation manipulation) {
     holds_.push_back({trigger, manipulation});
+}
+
+void RunContext::set_output_mode(stereo::OutputMode mode) {
+    // Quad-buffer stereo draws to a stereo visual's back buffers, which only a window opened
+    // for it has.
+    if (mode == stereo::OutputMode::quad_buffer && start_mode_ != mode) return;
+    mode_ = mode;
 }
 
 void RunContext::set_ipd(double ipd_m) { rig_.set_ipd(std::clamp(ipd_m, 0.0, 0.2)); }

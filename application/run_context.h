@@ -30,7 +30,7 @@ public:
     void hold(devices::GamepadButton button, interaction::Manipulation manipulation) override;
     void hold(devices::GamepadAxis trigger, interaction::Manipulation manipulation) override;
     stereo::OutputMode output_mode() const override { return mode_; }
-    void set_output_mode(stereo::OutputMode mode) override { mode_ = mode; }
+    void set_output_mode(stereo::OutputMode mode) override;
     double ipd_m() const override { return rig_.ipd(); }
     void set_ipd(double ipd_m) override;
     interaction::PickWorld& pick_world() override { return pointers_.world(); }
@@ -63,6 +63,7 @@ private:
     runtime::ViewPlatform platform_;
     stereo::StereoRig rig_;
     stereo::OutputMode mode_;
+    const stereo::OutputMode start_mode_;  // quad_buffer only where the run started in it
     bool collide_;
     bool quit_ = false;
     bool sealed_ = false;

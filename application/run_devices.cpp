@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "application/options.h"
 #include "base/input_file.h"
 #include "base/json_nesting.h"
 #include "devices/can/socketcan.h"
@@ -116,12 +117,14 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         }
         if (any_tracker && !tracker_seen)
             std::fprintf(stderr,
-                         "vergence: waiting for a HID head tracker (--tracker hid): none is plugged in yet; "
-                         "it is taken when it comes\n");
+                         "%s: waiting for a HID head tracker (--tracker hid): none is plugged in yet; "
+                         "it is taken when it comes\n",
+                         program_name());
         if (any_controller && !controller_seen)
             std::fprintf(stderr,
-                         "vergence: waiting for a HID game controller (--controller hid): none is plugged in "
-                         "yet; it is taken when it comes\n");
+                         "%s: waiting for a HID game controller (--controller hid): none is plugged in "
+                         "yet; it is taken when it comes\n",
+                         program_name());
         auto src = devices::hid::HidrawSource::create(clock, std::move(ho));
         if (!src) return src.error();
         dd.hub->add_source(std::move(*src));
@@ -163,7 +166,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
                          ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line)"};
         auto tum = devices::record::read_tum(o.hand.substr(4), std::nullopt);
         if (!tum) return tum.error();
-        for (const std::string& w : tum->warnings) std::fprintf(stderr, "vergence: warning: %s\n", w.c_str());
+        for (const std::string& w : tum->warnings) std::fprintf(stderr, "%s: warning: %s\n", program_name(), w.c_str());
         std::vector<sims::Keyframe> keys;
         for (const auto& p : tum->poses) keys.push_back({epoch + p.time, p.pose.position, p.pose.orientation});
         auto path = sims::SimulatedTracker::path(std::move(keys));
@@ -187,8 +190,9 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         const auto present = devices::usb::enumerate_usb();
         if (std::none_of(present.begin(), present.end(), uo.wanted))
             std::fprintf(stderr,
-                         "vergence: waiting for a USB pad (--controller usb: the wired Xbox 360 protocol): none "
-                         "is plugged in yet; it is taken when it comes\n");
+                         "%s: waiting for a USB pad (--controller usb: the wired Xbox 360 protocol): none "
+                         "is plugged in yet; it is taken when it comes\n",
+                         program_name());
         auto src = devices::usb::LibusbSource::create(clock, std::move(uo));
         if (!src) return src.error();
         dd.hub->add_source(std::move(*src));
@@ -219,7 +223,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         // candump log played on it (--can-log), or the session's recording (replay).
         auto config = devices::can::load_can_device(o.can_device);
         if (!config) return config.error();
-        for (const std::string& w : config->dbc.warnings) std::fprintf(stderr, "vergence: %s\n", w.c_str());
+        for (const std::string& w : config->dbc.warnings) std::fprintf(stderr, "%s: %s\n", program_name(), w.c_str());
         const devices::DeviceDescriptor d = config->descriptor();
         dd.can_outputs = config->outputs;
         dd.can_role = config->role;
@@ -229,7 +233,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         } else if (!o.can_log.empty()) {
             auto log = devices::record::read_candump(o.can_log);
             if (!log) return log.error();
-            for (const std::string& w : log->warnings) std::fprintf(stderr, "vergence: %s\n", w.c_str());
+            for (const std::string& w : log->warnings) std::fprintf(stderr, "%s: %s\n", program_name(), w.c_str());
             devices::DeviceDescriptor ld = d;
             ld.path = "log:" + o.can_log;
             sim->add(ld, [log = std::move(*log), iface = d.path, &clock, epoch]() -> Result<devices::Transport> {
@@ -241,7 +245,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
             // Say now why the device may not come (no CAN in the kernel, no such interface,
             // down); the source binds it whenever the interface is there and up.
             if (auto probe = devices::can::SocketCanTransport::open(d.path, clock); !probe)
-                std::fprintf(stderr, "vergence: warning: %s; the demo runs and waits for it\n",
+                std::fprintf(stderr, "%s: warning: %s; the demo runs and waits for it\n", program_name(),
                              probe.error().message.c_str());
             dd.hub->add_source(std::make_unique<devices::can::SocketCanSource>(std::vector{d}, clock));
         }

@@ -18,7 +18,7 @@ constexpr int kMaxStepsPerFrame = runtime::FrameLoopConfig{}.max_steps_per_frame
 
 }  // namespace
 
-void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f) {
+void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string& name) {
     auto last = [](CLI::Option* opt) { opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast); };
     last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str());
     f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange, "Interpupillary distance, mm");
@@ -49,7 +49,7 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f) {
     auto* hl = d.add_flag("--headless", f.headless, "Render offscreen through EGL, write PNG frames");
     auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
     hl->excludes(wn);
-    last(d.add_option("--out", o.out_dir, "Output folder (default vergence-out/<name>)"));
+    last(d.add_option("--out", o.out_dir, "Output folder (default vergence-out/" + name + ")"));
     last(d.add_option("--fog", o.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
              ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));
     last(d.add_option(

@@ -2,6 +2,7 @@
 // run's flags, and the process set up as the vergence executable sets itself up.
 #include <malloc.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -30,60 +31,84 @@ void configure_process() {
     }
 }
 
-namespace {
-
-// The first run flag given before `record` or `replay`, where it would be lost.
-std::string flag_before_command(const CLI::App& cli) {
-    for (const CLI::Option* o : cli.get_options())
-        if (o->count() > 0 && o->get_name() != "--help" && o->get_name() != "--version") return o->get_name();
-    return {};
-}
-
-}  // namespace
 }  // namespace application
 
 int run(Application& app, int argc, char** argv) {
     using namespace application;
     configure_process();
     const std::string name = app.name();
+    set_program_name(name);
+    const std::string command = argc > 1 ? argv[1] : "";
+    // The run's own flags and the application's (a session keeps both: its command is this
+    // program's name and its flags).
+    const ParseRun parse = [&app](const std::vector<std::string>& words, const std::string& context,
+                                  const std::vector<std::string>& typed) -> Result<PreparedRun> {
+        auto o = parse_run_words(
+            std::vector<std::string>(words.begin() + 1, words.end()), context, typed,
+            [&app](CLI::App& d) { app.add_options(d); }, [&app] { return app.check_options(); });
+        if (!o) return o.error();
+        return PreparedRun{std::move(*o), nullptr, &app};
+    };
+    auto parse_error = [&name](const CLI::App& cli, const CLI::ParseError& e) {
+        return fail(one_line(e.what()) + " (see " + name + " " + (cli.get_name().empty() ? "" : cli.get_name() + " ") +
+                    "--help)");
+    };
+
+    // record and replay come first; their own flags, then the run's (after --, or as they come).
+    if (command == "record" || command == "replay") {
+        CLI::App cli{name + ": a stereoscopic application on Vergence " + kVersion};
+        RecordFlags record;
+        ReplayFlags replay;
+        CLI::App* sub =
+            command == "record"
+                ? add_record_flags(cli, record,
+                                   "Record every device's stream while " + name +
+                                       " runs: record --out DIR [--duration S] [--] [flags]")
+                : add_replay_flags(cli, replay,
+                                   "Replay a recorded session of " + name + " through the same drivers: replay DIR");
+        sub->allow_extras();
+        // The words after a "--" are the run's as they stand; before it, record's or replay's
+        // own and then the run's, in the order given (CLI11 keeps the words it does not know).
+        std::vector<std::string> words(argv + 1, argv + argc), after;
+        if (auto dashes = std::find(words.begin(), words.end(), "--"); dashes != words.end()) {
+            after.assign(dashes + 1, words.end());
+            words.erase(dashes, words.end());
+        }
+        try {
+            cli.parse(std::vector<std::string>(words.rbegin(), words.rend()));  // CLI11 takes them last first
+        } catch (const CLI::ParseError& e) {
+            if (e.get_exit_code() == 0) return cli.exit(e);  // --help
+            return parse_error(*sub, e);
+        }
+        std::vector<std::string> flags = sub->remaining();
+        flags.insert(flags.end(), after.begin(), after.end());
+        if (command == "replay") return run_replay(replay, flags, name, parse);
+        record.command = {name};
+        record.command.insert(record.command.end(), flags.begin(), flags.end());
+        return run_record(record, parse);
+    }
+
     CLI::App cli{name + ": a stereoscopic application on Vergence " + kVersion};
     cli.set_version_flag("--version", name + " (Vergence " + std::string(kVersion) + ")");
-    cli.require_subcommand(0, 1);
+    cli.footer("Also: " + name + " record --out DIR [--duration S] [--] [flags]   (" + name +
+               " record --help)\n      " + name +
+               " replay DIR [--check FILE] [--write-expected FILE] [--speed X | --max-speed] [flags]");
     RunOptions options;
     RunFlags flags;
     add_run_options(cli, options, flags);
-    RecordFlags record;
-    CLI::App* rec = add_record_flags(
-        cli, record,
-        "Record every device's stream while " + name + " runs: record --out DIR [--duration S] [-- flags]");
-    rec->add_option("command", record.command, "The run's flags, after --");
-    ReplayFlags replay;
-    CLI::App* rp =
-        add_replay_flags(cli, replay, "Replay a recorded session of " + name + " through the same drivers: replay DIR");
+    app.add_options(cli);
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return cli.exit(e);  // --help, --version
-        return fail(one_line(e.what()) + " (see " + name + " --help)");
+        for (int i = 2; i < argc; ++i)
+            if (std::string(argv[i]) == "record" || std::string(argv[i]) == "replay")
+                return fail(one_line(e.what()) + " (record and replay come first: " + name + " " + argv[i] +
+                            " ... [flags])");
+        return parse_error(cli, e);
     }
-    // The session's command is this program's name and its run flags.
-    const ParseRun parse = [&app, &name](const std::vector<std::string>& words, const std::string& context,
-                                         const std::vector<std::string>& typed) -> Result<PreparedRun> {
-        auto o = parse_run_words(std::vector<std::string>(words.begin() + 1, words.end()), context, typed);
-        if (!o) return o.error();
-        return PreparedRun{std::move(*o), nullptr, &app};
-    };
-    if (*rec || *rp) {
-        if (const std::string flag = flag_before_command(cli); !flag.empty())
-            return fail(flag + " before '" + (*rec ? "record" : "replay") + "': give the run's flags after it (" +
-                        name + (*rec ? " record --out DIR -- " : " replay DIR ") + flag + " ...)");
-    }
-    if (*rec) {
-        record.command.insert(record.command.begin(), name);
-        return run_record(record, parse);
-    }
-    if (*rp) return run_replay(replay, rp->remaining(), name, parse);
     if (auto s = finish_run_options(options, flags, flags.update_rate->count() > 0); !s) return fail(s.error().message);
+    if (auto s = app.check_options(); !s) return fail(s.error().message);
     return run_application(app, options);
 }
 

@@ -77,8 +77,9 @@ struct RunFlags {
 
 // Registers the run's flags on a command (a program's own line, `vergence demo`, and the
 // run command of record and replay). A flag given twice takes the last value, so that a
-// replay can override what a session recorded.
-void add_run_options(CLI::App& cli, RunOptions& o, RunFlags& f);
+// replay can override what a session recorded. `name`: what --help calls the output folder's
+// last part ("<name>", the demo's "<scene>").
+void add_run_options(CLI::App& cli, RunOptions& o, RunFlags& f, const std::string& name = "<name>");
 // Checks the flags and fills in what they mean; an error is the one line to print.
 // `update_rate_typed`: --update-rate was given on this command line (only then must it fit
 // the display rate, so sessions recorded with a low --rate replay as they ran).

@@ -6,6 +6,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include "application/options.h"
 #include "base/version.h"
 
 namespace vergence::application {
@@ -196,7 +197,7 @@ runtime::Percentiles FrameSummary::percentiles(std::size_t m) const {
 }
 
 void print_summary(const RunInfo& info, const FrameSummary& frames) {
-    std::printf("vergence: %lld frames of %s, %s, %dx%d per eye (%dx%d frame), %s clock\n",
+    std::printf("%s: %lld frames of %s, %s, %dx%d per eye (%dx%d frame), %s clock\n", program_name(),
                 static_cast<long long>(frames.frames()), info.scene.c_str(), info.mode.c_str(), info.eye_width,
                 info.eye_height, info.frame_width, info.frame_height, info.clock.c_str());
     std::printf("  context: %s\n", info.context.c_str());

@@ -19,4 +19,5 @@ vergence_module(runtime
     view_platform.h
     scene/behavior.h scene/bounds.h scene/depth_range.h scene/mesh.h scene/node.h scene/scene.h scene/shapes.h
     animation/alpha.h animation/interpolators.h audio/spatial_sound.h dynamic/morph.h dynamic/skinning.h
-    effects/billboard.h effects/lod.h effects/particles.h effects/text.h gltf/gltf_model.h gltf/gltf_scene.h)
+    effects/billboard.h effects/lod.h effects/particle_effect.h effects/particles.h effects/text.h
+    gltf/gltf_model.h gltf/gltf_scene.h)

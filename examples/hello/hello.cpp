@@ -2,9 +2,11 @@
 // blue sphere on a wooden table, lit by the sun; the cube spins on an Alpha (Java 3D's
 // RotationInterpolator), the tracked hand turns it with pick-rotate while the left trigger is
 // held (the mouse's left button does the same in a window), and the controller's a button
-// toggles between stereo and mono. Every display, tracker, controller, record and replay comes
-// from vergence::run: `hello --help`.
+// toggles between stereo and mono; `--spin S`, a flag of its own, sets how long a turn takes.
+// Every display, tracker, controller, record and replay comes from vergence::run: `hello --help`.
 #include <memory>
+
+#include <CLI/CLI.hpp>
 
 #include "application/application.h"
 #include "runtime/animation/interpolators.h"
@@ -17,6 +19,15 @@ class Hello final : public v::Application {
 public:
     std::string name() const override { return "hello"; }
 
+    // Parsed with the run's flags, kept in the sessions it records, parsed again by replay.
+    void add_options(CLI::App& cli) override {
+        cli.add_option("--spin", spin_s_, "Seconds the cube takes to turn once (default 8)");
+    }
+    v::Status check_options() override {
+        if (spin_s_ >= 0.5 && spin_s_ <= 3600) return {};
+        return v::Error{"--spin " + std::to_string(spin_s_) + ": expected 0.5 to 3600 seconds"};
+    }
+
     v::Status build(v::AppContext& app) override {
         v::runtime::Scene& scene = app.scene();
         scene.background = {0.12f, 0.13f, 0.16f};
@@ -27,13 +38,13 @@ public:
 
         auto& table = *scene.root().add(std::make_unique<Transform>("table place", at(0, -1.3, 0)));
         add(table, "table", v::runtime::make_box(2.5, 0.1, 0.8), {0.45f, 0.32f, 0.22f});
-        // The cube: its place moves when picked (writable), its spin turns it once every 8 s.
+        // The cube: its place moves when picked (writable), its spin turns it once every spin_s_.
         auto& cube_place = *scene.root().add(std::make_unique<Transform>("cube place", at(-1.2, -0.8, 0)));
         cube_place.set_writable(true);
         auto* spin = cube_place.add(std::make_unique<Transform>("cube spin"));
         add(*spin, "cube", v::runtime::make_box(0.4, 0.4, 0.4), {0.9f, 0.15f, 0.1f});
         v::runtime::Alpha::Params turn;
-        turn.increasing = 8 * v::kNanosPerSecond;
+        turn.increasing = v::from_seconds(spin_s_);
         scene.add_behavior(std::make_unique<v::runtime::RotationInterpolator>(v::runtime::Alpha(turn), spin));
         auto& sphere_place = *scene.root().add(std::make_unique<Transform>("sphere place", at(1.2, -0.7, 0)));
         add(sphere_place, "sphere", v::runtime::make_sphere(0.5), {0.15f, 0.35f, 0.9f});
@@ -57,6 +68,7 @@ private:
         parent.add(
             std::make_unique<v::runtime::Shape>(name, std::make_shared<const v::runtime::Mesh>(std::move(mesh)), m));
     }
+    double spin_s_ = 8;
     v::stereo::OutputMode stereo_ = v::stereo::OutputMode::anaglyph;
 };
 

@@ -29,10 +29,14 @@ add_test(NAME installed_pkg_config
 # The package's version file and what the install leaves out.
 add_test(NAME installed_layout
          COMMAND ${CMAKE_COMMAND} ${check} -P ${CMAKE_CURRENT_SOURCE_DIR}/installed_layout.cmake)
-set_tests_properties(installed_headers installed_pkg_config installed_layout PROPERTIES
+# The demo scenes use nothing but the installed headers.
+add_test(NAME scenes_use_the_public_api
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${prefix} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/scenes_public.cmake)
+set_tests_properties(installed_headers installed_pkg_config installed_layout scenes_use_the_public_api PROPERTIES
                      FIXTURES_REQUIRED vergence_install)
-set_tests_properties(install_tree installed_headers installed_pkg_config installed_layout PROPERTIES
-                     LABELS install)
+set_tests_properties(install_tree installed_headers installed_pkg_config installed_layout scenes_use_the_public_api
+                     PROPERTIES LABELS install)
 
 # examples/hello, a user's program, built against the installed tree (the fixture hello_built)
 # and run as its user would: its frames and its scripted drag (tests/integration/

@@ -9,21 +9,15 @@ cmake_minimum_required(VERSION 3.25)
 #         [-DLAUNCHER=ccache]
 #         [-DFLAGS=<compile and link flags>]
 #         -P installed_headers.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/include_check.cmake)
 set(include_dir ${PREFIX}/include/vergence)
-file(GLOB_RECURSE headers RELATIVE ${include_dir} ${include_dir}/*.h)
-if(NOT headers)
-  message(FATAL_ERROR "no headers installed under ${include_dir}: did install_tree run?")
-endif()
-
+installed_headers(headers ${PREFIX})
 set(bad "")
 foreach(header IN LISTS headers)
-  file(STRINGS ${include_dir}/${header} lines REGEX "^[ \t]*#[ \t]*include[ \t]+\"")
-  foreach(line IN LISTS lines)
-    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]+\"([^\"]+)\".*" "\\1" included "${line}")
-    if(NOT included IN_LIST headers)
-      string(APPEND bad "\n  ${header} includes \"${included}\", which is not installed (internal, "
-                        "or missing from its module's PUBLIC_HEADERS)")
-    endif()
+  includes_outside(outside ${include_dir}/${header} headers)
+  foreach(included IN LISTS outside)
+    string(APPEND bad "\n  ${header} includes \"${included}\", which is not installed (internal, "
+                      "or missing from its module's PUBLIC_HEADERS)")
   endforeach()
 endforeach()
 if(bad)

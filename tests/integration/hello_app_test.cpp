@@ -150,5 +150,33 @@ TEST(HelloApp, ASessionRecordedNowReplaysWithTheSameOutputs) {
     EXPECT_NE(r.err.find("recorded by 'hello'"), std::string::npos) << r.err;
 }
 
+// hello's own flag (Application::add_options): checked by the application, kept in the session
+// its recording writes, and parsed again by replay, which then draws what the recording drew.
+TEST(HelloApp, ItsOwnFlagIsCheckedRecordedAndReplayed) {
+    const std::string dir = scratch_dir("hello_flag");
+    auto r = run_process({kHello, "--headless", "--spin", "0.1", "--frames", "1", "--out", dir + "/refused"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("hello: error: --spin 0.100000: expected 0.5 to 3600 seconds"), std::string::npos) << r.err;
+    const std::vector<std::string> flags = {"--spin", "2", "--size", "64x36", "--no-frames", "--headless"};
+    std::vector<std::string> argv = {kHello, "record", "--out", dir + "/session", "--duration", "0.5", "--"};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    argv.insert(argv.end(), {"--out", dir + "/recorded"});
+    r = run_process(argv);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(dir + "/session/session.json");
+    const json words = json::parse(in)["demo"];
+    ASSERT_GE(words.size(), 3u);
+    EXPECT_EQ(words[1], "--spin");
+    EXPECT_EQ(words[2], "2");
+    r = run_process({kHello, "replay", dir + "/session", "--max-speed", "--out", dir + "/replayed"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json recorded = stats(dir + "/recorded")["frame_hashes"], replayed = stats(dir + "/replayed")["frame_hashes"];
+    ASSERT_EQ(recorded.size(), 45u);
+    EXPECT_EQ(recorded, replayed);
+    // The default spin (8 s a turn) draws other frames once the cube has turned.
+    const json plain = run_hello(dir + "/plain", {"--size", "64x36", "--no-frames", "--frames", "45"})["frame_hashes"];
+    EXPECT_NE(plain[44], recorded[44]);
+}
+
 }  // namespace
 }  // namespace vergence::test

@@ -302,10 +302,21 @@ TEST(Hub, HundredHotplugCyclesWhileReaderThreadsRead) {
     hub.add_source(std::move(s));
     sims->add(tracker_descriptor(), tracker_opener(clock, 2000));
     DeviceProxy& head = hub.proxy({"", "", "head"});
+    Time newest = -1;  // of the proxy's history: each plug's reader thread must add to it
     for (int cycle = 0; cycle < 100; ++cycle) {
         hub.update(clock.now());
         ASSERT_TRUE(head.connected()) << cycle;
-        clock.sleep_until(clock.now() + 2 * kNanosPerMilli);  // the reader thread reads meanwhile
+        // The reader thread reads meanwhile; on a loaded machine it may take a while to run
+        // at all, so wait (up to 5 s) for this plug's first pose rather than a fixed time.
+        const Time limit = clock.now() + 5 * kNanosPerSecond;
+        while ((!head.poses() || head.poses()->size() == 0 || head.poses()->newest() <= newest) &&
+               clock.now() < limit) {
+            clock.sleep_until(clock.now() + kNanosPerMilli);
+            hub.update(clock.now());
+        }
+        ASSERT_TRUE(head.poses() && head.poses()->size() > 0 && head.poses()->newest() > newest)
+            << "no pose from the reader thread in plug " << cycle;
+        newest = head.poses()->newest();
         sims->unplug("sim:tracker");
         hub.update(clock.now());
         ASSERT_FALSE(head.connected()) << cycle;
