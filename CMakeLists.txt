@@ -27,6 +27,7 @@ find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
+find_package(OpenXR CONFIG REQUIRED)
 
 # ---- The module DAG of docs/DESIGN.md ("Layout"), enforced at configure time ---------------
 # A module may link only the modules listed here; vergence_module() refuses anything else,

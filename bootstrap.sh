@@ -24,6 +24,9 @@ packages=(
   libfreetype-dev fonts-dejavu-core libopenal-dev
   # devices: HID through hidapi's hidraw backend, USB through libusb, hotplug through libudev
   libhidapi-dev libusb-1.0-0-dev libudev-dev
+  # headsets: the Khronos OpenXR loader (a runtime such as Monado or SteamVR is the user's),
+  # its validation layer for the tests, and hello_xr / openxr_runtime_list
+  libopenxr-dev openxr-layer-corevalidation libopenxr-utils
   # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool
   # for the candump format (log2long); umockdev for the hidraw path; clang's libFuzzer
   xvfb xauth xdotool can-utils umockdev libumockdev-dev clang libclang-rt-14-dev

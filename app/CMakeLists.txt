@@ -3,7 +3,7 @@
 # command picks a demo scene (sims/scenes) and runs it as an application (application/).
 vergence_module(app
   SOURCES demo_command.cpp record_command.cpp replay_command.cpp rig_command.cpp devices_command.cpp
-          hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp
+          hid_decode_command.cpp can_decode_command.cpp skin_command.cpp pick_command.cpp xr_info_command.cpp
   MODULES base stereo devices runtime interaction sims/devices application sims/scenes
   LIBS nlohmann_json::nlohmann_json CLI11::CLI11)
 add_executable(vergence main.cpp)

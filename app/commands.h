@@ -25,5 +25,6 @@ Command add_hid_decode_command(CLI::App& cli);  // hid_decode_command.cpp
 Command add_can_decode_command(CLI::App& cli);  // can_decode_command.cpp
 Command add_skin_command(CLI::App& cli);  // skin_command.cpp
 Command add_pick_command(CLI::App& cli);  // pick_command.cpp
+Command add_xr_info_command(CLI::App& cli);  // xr_info_command.cpp
 
 }  // namespace vergence::app

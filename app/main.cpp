@@ -1,5 +1,5 @@
-// The vergence command line: demo, rig, record, replay, devices, hid-decode, can-decode, skin
-// and pick, one file each (app/commands.h). Bad input prints one line on stderr and exits 2.
+// The vergence command line: demo, rig, record, replay, devices, hid-decode, can-decode, skin,
+// pick and xr-info, one file each (app/commands.h). Bad input prints one line on stderr and exits 2.
 #include <string>
 #include <vector>
 
@@ -19,10 +19,11 @@ int main(int argc, char** argv) {
     cli.set_version_flag("--version", std::string("vergence ") + kVersion);
     cli.require_subcommand(0, 1);
     // In this order in --help.
-    const std::vector<app::Command> commands = {
-        app::add_demo_command(cli),       app::add_rig_command(cli),     app::add_record_command(cli),
-        app::add_replay_command(cli),     app::add_devices_command(cli), app::add_hid_decode_command(cli),
-        app::add_can_decode_command(cli), app::add_skin_command(cli),    app::add_pick_command(cli)};
+    const std::vector<app::Command> commands = {app::add_demo_command(cli),       app::add_rig_command(cli),
+                                                app::add_record_command(cli),     app::add_replay_command(cli),
+                                                app::add_devices_command(cli),    app::add_hid_decode_command(cli),
+                                                app::add_can_decode_command(cli), app::add_skin_command(cli),
+                                                app::add_pick_command(cli),       app::add_xr_info_command(cli)};
 
     try {
         cli.parse(argc, argv);
@@ -33,6 +34,6 @@ int main(int argc, char** argv) {
     for (const app::Command& c : commands)
         if (*c.app) return c.run();
     return application::fail(
-        "a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode, skin or pick (see vergence "
-        "--help)");
+        "a command is needed: demo, rig, record, replay, devices, hid-decode, can-decode, skin, pick or xr-info "
+        "(see vergence --help)");
 }

@@ -11,10 +11,11 @@ vergence_module(runtime
     display/stereo_output.cpp display/headless_display.cpp display/window_display.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
     audio/spatial_sound.cpp
+    xr/xr_system.cpp
   MODULES base stereo
   LIBS glm::glm PkgConfig::EPOXY
   PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF
-               nlohmann_json::nlohmann_json
+               nlohmann_json::nlohmann_json OpenXR::openxr_loader
   PUBLIC_HEADERS
     view_platform.h
     scene/behavior.h scene/bounds.h scene/depth_range.h scene/mesh.h scene/node.h scene/scene.h scene/shapes.h

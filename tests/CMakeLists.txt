@@ -116,3 +116,16 @@ set_tests_properties(kernel_lane PROPERTIES LABELS kernel SKIP_RETURN_CODE 77 TI
 # The lane from a checkout anywhere: vergence-vm copied under /tmp (a space and a comma in the path).
 add_test(NAME kernel_lane_paths COMMAND ${PROJECT_SOURCE_DIR}/tests/lane/vm_paths.sh)
 set_tests_properties(kernel_lane_paths PROPERTIES LABELS kernel SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)
+
+# OpenXR: the test runtime (tests/support/xr_test_runtime.cpp), loaded by the real Khronos
+# loader through the manifest below (XR_RUNTIME_JSON), and the tests that run Vergence against it
+# with Khronos' core validation layer on.
+add_library(vergence_xr_test_runtime MODULE support/xr_test_runtime.cpp)
+target_link_libraries(vergence_xr_test_runtime PRIVATE OpenXR::headers nlohmann_json::nlohmann_json vergence_warnings)
+set_target_properties(vergence_xr_test_runtime PROPERTIES CXX_VISIBILITY_PRESET hidden)
+set(VERGENCE_XR_TEST_RUNTIME_JSON ${CMAKE_CURRENT_BINARY_DIR}/xr/vergence_test_runtime.json)
+file(GENERATE OUTPUT ${VERGENCE_XR_TEST_RUNTIME_JSON}
+     CONTENT "{\"file_format_version\": \"1.0.0\", \"runtime\": {\"name\": \"Vergence test runtime\", \"library_path\": \"$<TARGET_FILE:vergence_xr_test_runtime>\"}}\n")
+vergence_test(integration_xr SOURCES integration/xr_info_test.cpp LIBS nlohmann_json::nlohmann_json LABELS xr)
+target_compile_definitions(integration_xr PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
+add_dependencies(integration_xr vergence_xr_test_runtime)
