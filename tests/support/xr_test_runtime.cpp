@@ -10,19 +10,39 @@
 //    "views": [{"recommended_width": ..., "recommended_height": ..., "max_width": ...,
 //               "max_height": ..., "recommended_samples": 1, "max_samples": 1}, {...}],
 //    "blend_modes": ["opaque"], "extensions": ["XR_KHR_opengl_enable", ...],
-//    "fail_create_instance": false, "no_hmd": false}
+//    "fail_create_instance": false, "no_hmd": false,
+//    "display_period_ns": 11111111, "time_offset_ns": 1000000000000,
+//    "fov": [[left, right, up, down], [...]] (radians, per view), "ipd_m": 0.064,
+//    "head": {"position": [x, y, z], "orientation": [x, y, z, w]} (in LOCAL space),
+//    "exit_after_frames": -1, "loss_after_frames": -1}
 //
 // What it implements so far: negotiation, instance creation and properties, the system and its
-// view configuration, blend modes. Any other function is XR_ERROR_FUNCTION_UNSUPPORTED.
+// view configuration, blend modes; XR_KHR_opengl_enable's graphics requirements and a session
+// on an EGL (XR_MNDX_egl_enable) or Xlib binding, its state machine and events, reference
+// spaces, views, frame timing (virtual: xrWaitFrame does not block; each frame's predicted
+// display time is the previous one's plus the period, XrTime being CLOCK_MONOTONIC plus an
+// offset), XR_KHR_convert_timespec_time, and frames submitted with no layers. Any other
+// function is XR_ERROR_FUNCTION_UNSUPPORTED.
+#include <time.h>
+
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include <openxr/openxr.h>
+#include <EGL/egl.h>
 #include <nlohmann/json.hpp>
+
+// openxr_platform.h declares the parts its includer asks for.
+#define XR_USE_TIMESPEC
+#define XR_USE_GRAPHICS_API_OPENGL
+#define XR_USE_PLATFORM_EGL
+#include <openxr/openxr.h>
+#include <openxr/openxr_platform.h>
 
 namespace {
 
@@ -69,6 +89,13 @@ struct Config {
     std::vector<std::string> extensions{"XR_KHR_opengl_enable", "XR_MNDX_egl_enable", "XR_KHR_convert_timespec_time",
                                         "XR_KHR_composition_layer_depth"};
     bool fail_create_instance = false, no_hmd = false;
+    std::int64_t display_period_ns = 11111111, time_offset_ns = 1000000000000;
+    // Asymmetric, as a real headset's: each eye sees more to its own side.
+    std::vector<std::array<float, 4>> fov{{-0.90f, 0.75f, 0.80f, -0.85f}, {-0.75f, 0.90f, 0.80f, -0.85f}};
+    float ipd_m = 0.064f;
+    std::array<float, 3> head_position{0.0f, 1.6f, 0.0f};
+    std::array<float, 4> head_orientation{0.0f, 0.0f, 0.0f, 1.0f};
+    int exit_after_frames = -1, loss_after_frames = -1;
 };
 
 XrEnvironmentBlendMode blend_mode(const std::string& name) {
@@ -120,6 +147,16 @@ const Config& config() {
         if (j.contains("extensions")) c.extensions = j["extensions"].get<std::vector<std::string>>();
         c.fail_create_instance = j.value("fail_create_instance", false);
         c.no_hmd = j.value("no_hmd", false);
+        c.display_period_ns = j.value("display_period_ns", c.display_period_ns);
+        c.time_offset_ns = j.value("time_offset_ns", c.time_offset_ns);
+        if (j.contains("fov")) c.fov = j["fov"].get<std::vector<std::array<float, 4>>>();
+        c.ipd_m = j.value("ipd_m", c.ipd_m);
+        if (j.contains("head")) {
+            c.head_position = j["head"].value("position", c.head_position);
+            c.head_orientation = j["head"].value("orientation", c.head_orientation);
+        }
+        c.exit_after_frames = j.value("exit_after_frames", -1);
+        c.loss_after_frames = j.value("loss_after_frames", -1);
         return c;
     }();
     return loaded;
@@ -129,6 +166,8 @@ const Config& config() {
 struct Instance {
     bool live = false;
     std::vector<std::string> enabled;
+    bool graphics_requirements_asked = false;  // xrGetOpenGLGraphicsRequirementsKHR, before a session
+    std::deque<XrEventDataBuffer> events;  // in the order they happened
 };
 Instance g_instance;
 constexpr XrSystemId kSystemId = 1;
@@ -184,14 +223,19 @@ XRAPI_ATTR XrResult XRAPI_CALL CreateInstance(const XrInstanceCreateInfo* info, 
         if (!offered && name != "XR_EXT_debug_utils") return XR_ERROR_EXTENSION_NOT_PRESENT;
         enabled.push_back(name);
     }
-    g_instance = {true, std::move(enabled)};
+    g_instance = {};
+    g_instance.live = true;
+    g_instance.enabled = std::move(enabled);
     *instance = handle();
     return XR_SUCCESS;
 }
 
+void reset_sessions();  // what an instance's end takes with it (below)
+
 XRAPI_ATTR XrResult XRAPI_CALL DestroyInstance(XrInstance instance) {
     if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
     g_instance = {};
+    reset_sessions();
     return XR_SUCCESS;
 }
 
@@ -268,6 +312,328 @@ XRAPI_ATTR XrResult XRAPI_CALL EnumerateEnvironmentBlendModes(XrInstance instanc
     return two_call(capacity, count, modes, m.size(), [&](XrEnvironmentBlendMode& out, std::size_t i) { out = m[i]; });
 }
 
+bool enabled(const char* extension) {
+    for (const auto& e : g_instance.enabled)
+        if (e == extension) return true;
+    return false;
+}
+
+// ---- time: XrTime is CLOCK_MONOTONIC plus the configured offset (never equal to it, so a
+// client that mistakes one for the other is caught) ----
+XrTime monotonic_now() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<XrTime>(ts.tv_sec) * 1000000000 + ts.tv_nsec + config().time_offset_ns;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL ConvertTimespecTimeToTime(XrInstance instance, const timespec* ts, XrTime* time) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!enabled("XR_KHR_convert_timespec_time")) return XR_ERROR_FUNCTION_UNSUPPORTED;
+    if (!ts || !time) return XR_ERROR_VALIDATION_FAILURE;
+    *time = static_cast<XrTime>(ts->tv_sec) * 1000000000 + ts->tv_nsec + config().time_offset_ns;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL ConvertTimeToTimespecTime(XrInstance instance, XrTime time, timespec* ts) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!enabled("XR_KHR_convert_timespec_time")) return XR_ERROR_FUNCTION_UNSUPPORTED;
+    if (!ts) return XR_ERROR_VALIDATION_FAILURE;
+    if (time <= 0) return XR_ERROR_TIME_INVALID;
+    const XrTime mono = time - config().time_offset_ns;
+    ts->tv_sec = static_cast<time_t>(mono / 1000000000);
+    ts->tv_nsec = static_cast<long>(mono % 1000000000);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetOpenGLGraphicsRequirements(XrInstance instance, XrSystemId system,
+                                                             XrGraphicsRequirementsOpenGLKHR* req) {
+    if (XrResult r = check_system(instance, system); XR_FAILED(r)) return r;
+    if (!enabled("XR_KHR_opengl_enable")) return XR_ERROR_FUNCTION_UNSUPPORTED;
+    if (!req || req->type != XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR) return XR_ERROR_VALIDATION_FAILURE;
+    req->minApiVersionSupported = XR_MAKE_VERSION(3, 3, 0);
+    req->maxApiVersionSupported = XR_MAKE_VERSION(4, 6, 0);
+    g_instance.graphics_requirements_asked = true;
+    return XR_SUCCESS;
+}
+
+// ---- the session: one at a time, its state machine as the specification's "Session
+// Lifecycle" orders it ----
+struct Session {
+    bool live = false;
+    XrSessionState state = XR_SESSION_STATE_UNKNOWN;
+    bool running = false;  // between xrBeginSession and xrEndSession
+    bool exit_requested = false;  // xrRequestExitSession, or the runtime's own exit
+    bool lost = false;
+    bool synchronized = false;  // the states after READY were reached
+    bool waited = false, begun = false;  // the frame in flight: xrWaitFrame, then xrBeginFrame
+    XrTime predicted = 0;  // of the last xrWaitFrame
+    int frames_ended = 0;
+};
+Session g_session;
+XrSession session_handle() { return reinterpret_cast<XrSession>(&g_session); }
+bool valid(XrSession s) { return s == session_handle() && g_session.live; }
+
+void enter(XrSessionState state) {
+    g_session.state = state;
+    XrEventDataBuffer buffer{};
+    auto* e = reinterpret_cast<XrEventDataSessionStateChanged*>(&buffer);
+    e->type = XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED;
+    e->session = session_handle();
+    e->state = state;
+    e->time = monotonic_now();
+    g_instance.events.push_back(buffer);
+}
+
+// From a running state down to STOPPING, one state at a time (FOCUSED, VISIBLE,
+// SYNCHRONIZED, STOPPING).
+void stop() {
+    if (g_session.state == XR_SESSION_STATE_FOCUSED) enter(XR_SESSION_STATE_VISIBLE);
+    if (g_session.state == XR_SESSION_STATE_VISIBLE) enter(XR_SESSION_STATE_SYNCHRONIZED);
+    if (g_session.state == XR_SESSION_STATE_SYNCHRONIZED || g_session.state == XR_SESSION_STATE_READY)
+        enter(XR_SESSION_STATE_STOPPING);
+}
+
+// A failure while the session is being lost: XR_SESSION_LOSS_PENDING, then lost.
+XrResult session_check(XrSession s) {
+    if (!valid(s)) return XR_ERROR_HANDLE_INVALID;
+    if (g_session.lost) return XR_ERROR_SESSION_LOST;
+    return XR_SUCCESS;
+}
+
+template <class T>
+const T* find_in_chain(const void* next, XrStructureType type) {
+    for (auto* p = static_cast<const XrBaseInStructure*>(next); p; p = p->next)
+        if (p->type == type) return reinterpret_cast<const T*>(p);
+    return nullptr;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!info || !out || info->type != XR_TYPE_SESSION_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (XrResult r = check_system(instance, info->systemId); XR_FAILED(r)) return r;
+    if (g_session.live) return XR_ERROR_LIMIT_REACHED;
+    // XR_KHR_opengl_enable: the requirements must have been asked for first.
+    if (!g_instance.graphics_requirements_asked) return XR_ERROR_GRAPHICS_REQUIREMENTS_CALL_MISSING;
+    const auto* egl = find_in_chain<XrGraphicsBindingEGLMNDX>(info->next, XR_TYPE_GRAPHICS_BINDING_EGL_MNDX);
+    const auto* xlib = find_in_chain<XrBaseInStructure>(info->next, XR_TYPE_GRAPHICS_BINDING_OPENGL_XLIB_KHR);
+    if (egl && (!enabled("XR_MNDX_egl_enable") || !egl->getProcAddress || !egl->display || !egl->context))
+        return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    if (!egl && !xlib) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    g_session = {};
+    g_session.live = true;
+    *out = session_handle();
+    enter(XR_SESSION_STATE_IDLE);
+    enter(XR_SESSION_STATE_READY);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL DestroySession(XrSession s) {
+    if (!valid(s)) return XR_ERROR_HANDLE_INVALID;
+    g_session = {};
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL BeginSession(XrSession s, const XrSessionBeginInfo* info) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_SESSION_BEGIN_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (g_session.running) return XR_ERROR_SESSION_RUNNING;
+    if (g_session.state != XR_SESSION_STATE_READY) return XR_ERROR_SESSION_NOT_READY;
+    if (info->primaryViewConfigurationType != view_configuration()) return XR_ERROR_VIEW_CONFIGURATION_TYPE_UNSUPPORTED;
+    g_session.running = true;
+    g_session.waited = g_session.begun = false;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL EndSession(XrSession s) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!g_session.running) return XR_ERROR_SESSION_NOT_RUNNING;
+    if (g_session.state != XR_SESSION_STATE_STOPPING) return XR_ERROR_SESSION_NOT_STOPPING;
+    g_session.running = false;
+    g_session.synchronized = false;
+    enter(XR_SESSION_STATE_IDLE);
+    enter(g_session.exit_requested ? XR_SESSION_STATE_EXITING : XR_SESSION_STATE_READY);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL RequestExitSession(XrSession s) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!g_session.running) return XR_ERROR_SESSION_NOT_RUNNING;
+    g_session.exit_requested = true;
+    stop();
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL PollEvent(XrInstance instance, XrEventDataBuffer* buffer) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!buffer || buffer->type != XR_TYPE_EVENT_DATA_BUFFER) return XR_ERROR_VALIDATION_FAILURE;
+    if (g_instance.events.empty()) return XR_EVENT_UNAVAILABLE;
+    *buffer = g_instance.events.front();
+    g_instance.events.pop_front();
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL WaitFrame(XrSession s, const XrFrameWaitInfo* info, XrFrameState* state) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if ((info && info->type != XR_TYPE_FRAME_WAIT_INFO) || !state || state->type != XR_TYPE_FRAME_STATE)
+        return XR_ERROR_VALIDATION_FAILURE;
+    if (!g_session.running) return XR_ERROR_SESSION_NOT_RUNNING;
+    // Virtual pacing: no wait; the first frame is shown two periods from now.
+    const XrDuration period = config().display_period_ns;
+    g_session.predicted = g_session.predicted == 0 ? monotonic_now() + 2 * period : g_session.predicted + period;
+    g_session.waited = true;
+    if (!g_session.synchronized && !g_session.exit_requested) {
+        g_session.synchronized = true;
+        enter(XR_SESSION_STATE_SYNCHRONIZED);
+        enter(XR_SESSION_STATE_VISIBLE);
+        enter(XR_SESSION_STATE_FOCUSED);
+    }
+    state->predictedDisplayTime = g_session.predicted;
+    state->predictedDisplayPeriod = period;
+    state->shouldRender = g_session.state == XR_SESSION_STATE_VISIBLE || g_session.state == XR_SESSION_STATE_FOCUSED;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL BeginFrame(XrSession s, const XrFrameBeginInfo* info) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (info && info->type != XR_TYPE_FRAME_BEGIN_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (!g_session.running) return XR_ERROR_SESSION_NOT_RUNNING;
+    if (!g_session.waited) return XR_ERROR_CALL_ORDER_INVALID;
+    g_session.waited = false;
+    const bool discarded = g_session.begun;
+    g_session.begun = true;
+    return discarded ? XR_FRAME_DISCARDED : XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL EndFrame(XrSession s, const XrFrameEndInfo* info) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_FRAME_END_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (!g_session.running) return XR_ERROR_SESSION_NOT_RUNNING;
+    if (!g_session.begun) return XR_ERROR_CALL_ORDER_INVALID;
+    if (info->displayTime <= 0) return XR_ERROR_TIME_INVALID;
+    bool blend_ok = false;
+    for (XrEnvironmentBlendMode m : config().blend_modes) blend_ok = blend_ok || m == info->environmentBlendMode;
+    if (!blend_ok) return XR_ERROR_ENVIRONMENT_BLEND_MODE_UNSUPPORTED;
+    if (info->layerCount > config().max_layers) return XR_ERROR_LAYER_LIMIT_EXCEEDED;
+    if (info->layerCount > 0) return XR_ERROR_LAYER_INVALID;  // no swapchains yet: nothing to show
+    g_session.begun = false;
+    ++g_session.frames_ended;
+    const Config& c = config();
+    if (c.exit_after_frames >= 0 && g_session.frames_ended == c.exit_after_frames && !g_session.exit_requested) {
+        g_session.exit_requested = true;  // the runtime's own exit (a user quitting from its menu)
+        stop();
+    }
+    if (c.loss_after_frames >= 0 && g_session.frames_ended == c.loss_after_frames && !g_session.lost) {
+        enter(XR_SESSION_STATE_LOSS_PENDING);
+        g_session.lost = true;
+    }
+    return XR_SUCCESS;
+}
+
+// ---- spaces and views ----
+struct Space {
+    XrReferenceSpaceType type;
+};
+std::deque<Space> g_spaces;  // addresses stay put; a destroyed space is left in place
+bool valid(XrSpace s) {
+    for (const Space& space : g_spaces)
+        if (reinterpret_cast<XrSpace>(const_cast<Space*>(&space)) == s) return true;
+    return false;
+}
+const Space& space_of(XrSpace s) { return *reinterpret_cast<const Space*>(s); }
+
+void reset_sessions() {
+    g_session = {};
+    g_spaces.clear();
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL EnumerateReferenceSpaces(XrSession s, std::uint32_t capacity, std::uint32_t* count,
+                                                        XrReferenceSpaceType* types) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    static const XrReferenceSpaceType kTypes[] = {XR_REFERENCE_SPACE_TYPE_VIEW, XR_REFERENCE_SPACE_TYPE_LOCAL,
+                                                  XR_REFERENCE_SPACE_TYPE_STAGE};
+    return two_call(capacity, count, types, 3, [](XrReferenceSpaceType& t, std::size_t i) { t = kTypes[i]; });
+}
+
+bool identity(const XrPosef& p) {
+    return p.orientation.x == 0 && p.orientation.y == 0 && p.orientation.z == 0 && p.orientation.w == 1 &&
+           p.position.x == 0 && p.position.y == 0 && p.position.z == 0;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateReferenceSpace(XrSession s, const XrReferenceSpaceCreateInfo* info, XrSpace* out) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || !out || info->type != XR_TYPE_REFERENCE_SPACE_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (info->referenceSpaceType != XR_REFERENCE_SPACE_TYPE_VIEW &&
+        info->referenceSpaceType != XR_REFERENCE_SPACE_TYPE_LOCAL &&
+        info->referenceSpaceType != XR_REFERENCE_SPACE_TYPE_STAGE)
+        return XR_ERROR_REFERENCE_SPACE_UNSUPPORTED;
+    if (!identity(info->poseInReferenceSpace)) return XR_ERROR_POSE_INVALID;  // only identity offsets, so far
+    g_spaces.push_back({info->referenceSpaceType});
+    *out = reinterpret_cast<XrSpace>(&g_spaces.back());
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL DestroySpace(XrSpace s) { return valid(s) ? XR_SUCCESS : XR_ERROR_HANDLE_INVALID; }
+
+// The head in LOCAL (and STAGE, the same here): the configured pose. Each eye is ipd/2 along
+// the head's x axis from it, looking where the head looks.
+XrPosef head_pose() {
+    const Config& c = config();
+    XrPosef p{};
+    p.orientation = {c.head_orientation[0], c.head_orientation[1], c.head_orientation[2], c.head_orientation[3]};
+    p.position = {c.head_position[0], c.head_position[1], c.head_position[2]};
+    return p;
+}
+
+XrVector3f rotate(const XrQuaternionf& q, const XrVector3f& v) {
+    // v + 2 w (u x v) + 2 u x (u x v), u the quaternion's vector part
+    const XrVector3f u{q.x, q.y, q.z};
+    auto cross = [](const XrVector3f& a, const XrVector3f& b) {
+        return XrVector3f{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+    };
+    const XrVector3f t = cross(u, v);
+    const XrVector3f t2 = cross(u, t);
+    return {v.x + 2 * q.w * t.x + 2 * t2.x, v.y + 2 * q.w * t.y + 2 * t2.y, v.z + 2 * q.w * t.z + 2 * t2.z};
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL LocateViews(XrSession s, const XrViewLocateInfo* info, XrViewState* state,
+                                           std::uint32_t capacity, std::uint32_t* count, XrView* views) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_VIEW_LOCATE_INFO || !state || state->type != XR_TYPE_VIEW_STATE)
+        return XR_ERROR_VALIDATION_FAILURE;
+    if (info->viewConfigurationType != view_configuration()) return XR_ERROR_VIEW_CONFIGURATION_TYPE_UNSUPPORTED;
+    if (info->displayTime <= 0) return XR_ERROR_TIME_INVALID;
+    if (!valid(info->space)) return XR_ERROR_HANDLE_INVALID;
+    const Config& c = config();
+    const std::size_t n = c.views.size();
+    state->viewStateFlags = XR_VIEW_STATE_ORIENTATION_VALID_BIT | XR_VIEW_STATE_POSITION_VALID_BIT |
+                            XR_VIEW_STATE_ORIENTATION_TRACKED_BIT | XR_VIEW_STATE_POSITION_TRACKED_BIT;
+    const bool in_view = space_of(info->space).type == XR_REFERENCE_SPACE_TYPE_VIEW;
+    XrPosef head = head_pose();
+    if (in_view) head = XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
+    return two_call(capacity, count, views, n, [&](XrView& v, std::size_t i) {
+        const float side = n == 1 ? 0.0f : (i == 0 ? -0.5f : 0.5f);
+        const XrVector3f offset = rotate(head.orientation, {side * c.ipd_m, 0, 0});
+        v.pose.orientation = head.orientation;
+        v.pose.position = {head.position.x + offset.x, head.position.y + offset.y, head.position.z + offset.z};
+        const auto& f = c.fov[std::min(i, c.fov.size() - 1)];
+        v.fov = {f[0], f[1], f[2], f[3]};
+    });
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL LocateSpace(XrSpace space, XrSpace base, XrTime time, XrSpaceLocation* location) {
+    if (!valid(space) || !valid(base)) return XR_ERROR_HANDLE_INVALID;
+    if (!location || location->type != XR_TYPE_SPACE_LOCATION) return XR_ERROR_VALIDATION_FAILURE;
+    if (time <= 0) return XR_ERROR_TIME_INVALID;
+    const bool view = space_of(space).type == XR_REFERENCE_SPACE_TYPE_VIEW;
+    const bool base_view = space_of(base).type == XR_REFERENCE_SPACE_TYPE_VIEW;
+    location->locationFlags = XR_SPACE_LOCATION_ORIENTATION_VALID_BIT | XR_SPACE_LOCATION_POSITION_VALID_BIT |
+                              XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT | XR_SPACE_LOCATION_POSITION_TRACKED_BIT;
+    // LOCAL and STAGE coincide here; the VIEW space is the head.
+    location->pose = view == base_view ? XrPosef{{0, 0, 0, 1}, {0, 0, 0}} : head_pose();
+    if (!view && base_view) return XR_ERROR_FUNCTION_UNSUPPORTED;  // the inverse is not needed yet
+    return XR_SUCCESS;
+}
+
 XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProcAddr(XrInstance instance, const char* name,
                                                    PFN_xrVoidFunction* function) {
     if (!name || !function) return XR_ERROR_VALIDATION_FAILURE;
@@ -291,6 +657,27 @@ XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProcAddr(XrInstance instance, const ch
     if (n == "xrEnumerateViewConfigurations") return give(&EnumerateViewConfigurations);
     if (n == "xrEnumerateViewConfigurationViews") return give(&EnumerateViewConfigurationViews);
     if (n == "xrEnumerateEnvironmentBlendModes") return give(&EnumerateEnvironmentBlendModes);
+    if (n == "xrPollEvent") return give(&PollEvent);
+    if (n == "xrCreateSession") return give(&CreateSession);
+    if (n == "xrDestroySession") return give(&DestroySession);
+    if (n == "xrBeginSession") return give(&BeginSession);
+    if (n == "xrEndSession") return give(&EndSession);
+    if (n == "xrRequestExitSession") return give(&RequestExitSession);
+    if (n == "xrWaitFrame") return give(&WaitFrame);
+    if (n == "xrBeginFrame") return give(&BeginFrame);
+    if (n == "xrEndFrame") return give(&EndFrame);
+    if (n == "xrEnumerateReferenceSpaces") return give(&EnumerateReferenceSpaces);
+    if (n == "xrCreateReferenceSpace") return give(&CreateReferenceSpace);
+    if (n == "xrDestroySpace") return give(&DestroySpace);
+    if (n == "xrLocateViews") return give(&LocateViews);
+    if (n == "xrLocateSpace") return give(&LocateSpace);
+    // Extension functions: only with their extension enabled (specification, xrGetInstanceProcAddr).
+    if (n == "xrGetOpenGLGraphicsRequirementsKHR" && enabled("XR_KHR_opengl_enable"))
+        return give(&GetOpenGLGraphicsRequirements);
+    if (n == "xrConvertTimespecTimeToTimeKHR" && enabled("XR_KHR_convert_timespec_time"))
+        return give(&ConvertTimespecTimeToTime);
+    if (n == "xrConvertTimeToTimespecTimeKHR" && enabled("XR_KHR_convert_timespec_time"))
+        return give(&ConvertTimeToTimespecTime);
     return XR_ERROR_FUNCTION_UNSUPPORTED;
 }
 

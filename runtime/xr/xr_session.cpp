@@ -1,0 +1,243 @@
+#include "runtime/xr/xr_session.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include <epoxy/egl.h>
+
+// openxr_platform.h declares the parts its includer asks for.
+#define XR_USE_TIMESPEC
+#define XR_USE_GRAPHICS_API_OPENGL
+#define XR_USE_PLATFORM_EGL
+#include <openxr/openxr.h>
+#include <openxr/openxr_platform.h>
+#include <openxr/openxr_reflection.h>
+
+#include "runtime/xr/xr_common.h"
+#include "runtime/xr/xr_system.h"
+
+namespace vergence::runtime::xr {
+
+std::string session_state_name(int state) {
+    std::string s;
+    switch (static_cast<XrSessionState>(state)) {
+#define VERGENCE_XR_STATE(name, value) \
+    case name: s = #name; break;
+        // The reflection macro expands to the case labels, which clang-format cannot see.
+        // clang-format off
+        XR_LIST_ENUM_XrSessionState(VERGENCE_XR_STATE)
+#undef VERGENCE_XR_STATE
+        default: return "state_" + std::to_string(state);
+        // clang-format on
+    }
+    s = s.substr(std::string("XR_SESSION_STATE_").size());
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+struct Session::Impl {
+    Instance instance;
+    std::string runtime;
+    XrSystemId system = XR_NULL_SYSTEM_ID;
+    XrSession session = XR_NULL_HANDLE;
+    XrSpace local = XR_NULL_HANDLE;
+    XrEnvironmentBlendMode blend = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
+    PFN_xrConvertTimeToTimespecTimeKHR to_timespec = nullptr;
+    XrSessionState state = XR_SESSION_STATE_UNKNOWN;
+    bool running = false, over = false;
+    std::vector<std::string> states;
+    std::int64_t submitted = 0;
+    std::uint32_t view_count = 0;
+
+    ~Impl() {
+        if (local != XR_NULL_HANDLE) xrDestroySpace(local);
+        if (session != XR_NULL_HANDLE) xrDestroySession(session);
+    }
+
+    void enter(XrSessionState s) {
+        state = s;
+        states.push_back(session_state_name(s));
+    }
+};
+
+Session::Session(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Session::~Session() = default;
+
+Result<std::unique_ptr<Session>> Session::create(const std::string& application_name) {
+    auto impl = std::make_unique<Impl>();
+    auto instance = Instance::create(application_name,
+                                     {"XR_KHR_opengl_enable", "XR_MNDX_egl_enable", "XR_KHR_convert_timespec_time"});
+    if (!instance) return instance.error();
+    impl->instance = std::move(*instance);
+    const XrInstance inst = impl->instance.get();
+    auto props = typed<XrInstanceProperties>(XR_TYPE_INSTANCE_PROPERTIES);
+    if (XrResult r = xrGetInstanceProperties(inst, &props); XR_FAILED(r)) return xr_error("xrGetInstanceProperties", r);
+    impl->runtime = std::string(props.runtimeName) + " " + xr_version_text(props.runtimeVersion);
+    auto get = typed<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
+    get.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
+    if (XrResult r = xrGetSystem(inst, &get, &impl->system); XR_FAILED(r)) return xr_error("xrGetSystem", r);
+
+    // XR_KHR_opengl_enable: the requirements are asked for before the session (a runtime may
+    // refuse the session otherwise); the context is OpenGL 3.3 core.
+    PFN_xrGetOpenGLGraphicsRequirementsKHR requirements_fn = nullptr;
+    if (Status s = impl->instance.function("xrGetOpenGLGraphicsRequirementsKHR", requirements_fn); !s) return s.error();
+    auto req = typed<XrGraphicsRequirementsOpenGLKHR>(XR_TYPE_GRAPHICS_REQUIREMENTS_OPENGL_KHR);
+    if (XrResult r = requirements_fn(inst, impl->system, &req); XR_FAILED(r))
+        return xr_error("xrGetOpenGLGraphicsRequirementsKHR", r);
+    if (XR_MAKE_VERSION(3, 3, 0) < req.minApiVersionSupported)
+        return Error{"the OpenXR runtime needs OpenGL " + xr_version_text(req.minApiVersionSupported) +
+                     " or newer; Vergence renders with OpenGL 3.3 core"};
+    if (Status s = impl->instance.function("xrConvertTimeToTimespecTimeKHR", impl->to_timespec); !s) return s.error();
+
+    // XR_MNDX_egl_enable: the headless context, current on this thread.
+    auto egl = typed<XrGraphicsBindingEGLMNDX>(XR_TYPE_GRAPHICS_BINDING_EGL_MNDX);
+    egl.getProcAddress = eglGetProcAddress;
+    egl.display = eglGetCurrentDisplay();
+    egl.context = eglGetCurrentContext();
+    egl.config = EGL_NO_CONFIG_KHR;  // the context was made without one (EGL_KHR_no_config_context)
+    if (egl.display == EGL_NO_DISPLAY || egl.context == EGL_NO_CONTEXT)
+        return Error{"an OpenXR session needs Vergence's EGL context current on the calling thread"};
+    auto create = typed<XrSessionCreateInfo>(XR_TYPE_SESSION_CREATE_INFO);
+    create.next = &egl;
+    create.systemId = impl->system;
+    if (XrResult r = xrCreateSession(inst, &create, &impl->session); XR_FAILED(r))
+        return xr_error("xrCreateSession", r);
+
+    auto space = typed<XrReferenceSpaceCreateInfo>(XR_TYPE_REFERENCE_SPACE_CREATE_INFO);
+    space.referenceSpaceType = XR_REFERENCE_SPACE_TYPE_LOCAL;
+    space.poseInReferenceSpace.orientation.w = 1;
+    if (XrResult r = xrCreateReferenceSpace(impl->session, &space, &impl->local); XR_FAILED(r))
+        return xr_error("xrCreateReferenceSpace", r);
+
+    std::uint32_t n = 0;
+    if (XrResult r = xrEnumerateEnvironmentBlendModes(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0,
+                                                      &n, nullptr);
+        XR_FAILED(r))
+        return xr_error("xrEnumerateEnvironmentBlendModes", r);
+    std::vector<XrEnvironmentBlendMode> modes(n);
+    if (XrResult r = xrEnumerateEnvironmentBlendModes(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, n,
+                                                      &n, modes.data());
+        XR_FAILED(r))
+        return xr_error("xrEnumerateEnvironmentBlendModes", r);
+    // Opaque where the runtime offers it (a headset that hides the world), else its first.
+    if (n == 0) return Error{"the OpenXR runtime offers no environment blend mode"};
+    impl->blend = std::find(modes.begin(), modes.begin() + n, XR_ENVIRONMENT_BLEND_MODE_OPAQUE) != modes.begin() + n
+                      ? XR_ENVIRONMENT_BLEND_MODE_OPAQUE
+                      : modes.front();
+    if (XrResult r = xrEnumerateViewConfigurationViews(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0,
+                                                       &impl->view_count, nullptr);
+        XR_FAILED(r))
+        return xr_error("xrEnumerateViewConfigurationViews", r);
+    return std::unique_ptr<Session>(new Session(std::move(impl)));
+}
+
+Status Session::poll_events() {
+    Impl& s = *impl_;
+    while (!s.over) {
+        auto event = typed<XrEventDataBuffer>(XR_TYPE_EVENT_DATA_BUFFER);
+        const XrResult r = xrPollEvent(s.instance.get(), &event);
+        if (r == XR_EVENT_UNAVAILABLE) break;
+        if (XR_FAILED(r)) return xr_error("xrPollEvent", r);
+        if (event.type == XR_TYPE_EVENT_DATA_INSTANCE_LOSS_PENDING) {
+            s.over = true;
+            s.running = false;
+            break;
+        }
+        if (event.type != XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED) continue;
+        const auto& changed = *reinterpret_cast<const XrEventDataSessionStateChanged*>(&event);
+        s.enter(changed.state);
+        switch (changed.state) {
+            case XR_SESSION_STATE_READY: {
+                auto begin = typed<XrSessionBeginInfo>(XR_TYPE_SESSION_BEGIN_INFO);
+                begin.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
+                if (XrResult b = xrBeginSession(s.session, &begin); XR_FAILED(b)) return xr_error("xrBeginSession", b);
+                s.running = true;
+                break;
+            }
+            case XR_SESSION_STATE_STOPPING:
+                if (XrResult e = xrEndSession(s.session); XR_FAILED(e)) return xr_error("xrEndSession", e);
+                s.running = false;
+                break;
+            case XR_SESSION_STATE_EXITING:
+            case XR_SESSION_STATE_LOSS_PENDING:
+                s.running = false;
+                s.over = true;
+                break;
+            default: break;
+        }
+    }
+    return {};
+}
+
+bool Session::running() const { return impl_->running; }
+bool Session::over() const { return impl_->over; }
+
+Result<Frame> Session::wait_frame() {
+    Impl& s = *impl_;
+    auto wait = typed<XrFrameWaitInfo>(XR_TYPE_FRAME_WAIT_INFO);
+    auto state = typed<XrFrameState>(XR_TYPE_FRAME_STATE);
+    if (XrResult r = xrWaitFrame(s.session, &wait, &state); XR_FAILED(r)) return xr_error("xrWaitFrame", r);
+    Frame f;
+    f.predicted_display_time = state.predictedDisplayTime;
+    f.predicted_display_period = state.predictedDisplayPeriod;
+    f.should_render = state.shouldRender == XR_TRUE;
+    timespec ts{};
+    if (XrResult r = s.to_timespec(s.instance.get(), state.predictedDisplayTime, &ts); XR_FAILED(r))
+        return xr_error("xrConvertTimeToTimespecTimeKHR", r);
+    f.display_time = static_cast<Time>(ts.tv_sec) * kNanosPerSecond + ts.tv_nsec;
+
+    auto locate = typed<XrViewLocateInfo>(XR_TYPE_VIEW_LOCATE_INFO);
+    locate.viewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
+    locate.displayTime = state.predictedDisplayTime;
+    locate.space = s.local;
+    auto view_state = typed<XrViewState>(XR_TYPE_VIEW_STATE);
+    std::vector<XrView> views(s.view_count, typed<XrView>(XR_TYPE_VIEW));
+    std::uint32_t n = 0;
+    if (XrResult r = xrLocateViews(s.session, &locate, &view_state, s.view_count, &n, views.data()); XR_FAILED(r))
+        return xr_error("xrLocateViews", r);
+    f.views_valid = (view_state.viewStateFlags & XR_VIEW_STATE_ORIENTATION_VALID_BIT) != 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const XrView& v = views[i];
+        EyeView e;
+        e.position = {v.pose.position.x, v.pose.position.y, v.pose.position.z};
+        e.orientation =
+            glm::dquat(v.pose.orientation.w, v.pose.orientation.x, v.pose.orientation.y, v.pose.orientation.z);
+        e.angle_left = v.fov.angleLeft;
+        e.angle_right = v.fov.angleRight;
+        e.angle_up = v.fov.angleUp;
+        e.angle_down = v.fov.angleDown;
+        f.views.push_back(e);
+    }
+    return f;
+}
+
+Status Session::begin_frame() {
+    auto begin = typed<XrFrameBeginInfo>(XR_TYPE_FRAME_BEGIN_INFO);
+    // XR_FRAME_DISCARDED is a success: the frame before this one was not ended.
+    if (XrResult r = xrBeginFrame(impl_->session, &begin); XR_FAILED(r)) return xr_error("xrBeginFrame", r);
+    return {};
+}
+
+Status Session::end_frame(const Frame& frame) {
+    auto end = typed<XrFrameEndInfo>(XR_TYPE_FRAME_END_INFO);
+    end.displayTime = frame.predicted_display_time;
+    end.environmentBlendMode = impl_->blend;
+    end.layerCount = 0;  // nothing drawn into the runtime's swapchains yet
+    if (XrResult r = xrEndFrame(impl_->session, &end); XR_FAILED(r)) return xr_error("xrEndFrame", r);
+    ++impl_->submitted;
+    return {};
+}
+
+Status Session::request_exit() {
+    if (!impl_->running) return {};
+    if (XrResult r = xrRequestExitSession(impl_->session); XR_FAILED(r)) return xr_error("xrRequestExitSession", r);
+    return {};
+}
+
+const std::vector<std::string>& Session::states() const { return impl_->states; }
+std::int64_t Session::frames_submitted() const { return impl_->submitted; }
+std::string Session::runtime_name() const { return impl_->runtime; }
+
+}  // namespace vergence::runtime::xr

@@ -1,0 +1,73 @@
+// An OpenXR session on Vergence's headless EGL context (XR_KHR_opengl_enable with
+// XR_MNDX_egl_enable): the runtime's head-mounted display, the session's state machine as the
+// specification's "Session Lifecycle" orders it (READY: begin; STOPPING: end; EXITING or
+// LOSS_PENDING: over), and its frames: xrWaitFrame's predicted display time, converted to
+// CLOCK_MONOTONIC with XR_KHR_convert_timespec_time, and each eye's pose and field of view
+// located at that time in the LOCAL space. Frames are submitted without layers for now.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "base/result.h"
+#include "base/time.h"
+
+namespace vergence::runtime::xr {
+
+// One eye as xrLocateViews gave it: its pose in LOCAL (metres) and its field of view (the
+// tangents' angles, radians; left and down normally negative).
+struct EyeView {
+    glm::dvec3 position{0.0};
+    glm::dquat orientation{1, 0, 0, 0};
+    double angle_left = 0, angle_right = 0, angle_up = 0, angle_down = 0;
+};
+
+struct Frame {
+    std::int64_t predicted_display_time = 0;  // the runtime's XrTime
+    std::int64_t predicted_display_period = 0;  // nanoseconds
+    Time display_time = 0;  // the same instant on CLOCK_MONOTONIC
+    bool should_render = false;
+    bool views_valid = false;  // the orientation of every view is known
+    std::vector<EyeView> views;
+};
+
+class Session {
+public:
+    // The EGL context must be current on this thread (the frame loop's).
+    static Result<std::unique_ptr<Session>> create(const std::string& application_name);
+    ~Session();
+
+    // Handles every event the runtime has queued: a READY session is begun, a STOPPING one
+    // ended; EXITING, LOSS_PENDING and an instance about to be lost end it for good.
+    Status poll_events();
+    bool running() const;  // between xrBeginSession and xrEndSession: run frames
+    bool over() const;  // nothing more will come
+
+    Result<Frame> wait_frame();
+    Status begin_frame();
+    Status end_frame(const Frame& frame);
+    // Asks the runtime to stop the session (Esc, --frames, SIGINT); it then steps down to
+    // STOPPING and EXITING through poll_events.
+    Status request_exit();
+
+    // The states the session entered, in order, as lower-case names ("ready", "focused").
+    const std::vector<std::string>& states() const;
+    std::int64_t frames_submitted() const;
+    std::string runtime_name() const;
+
+    struct Impl;
+
+private:
+    explicit Session(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+// The name of a session state as states() gives it.
+std::string session_state_name(int state);
+
+}  // namespace vergence::runtime::xr

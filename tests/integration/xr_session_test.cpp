@@ -1,0 +1,146 @@
+// An OpenXR session (runtime/xr/xr_session.h) against the test runtime through the real
+// loader: the session's states in the specification's
+// order for an exit the runtime asks for, one the application asks for, and a loss; each
+// frame's predicted display time on CLOCK_MONOTONIC; each eye's pose and field of view as the
+// runtime served them. Without the core validation layer: Debian's 1.0.20 layer was built
+// without EGL and refuses XR_MNDX_egl_enable's binding in xrCreateSession's chain
+// (VUID-XrSessionCreateInfo-next-next; docs/DEVICES.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/render/gl_context.h"
+#include "runtime/xr/xr_session.h"
+#include "tests/support/process.h"
+
+namespace vergence::test {
+namespace {
+
+using nlohmann::json;
+namespace xr = runtime::xr;
+
+// The process's environment for one session against the test runtime configured by `config`
+// (the loader reads it when the instance is made).
+class XrSessionTest : public ::testing::Test {
+protected:
+    void start(const std::string& name, const json& config) {
+        dir_ = scratch_dir(name);
+        std::ofstream(dir_ + "/config.json") << config.dump();
+        setenv("XR_RUNTIME_JSON", VERGENCE_XR_TEST_RUNTIME_JSON, 1);
+        setenv("VERGENCE_XR_TEST_CONFIG", (dir_ + "/config.json").c_str(), 1);
+        auto gl = runtime::create_headless_context();
+        ASSERT_TRUE(gl) << gl.error().message;
+        gl_ = std::move(*gl);
+        auto s = xr::Session::create("vergence xr test");
+        ASSERT_TRUE(s) << s.error().message;
+        session_ = std::move(*s);
+    }
+    // Runs frames until the session is over: at most `limit` polls; `exit_after` frames, then
+    // the application asks to exit (-1: never).
+    void run(int limit, int exit_after = -1) {
+        for (int i = 0; i < limit && !session_->over(); ++i) {
+            ASSERT_TRUE(session_->poll_events()) << "poll " << i;
+            if (!session_->running()) continue;
+            auto f = session_->wait_frame();
+            ASSERT_TRUE(f) << f.error().message;
+            frames_.push_back(*f);
+            ASSERT_TRUE(session_->begin_frame());
+            ASSERT_TRUE(session_->end_frame(*f));
+            if (exit_after >= 0 && static_cast<int>(frames_.size()) == exit_after) {
+                ASSERT_TRUE(session_->request_exit());
+            }
+        }
+    }
+    void TearDown() override {
+        session_.reset();  // before the GL context, as an application ends
+        gl_.reset();
+        for (const char* v :
+             {"XR_RUNTIME_JSON", "VERGENCE_XR_TEST_CONFIG", "XR_ENABLE_API_LAYERS", "XR_CORE_VALIDATION_FILE_NAME"})
+            unsetenv(v);
+    }
+
+    std::string dir_;
+    std::unique_ptr<runtime::GlContext> gl_;
+    std::unique_ptr<xr::Session> session_;
+    std::vector<xr::Frame> frames_;
+};
+
+// The specification's order: IDLE and READY at creation; SYNCHRONIZED, VISIBLE, FOCUSED once
+// frames run; down through VISIBLE and SYNCHRONIZED to STOPPING on an exit; IDLE, then EXITING,
+// after xrEndSession.
+const std::vector<std::string> kExit = {"idle",    "ready",        "synchronized", "visible", "focused",
+                                        "visible", "synchronized", "stopping",     "idle",    "exiting"};
+
+TEST_F(XrSessionTest, ARuntimeRequestedExitStepsDownToExiting) {
+    start("xr_session_runtime_exit", {{"exit_after_frames", 4}});
+    run(100);
+    EXPECT_TRUE(session_->over());
+    EXPECT_EQ(session_->states(), kExit);
+    EXPECT_EQ(session_->frames_submitted(), 4);
+}
+
+TEST_F(XrSessionTest, AnApplicationRequestedExitStepsDownToExiting) {
+    start("xr_session_app_exit", json::object());
+    run(100, 3);
+    EXPECT_TRUE(session_->over());
+    EXPECT_EQ(session_->states(), kExit);
+    EXPECT_EQ(session_->frames_submitted(), 3);
+}
+
+TEST_F(XrSessionTest, ALossPendingEndsTheSession) {
+    start("xr_session_loss", {{"loss_after_frames", 2}});
+    run(100);
+    EXPECT_TRUE(session_->over());
+    EXPECT_FALSE(session_->running());
+    const std::vector<std::string> want = {"idle", "ready", "synchronized", "visible", "focused", "loss_pending"};
+    EXPECT_EQ(session_->states(), want);
+    EXPECT_EQ(session_->frames_submitted(), 2);
+}
+
+// Times: the runtime's XrTime is CLOCK_MONOTONIC plus the configured offset, its frames one
+// period apart. Views: the configured head in LOCAL, turned 90 degrees about y (its x axis is
+// LOCAL's -z), each eye half the IPD along it, with the configured angles.
+TEST_F(XrSessionTest, FramesCarryTheRuntimesTimesAndViews) {
+    const double s = std::sqrt(0.5);
+    start("xr_session_views", {{"exit_after_frames", 3},
+                               {"display_period_ns", 12500000},
+                               {"time_offset_ns", 777000000000},
+                               {"ipd_m", 0.06},
+                               {"head", {{"position", {0.5, 1.7, -0.25}}, {"orientation", {0, s, 0, s}}}},
+                               {"fov", {{-0.9, 0.7, 0.8, -0.6}, {-0.7, 0.9, 0.75, -0.65}}}});
+    run(100);
+    ASSERT_EQ(frames_.size(), 3u);
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+        const xr::Frame& f = frames_[i];
+        EXPECT_EQ(f.predicted_display_time - f.display_time, 777000000000) << i;
+        EXPECT_EQ(f.predicted_display_period, 12500000) << i;
+        if (i > 0) {
+            EXPECT_EQ(f.predicted_display_time - frames_[i - 1].predicted_display_time, 12500000) << i;
+        }
+        EXPECT_TRUE(f.should_render) << i;
+        ASSERT_TRUE(f.views_valid);
+        ASSERT_EQ(f.views.size(), 2u);
+        // The head's x axis, turned 90 degrees about y: (0, 0, -1); the left eye is at -0.03 along it.
+        const double side[2] = {-0.03, 0.03};
+        const double fov[2][4] = {{-0.9, 0.7, 0.8, -0.6}, {-0.7, 0.9, 0.75, -0.65}};
+        for (int e = 0; e < 2; ++e) {
+            const xr::EyeView& v = f.views[e];
+            EXPECT_NEAR(v.position.x, 0.5, 1e-6);
+            EXPECT_NEAR(v.position.y, 1.7, 1e-6);
+            EXPECT_NEAR(v.position.z, -0.25 - side[e], 1e-6) << "eye " << e;
+            EXPECT_NEAR(v.orientation.y, s, 1e-6);
+            EXPECT_NEAR(v.orientation.w, s, 1e-6);
+            EXPECT_NEAR(v.angle_left, fov[e][0], 1e-6);
+            EXPECT_NEAR(v.angle_right, fov[e][1], 1e-6);
+            EXPECT_NEAR(v.angle_up, fov[e][2], 1e-6);
+            EXPECT_NEAR(v.angle_down, fov[e][3], 1e-6);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace vergence::test
