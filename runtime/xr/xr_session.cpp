@@ -6,6 +6,7 @@
 #include <cctype>
 
 #include <epoxy/egl.h>
+#include <epoxy/gl.h>
 
 // openxr_platform.h declares the parts its includer asks for.
 #define XR_USE_TIMESPEC
@@ -50,10 +51,60 @@ struct Session::Impl {
     std::vector<std::string> states;
     std::int64_t submitted = 0;
     std::uint32_t view_count = 0;
+    struct Chain {
+        XrSwapchain swapchain = XR_NULL_HANDLE;
+        std::vector<std::uint32_t> textures;
+        int width = 0, height = 0;
+        std::uint32_t acquired = 0;
+        bool released_this_frame = false;
+    };
+    std::vector<Chain> chains;
 
     ~Impl() {
+        for (const Chain& c : chains)
+            if (c.swapchain != XR_NULL_HANDLE) xrDestroySwapchain(c.swapchain);
         if (local != XR_NULL_HANDLE) xrDestroySpace(local);
         if (session != XR_NULL_HANDLE) xrDestroySession(session);
+    }
+
+    // A colour swapchain per view at its recommended size, sRGB: the runtime reads the bytes as
+    // sRGB-encoded, which Vergence's composed frames are.
+    Status make_swapchains(const std::vector<XrViewConfigurationView>& configs) {
+        std::uint32_t n = 0;
+        if (XrResult r = xrEnumerateSwapchainFormats(session, 0, &n, nullptr); XR_FAILED(r))
+            return xr_error("xrEnumerateSwapchainFormats", r);
+        std::vector<std::int64_t> formats(n);
+        if (XrResult r = xrEnumerateSwapchainFormats(session, n, &n, formats.data()); XR_FAILED(r))
+            return xr_error("xrEnumerateSwapchainFormats", r);
+        if (std::find(formats.begin(), formats.begin() + n, GL_SRGB8_ALPHA8) == formats.begin() + n)
+            return Error{"the OpenXR runtime offers no GL_SRGB8_ALPHA8 swapchain, which Vergence's sRGB frames need"};
+        for (const XrViewConfigurationView& v : configs) {
+            auto info = typed<XrSwapchainCreateInfo>(XR_TYPE_SWAPCHAIN_CREATE_INFO);
+            info.usageFlags = XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_TRANSFER_DST_BIT;
+            info.format = GL_SRGB8_ALPHA8;
+            info.sampleCount = 1;
+            info.width = v.recommendedImageRectWidth;
+            info.height = v.recommendedImageRectHeight;
+            info.faceCount = info.arraySize = info.mipCount = 1;
+            Chain c;
+            c.width = static_cast<int>(info.width);
+            c.height = static_cast<int>(info.height);
+            if (XrResult r = xrCreateSwapchain(session, &info, &c.swapchain); XR_FAILED(r))
+                return xr_error("xrCreateSwapchain", r);
+            chains.push_back(c);
+            Chain& made = chains.back();
+            std::uint32_t images = 0;
+            if (XrResult r = xrEnumerateSwapchainImages(made.swapchain, 0, &images, nullptr); XR_FAILED(r))
+                return xr_error("xrEnumerateSwapchainImages", r);
+            std::vector<XrSwapchainImageOpenGLKHR> gl(
+                images, typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
+            if (XrResult r = xrEnumerateSwapchainImages(made.swapchain, images, &images,
+                                                        reinterpret_cast<XrSwapchainImageBaseHeader*>(gl.data()));
+                XR_FAILED(r))
+                return xr_error("xrEnumerateSwapchainImages", r);
+            for (std::uint32_t i = 0; i < images; ++i) made.textures.push_back(gl[i].image);
+        }
+        return {};
     }
 
     void enter(XrSessionState s) {
@@ -130,6 +181,13 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
                                                        &impl->view_count, nullptr);
         XR_FAILED(r))
         return xr_error("xrEnumerateViewConfigurationViews", r);
+    std::vector<XrViewConfigurationView> configs(impl->view_count,
+                                                 typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
+    if (XrResult r = xrEnumerateViewConfigurationViews(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO,
+                                                       impl->view_count, &impl->view_count, configs.data());
+        XR_FAILED(r))
+        return xr_error("xrEnumerateViewConfigurationViews", r);
+    if (Status st = impl->make_swapchains(configs); !st) return st.error();
     return std::unique_ptr<Session>(new Session(std::move(impl)));
 }
 
@@ -214,18 +272,71 @@ Result<Frame> Session::wait_frame() {
 }
 
 Status Session::begin_frame() {
+    for (auto& c : impl_->chains) c.released_this_frame = false;
     auto begin = typed<XrFrameBeginInfo>(XR_TYPE_FRAME_BEGIN_INFO);
     // XR_FRAME_DISCARDED is a success: the frame before this one was not ended.
     if (XrResult r = xrBeginFrame(impl_->session, &begin); XR_FAILED(r)) return xr_error("xrBeginFrame", r);
     return {};
 }
 
+std::size_t Session::view_count() const { return impl_->chains.size(); }
+
+Result<Session::Image> Session::acquire(std::size_t view) {
+    if (view >= impl_->chains.size()) return Error{"no view " + std::to_string(view)};
+    Impl::Chain& c = impl_->chains[view];
+    auto acquire_info = typed<XrSwapchainImageAcquireInfo>(XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO);
+    if (XrResult r = xrAcquireSwapchainImage(c.swapchain, &acquire_info, &c.acquired); XR_FAILED(r))
+        return xr_error("xrAcquireSwapchainImage", r);
+    auto wait = typed<XrSwapchainImageWaitInfo>(XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO);
+    wait.timeout = XR_INFINITE_DURATION;
+    if (XrResult r = xrWaitSwapchainImage(c.swapchain, &wait); XR_FAILED(r)) return xr_error("xrWaitSwapchainImage", r);
+    if (c.acquired >= c.textures.size()) return Error{"the OpenXR runtime acquired an image it does not have"};
+    return Image{c.textures[c.acquired], c.width, c.height};
+}
+
+Status Session::release(std::size_t view) {
+    if (view >= impl_->chains.size()) return Error{"no view " + std::to_string(view)};
+    Impl::Chain& c = impl_->chains[view];
+    auto release_info = typed<XrSwapchainImageReleaseInfo>(XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO);
+    if (XrResult r = xrReleaseSwapchainImage(c.swapchain, &release_info); XR_FAILED(r))
+        return xr_error("xrReleaseSwapchainImage", r);
+    c.released_this_frame = true;
+    return {};
+}
+
 Status Session::end_frame(const Frame& frame) {
+    Impl& s = *impl_;
     auto end = typed<XrFrameEndInfo>(XR_TYPE_FRAME_END_INFO);
     end.displayTime = frame.predicted_display_time;
-    end.environmentBlendMode = impl_->blend;
-    end.layerCount = 0;  // nothing drawn into the runtime's swapchains yet
-    if (XrResult r = xrEndFrame(impl_->session, &end); XR_FAILED(r)) return xr_error("xrEndFrame", r);
+    end.environmentBlendMode = s.blend;
+    // One projection layer when every view was drawn, with the poses and angles it was drawn
+    // from; else no layer ("no content", what a frame that should not render submits).
+    bool drawn = !s.chains.empty() && frame.views.size() == s.chains.size();
+    for (const auto& c : s.chains) drawn = drawn && c.released_this_frame;
+    std::vector<XrCompositionLayerProjectionView> views;
+    auto layer = typed<XrCompositionLayerProjection>(XR_TYPE_COMPOSITION_LAYER_PROJECTION);
+    const XrCompositionLayerBaseHeader* layers[] = {reinterpret_cast<const XrCompositionLayerBaseHeader*>(&layer)};
+    if (drawn) {
+        for (std::size_t i = 0; i < s.chains.size(); ++i) {
+            const EyeView& e = frame.views[i];
+            auto v = typed<XrCompositionLayerProjectionView>(XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW);
+            v.pose.position = {static_cast<float>(e.position.x), static_cast<float>(e.position.y),
+                               static_cast<float>(e.position.z)};
+            v.pose.orientation = {static_cast<float>(e.orientation.x), static_cast<float>(e.orientation.y),
+                                  static_cast<float>(e.orientation.z), static_cast<float>(e.orientation.w)};
+            v.fov = {static_cast<float>(e.angle_left), static_cast<float>(e.angle_right),
+                     static_cast<float>(e.angle_up), static_cast<float>(e.angle_down)};
+            v.subImage.swapchain = s.chains[i].swapchain;
+            v.subImage.imageRect = {{0, 0}, {s.chains[i].width, s.chains[i].height}};
+            views.push_back(v);
+        }
+        layer.space = s.local;
+        layer.viewCount = static_cast<std::uint32_t>(views.size());
+        layer.views = views.data();
+        end.layerCount = 1;
+        end.layers = layers;
+    }
+    if (XrResult r = xrEndFrame(s.session, &end); XR_FAILED(r)) return xr_error("xrEndFrame", r);
     ++impl_->submitted;
     return {};
 }

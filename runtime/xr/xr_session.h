@@ -3,7 +3,9 @@
 // specification's "Session Lifecycle" orders it (READY: begin; STOPPING: end; EXITING or
 // LOSS_PENDING: over), and its frames: xrWaitFrame's predicted display time, converted to
 // CLOCK_MONOTONIC with XR_KHR_convert_timespec_time, and each eye's pose and field of view
-// located at that time in the LOCAL space. Frames are submitted without layers for now.
+// located at that time in the LOCAL space; a swapchain per view at the runtime's recommended
+// size (GL_SRGB8_ALPHA8: the bytes are sRGB-encoded, as Vergence's composed frames are), and
+// frames submitted as one projection layer of the images drawn, or none.
 #pragma once
 
 #include <cstdint>
@@ -50,6 +52,17 @@ public:
 
     Result<Frame> wait_frame();
     Status begin_frame();
+    // The image of view `view`'s swapchain to draw this frame into: acquired and waited for;
+    // a GL_TEXTURE_2D of the view's size holding sRGB-encoded bytes. Release it when drawn.
+    struct Image {
+        unsigned texture = 0;
+        int width = 0, height = 0;
+    };
+    Result<Image> acquire(std::size_t view);
+    Status release(std::size_t view);
+    std::size_t view_count() const;
+    // Ends the frame: with every view's image released this frame, one projection layer of
+    // them with the frame's views; otherwise no layer (shouldRender false, or nothing drawn).
     Status end_frame(const Frame& frame);
     // Asks the runtime to stop the session (Esc, --frames, SIGINT); it then steps down to
     // STOPPING and EXITING through poll_events.

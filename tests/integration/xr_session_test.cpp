@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <epoxy/gl.h>
 #include <nlohmann/json.hpp>
 
 #include "runtime/render/gl_context.h"
@@ -40,8 +41,9 @@ protected:
         session_ = std::move(*s);
     }
     // Runs frames until the session is over: at most `limit` polls; `exit_after` frames, then
-    // the application asks to exit (-1: never).
-    void run(int limit, int exit_after = -1) {
+    // the application asks to exit (-1: never). With `draw`, each view's image is cleared to
+    // its colour (view 0 red, view 1 blue) when the frame should render.
+    void run(int limit, int exit_after = -1, bool draw = false) {
         for (int i = 0; i < limit && !session_->over(); ++i) {
             ASSERT_TRUE(session_->poll_events()) << "poll " << i;
             if (!session_->running()) continue;
@@ -49,6 +51,22 @@ protected:
             ASSERT_TRUE(f) << f.error().message;
             frames_.push_back(*f);
             ASSERT_TRUE(session_->begin_frame());
+            for (std::size_t v = 0; draw && f->should_render && v < session_->view_count(); ++v) {
+                auto image = session_->acquire(v);
+                ASSERT_TRUE(image) << image.error().message;
+                GLuint fbo = 0;
+                glGenFramebuffers(1, &fbo);
+                glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+                glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, image->texture, 0);
+                ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), static_cast<GLenum>(GL_FRAMEBUFFER_COMPLETE));
+                glDisable(GL_FRAMEBUFFER_SRGB);  // the bytes as they are
+                glClearColor(v == 0 ? 1.0f : 0.0f, 0.0f, v == 0 ? 0.0f : 1.0f, 1.0f);
+                glClear(GL_COLOR_BUFFER_BIT);
+                glBindFramebuffer(GL_FRAMEBUFFER, 0);
+                glDeleteFramebuffers(1, &fbo);
+                glFinish();
+                ASSERT_TRUE(session_->release(v));
+            }
             ASSERT_TRUE(session_->end_frame(*f));
             if (exit_after >= 0 && static_cast<int>(frames_.size()) == exit_after) {
                 ASSERT_TRUE(session_->request_exit());
@@ -138,6 +156,37 @@ TEST_F(XrSessionTest, FramesCarryTheRuntimesTimesAndViews) {
             EXPECT_NEAR(v.angle_right, fov[e][1], 1e-6);
             EXPECT_NEAR(v.angle_up, fov[e][2], 1e-6);
             EXPECT_NEAR(v.angle_down, fov[e][3], 1e-6);
+        }
+    }
+}
+
+// Each view's swapchain is the runtime's recommended size, and what is drawn into its images
+// reaches the runtime as one projection layer: the test runtime reads each view's released
+// image back at xrEndFrame (VERGENCE_XR_TEST_DUMP).
+TEST_F(XrSessionTest, DrawnViewsReachTheRuntimeAsAProjectionLayer) {
+    const std::string dump = scratch_dir("xr_session_dump");
+    setenv("VERGENCE_XR_TEST_DUMP", dump.c_str(), 1);
+    start("xr_session_draw", {{"exit_after_frames", 2},
+                              {"views",
+                               {{{"recommended_width", 96}, {"recommended_height", 80}},
+                                {{"recommended_width", 100}, {"recommended_height", 84}}}}});
+    run(100, -1, true);
+    unsetenv("VERGENCE_XR_TEST_DUMP");
+    ASSERT_EQ(frames_.size(), 2u);
+    const int sizes[2][2] = {{96, 80}, {100, 84}};
+    const unsigned char colours[2][4] = {{255, 0, 0, 255}, {0, 0, 255, 255}};
+    for (int frame = 0; frame < 2; ++frame) {
+        for (int v = 0; v < 2; ++v) {
+            const std::string bytes =
+                file_text(dump + "/frame_" + std::to_string(frame) + "_view_" + std::to_string(v) + ".rgba");
+            const std::string header = std::to_string(sizes[v][0]) + " " + std::to_string(sizes[v][1]) + "\n";
+            ASSERT_EQ(bytes.substr(0, header.size()), header) << "frame " << frame << " view " << v;
+            const std::string pixels = bytes.substr(header.size());
+            ASSERT_EQ(pixels.size(), static_cast<std::size_t>(sizes[v][0]) * sizes[v][1] * 4);
+            for (std::size_t p = 0; p < pixels.size(); p += 4)
+                for (int c = 0; c < 4; ++c)
+                    ASSERT_EQ(static_cast<unsigned char>(pixels[p + c]), colours[v][c])
+                        << "frame " << frame << " view " << v << " pixel " << p / 4;
         }
     }
 }

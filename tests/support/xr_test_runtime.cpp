@@ -21,10 +21,13 @@
 // on an EGL (XR_MNDX_egl_enable) or Xlib binding, its state machine and events, reference
 // spaces, views, frame timing (virtual: xrWaitFrame does not block; each frame's predicted
 // display time is the previous one's plus the period, XrTime being CLOCK_MONOTONIC plus an
-// offset), XR_KHR_convert_timespec_time, and frames submitted with no layers. Any other
-// function is XR_ERROR_FUNCTION_UNSUPPORTED.
+// offset), XR_KHR_convert_timespec_time, swapchains of GL textures made in the application's
+// context (through the EGL binding's getProcAddress), and frames with a projection layer,
+// whose views' images it reads back into files when VERGENCE_XR_TEST_DUMP names a folder. Any
+// other function is XR_ERROR_FUNCTION_UNSUPPORTED.
 #include <time.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdlib>
@@ -35,6 +38,7 @@
 #include <vector>
 
 #include <EGL/egl.h>
+#include <GL/glcorearb.h>
 #include <nlohmann/json.hpp>
 
 // openxr_platform.h declares the parts its includer asks for.
@@ -407,6 +411,11 @@ const T* find_in_chain(const void* next, XrStructureType type) {
     return nullptr;
 }
 
+// Swapchains and what xrEndFrame does with their images (below, after the spaces).
+bool load_gl(PFNEGLGETPROCADDRESSPROC get);
+XrResult check_layer(const XrCompositionLayerBaseHeader* base);
+void dump(const XrCompositionLayerProjection& layer, int frame);
+
 XRAPI_ATTR XrResult XRAPI_CALL CreateSession(XrInstance instance, const XrSessionCreateInfo* info, XrSession* out) {
     if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
     if (!info || !out || info->type != XR_TYPE_SESSION_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
@@ -419,6 +428,9 @@ XRAPI_ATTR XrResult XRAPI_CALL CreateSession(XrInstance instance, const XrSessio
     if (egl && (!enabled("XR_MNDX_egl_enable") || !egl->getProcAddress || !egl->display || !egl->context))
         return XR_ERROR_GRAPHICS_DEVICE_INVALID;
     if (!egl && !xlib) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    // The Xlib binding's context is GLX: its functions come through the EGL loader's
+    // eglGetProcAddress only with the EGL binding; an Xlib session gets no swapchains here.
+    if (egl && !load_gl(egl->getProcAddress)) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
     g_session = {};
     g_session.live = true;
     *out = session_handle();
@@ -514,8 +526,11 @@ XRAPI_ATTR XrResult XRAPI_CALL EndFrame(XrSession s, const XrFrameEndInfo* info)
     for (XrEnvironmentBlendMode m : config().blend_modes) blend_ok = blend_ok || m == info->environmentBlendMode;
     if (!blend_ok) return XR_ERROR_ENVIRONMENT_BLEND_MODE_UNSUPPORTED;
     if (info->layerCount > config().max_layers) return XR_ERROR_LAYER_LIMIT_EXCEEDED;
-    if (info->layerCount > 0) return XR_ERROR_LAYER_INVALID;  // no swapchains yet: nothing to show
+    for (std::uint32_t l = 0; l < info->layerCount; ++l)
+        if (XrResult r = check_layer(info->layers ? info->layers[l] : nullptr); XR_FAILED(r)) return r;
     g_session.begun = false;
+    for (std::uint32_t l = 0; l < info->layerCount; ++l)
+        dump(*reinterpret_cast<const XrCompositionLayerProjection*>(info->layers[l]), g_session.frames_ended);
     ++g_session.frames_ended;
     const Config& c = config();
     if (c.exit_after_frames >= 0 && g_session.frames_ended == c.exit_after_frames && !g_session.exit_requested) {
@@ -541,9 +556,12 @@ bool valid(XrSpace s) {
 }
 const Space& space_of(XrSpace s) { return *reinterpret_cast<const Space*>(s); }
 
+void reset_swapchains();
+
 void reset_sessions() {
     g_session = {};
     g_spaces.clear();
+    reset_swapchains();
 }
 
 XRAPI_ATTR XrResult XRAPI_CALL EnumerateReferenceSpaces(XrSession s, std::uint32_t capacity, std::uint32_t* count,
@@ -634,6 +652,214 @@ XRAPI_ATTR XrResult XRAPI_CALL LocateSpace(XrSpace space, XrSpace base, XrTime t
     return XR_SUCCESS;
 }
 
+// ---- swapchains: GL textures made in the application's context (current on the calling
+// thread, as XR_KHR_opengl_enable requires), through the binding's getProcAddress ----
+struct Gl {
+    PFNGLGENTEXTURESPROC GenTextures = nullptr;
+    PFNGLDELETETEXTURESPROC DeleteTextures = nullptr;
+    PFNGLBINDTEXTUREPROC BindTexture = nullptr;
+    PFNGLTEXIMAGE2DPROC TexImage2D = nullptr;
+    PFNGLGETINTEGERVPROC GetIntegerv = nullptr;
+    PFNGLGENFRAMEBUFFERSPROC GenFramebuffers = nullptr;
+    PFNGLDELETEFRAMEBUFFERSPROC DeleteFramebuffers = nullptr;
+    PFNGLBINDFRAMEBUFFERPROC BindFramebuffer = nullptr;
+    PFNGLFRAMEBUFFERTEXTURE2DPROC FramebufferTexture2D = nullptr;
+    PFNGLREADPIXELSPROC ReadPixels = nullptr;
+    PFNGLPIXELSTOREIPROC PixelStorei = nullptr;
+    bool loaded = false;
+};
+Gl g_gl;
+
+template <class F>
+void load(F& f, PFNEGLGETPROCADDRESSPROC get, const char* name) {
+    f = reinterpret_cast<F>(get(name));
+}
+
+bool load_gl(PFNEGLGETPROCADDRESSPROC get) {
+    load(g_gl.GenTextures, get, "glGenTextures");
+    load(g_gl.DeleteTextures, get, "glDeleteTextures");
+    load(g_gl.BindTexture, get, "glBindTexture");
+    load(g_gl.TexImage2D, get, "glTexImage2D");
+    load(g_gl.GetIntegerv, get, "glGetIntegerv");
+    load(g_gl.GenFramebuffers, get, "glGenFramebuffers");
+    load(g_gl.DeleteFramebuffers, get, "glDeleteFramebuffers");
+    load(g_gl.BindFramebuffer, get, "glBindFramebuffer");
+    load(g_gl.FramebufferTexture2D, get, "glFramebufferTexture2D");
+    load(g_gl.ReadPixels, get, "glReadPixels");
+    load(g_gl.PixelStorei, get, "glPixelStorei");
+    g_gl.loaded = g_gl.GenTextures && g_gl.DeleteTextures && g_gl.BindTexture && g_gl.TexImage2D && g_gl.GetIntegerv &&
+                  g_gl.GenFramebuffers && g_gl.DeleteFramebuffers && g_gl.BindFramebuffer &&
+                  g_gl.FramebufferTexture2D && g_gl.ReadPixels && g_gl.PixelStorei;
+    return g_gl.loaded;
+}
+
+constexpr std::int64_t kFormats[] = {GL_SRGB8_ALPHA8, GL_RGBA8, GL_DEPTH_COMPONENT24};
+constexpr std::uint32_t kImagesPerSwapchain = 3;
+
+struct Swapchain {
+    bool live = false;
+    std::int64_t format = 0;
+    std::uint32_t width = 0, height = 0;
+    std::vector<GLuint> textures;
+    std::uint32_t next = 0;  // the image the next acquire gives
+    std::deque<std::uint32_t> acquired;  // in acquire order; the first is the one to wait on
+    bool waited = false;  // the first acquired image was waited on
+    int released = -1;  // the last released image, what xrEndFrame shows
+};
+std::deque<Swapchain> g_swapchains;  // addresses stay put
+
+Swapchain* swapchain_of(XrSwapchain s) {
+    for (Swapchain& c : g_swapchains)
+        if (reinterpret_cast<XrSwapchain>(&c) == s && c.live) return &c;
+    return nullptr;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL EnumerateSwapchainFormats(XrSession s, std::uint32_t capacity, std::uint32_t* count,
+                                                         std::int64_t* formats) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    return two_call(capacity, count, formats, std::size(kFormats),
+                    [](std::int64_t& f, std::size_t i) { f = kFormats[i]; });
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateSwapchain(XrSession s, const XrSwapchainCreateInfo* info, XrSwapchain* out) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || !out || info->type != XR_TYPE_SWAPCHAIN_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (std::find(std::begin(kFormats), std::end(kFormats), info->format) == std::end(kFormats))
+        return XR_ERROR_SWAPCHAIN_FORMAT_UNSUPPORTED;
+    if (info->width == 0 || info->height == 0 || info->width > config().max_swapchain_width ||
+        info->height > config().max_swapchain_height || info->faceCount != 1 || info->arraySize != 1 ||
+        info->mipCount != 1 || info->sampleCount != 1)
+        return XR_ERROR_VALIDATION_FAILURE;
+    if (!g_gl.loaded) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    Swapchain c;
+    c.live = true;
+    c.format = info->format;
+    c.width = info->width;
+    c.height = info->height;
+    c.textures.resize(kImagesPerSwapchain);
+    GLint bound = 0;
+    g_gl.GetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
+    g_gl.GenTextures(kImagesPerSwapchain, c.textures.data());
+    const bool depth = info->format == GL_DEPTH_COMPONENT24;
+    for (GLuint t : c.textures) {
+        g_gl.BindTexture(GL_TEXTURE_2D, t);
+        g_gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(info->format), static_cast<GLsizei>(info->width),
+                        static_cast<GLsizei>(info->height), 0, depth ? GL_DEPTH_COMPONENT : GL_RGBA,
+                        depth ? GL_UNSIGNED_INT : GL_UNSIGNED_BYTE, nullptr);
+    }
+    g_gl.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(bound));
+    g_swapchains.push_back(std::move(c));
+    *out = reinterpret_cast<XrSwapchain>(&g_swapchains.back());
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL DestroySwapchain(XrSwapchain s) {
+    Swapchain* c = swapchain_of(s);
+    if (!c) return XR_ERROR_HANDLE_INVALID;
+    if (g_gl.loaded) g_gl.DeleteTextures(static_cast<GLsizei>(c->textures.size()), c->textures.data());
+    c->live = false;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL EnumerateSwapchainImages(XrSwapchain s, std::uint32_t capacity, std::uint32_t* count,
+                                                        XrSwapchainImageBaseHeader* images) {
+    Swapchain* c = swapchain_of(s);
+    if (!c) return XR_ERROR_HANDLE_INVALID;
+    auto* gl = reinterpret_cast<XrSwapchainImageOpenGLKHR*>(images);
+    if (capacity && gl)
+        for (std::uint32_t i = 0; i < capacity && i < c->textures.size(); ++i)
+            if (gl[i].type != XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR) return XR_ERROR_VALIDATION_FAILURE;
+    return two_call(capacity, count, gl, c->textures.size(),
+                    [&](XrSwapchainImageOpenGLKHR& img, std::size_t i) { img.image = c->textures[i]; });
+}
+
+// The specification's order per image: acquire, wait, release; at most all images acquired.
+XRAPI_ATTR XrResult XRAPI_CALL AcquireSwapchainImage(XrSwapchain s, const XrSwapchainImageAcquireInfo* info,
+                                                     std::uint32_t* index) {
+    Swapchain* c = swapchain_of(s);
+    if (!c) return XR_ERROR_HANDLE_INVALID;
+    if ((info && info->type != XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO) || !index) return XR_ERROR_VALIDATION_FAILURE;
+    if (c->acquired.size() == c->textures.size()) return XR_ERROR_CALL_ORDER_INVALID;
+    *index = c->next;
+    c->acquired.push_back(c->next);
+    c->next = (c->next + 1) % c->textures.size();
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL WaitSwapchainImage(XrSwapchain s, const XrSwapchainImageWaitInfo* info) {
+    Swapchain* c = swapchain_of(s);
+    if (!c) return XR_ERROR_HANDLE_INVALID;
+    if (!info || info->type != XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (c->acquired.empty() || c->waited) return XR_ERROR_CALL_ORDER_INVALID;
+    c->waited = true;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL ReleaseSwapchainImage(XrSwapchain s, const XrSwapchainImageReleaseInfo* info) {
+    Swapchain* c = swapchain_of(s);
+    if (!c) return XR_ERROR_HANDLE_INVALID;
+    if (info && info->type != XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (c->acquired.empty() || !c->waited) return XR_ERROR_CALL_ORDER_INVALID;
+    c->released = static_cast<int>(c->acquired.front());
+    c->acquired.pop_front();
+    c->waited = false;
+    return XR_SUCCESS;
+}
+
+void reset_swapchains() { g_swapchains.clear(); }
+
+// What xrEndFrame shows of a projection layer: each view's released image read back into
+// `<dump_dir>/frame_<n>_view_<v>.rgba`: a line "W H\n", then W x H RGBA bytes, top row first
+// (OpenGL's rows are bottom first).
+void dump(const XrCompositionLayerProjection& layer, int frame) {
+    const char* dir = std::getenv("VERGENCE_XR_TEST_DUMP");
+    if (!dir || !*dir || !g_gl.loaded) return;
+    GLint read_fbo = 0;
+    g_gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
+    GLuint fbo = 0;
+    g_gl.GenFramebuffers(1, &fbo);
+    g_gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    for (std::uint32_t v = 0; v < layer.viewCount; ++v) {
+        const XrSwapchainSubImage& sub = layer.views[v].subImage;
+        const Swapchain* c = swapchain_of(sub.swapchain);
+        const auto w = sub.imageRect.extent.width, h = sub.imageRect.extent.height;
+        g_gl.FramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
+                                  c->textures[static_cast<std::size_t>(c->released)], 0);
+        std::vector<unsigned char> pixels(static_cast<std::size_t>(w) * h * 4);
+        g_gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+        g_gl.ReadPixels(sub.imageRect.offset.x, sub.imageRect.offset.y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+        std::ofstream out(std::string(dir) + "/frame_" + std::to_string(frame) + "_view_" + std::to_string(v) + ".rgba",
+                          std::ios::binary);
+        out << w << " " << h << "\n";
+        for (int row = h - 1; row >= 0; --row)
+            out.write(reinterpret_cast<const char*>(&pixels[static_cast<std::size_t>(row) * w * 4]), w * 4);
+    }
+    g_gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fbo));
+    g_gl.DeleteFramebuffers(1, &fbo);
+}
+
+// A projection layer as the specification's xrEndFrame checks it: its views, each a released
+// image of a live colour swapchain, inside the image.
+XrResult check_layer(const XrCompositionLayerBaseHeader* base) {
+    if (!base || base->type != XR_TYPE_COMPOSITION_LAYER_PROJECTION) return XR_ERROR_LAYER_INVALID;
+    const auto& layer = *reinterpret_cast<const XrCompositionLayerProjection*>(base);
+    if (!valid(layer.space)) return XR_ERROR_HANDLE_INVALID;
+    if (layer.viewCount != config().views.size() || !layer.views) return XR_ERROR_VALIDATION_FAILURE;
+    for (std::uint32_t v = 0; v < layer.viewCount; ++v) {
+        const XrCompositionLayerProjectionView& view = layer.views[v];
+        if (view.type != XR_TYPE_COMPOSITION_LAYER_PROJECTION_VIEW) return XR_ERROR_VALIDATION_FAILURE;
+        const Swapchain* c = swapchain_of(view.subImage.swapchain);
+        if (!c) return XR_ERROR_HANDLE_INVALID;
+        if (c->released < 0) return XR_ERROR_CALL_ORDER_INVALID;
+        const XrRect2Di& r = view.subImage.imageRect;
+        if (r.offset.x < 0 || r.offset.y < 0 || r.extent.width <= 0 || r.extent.height <= 0 ||
+            static_cast<std::uint32_t>(r.offset.x + r.extent.width) > c->width ||
+            static_cast<std::uint32_t>(r.offset.y + r.extent.height) > c->height)
+            return XR_ERROR_SWAPCHAIN_RECT_INVALID;
+    }
+    return XR_SUCCESS;
+}
+
 XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProcAddr(XrInstance instance, const char* name,
                                                    PFN_xrVoidFunction* function) {
     if (!name || !function) return XR_ERROR_VALIDATION_FAILURE;
@@ -671,6 +897,13 @@ XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProcAddr(XrInstance instance, const ch
     if (n == "xrDestroySpace") return give(&DestroySpace);
     if (n == "xrLocateViews") return give(&LocateViews);
     if (n == "xrLocateSpace") return give(&LocateSpace);
+    if (n == "xrEnumerateSwapchainFormats") return give(&EnumerateSwapchainFormats);
+    if (n == "xrCreateSwapchain") return give(&CreateSwapchain);
+    if (n == "xrDestroySwapchain") return give(&DestroySwapchain);
+    if (n == "xrEnumerateSwapchainImages") return give(&EnumerateSwapchainImages);
+    if (n == "xrAcquireSwapchainImage") return give(&AcquireSwapchainImage);
+    if (n == "xrWaitSwapchainImage") return give(&WaitSwapchainImage);
+    if (n == "xrReleaseSwapchainImage") return give(&ReleaseSwapchainImage);
     // Extension functions: only with their extension enabled (specification, xrGetInstanceProcAddr).
     if (n == "xrGetOpenGLGraphicsRequirementsKHR" && enabled("XR_KHR_opengl_enable"))
         return give(&GetOpenGLGraphicsRequirements);
