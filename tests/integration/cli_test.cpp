@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <ostream>
 #include <regex>
 #include <tuple>
@@ -358,6 +360,13 @@ TEST(Cli, DevicesPickedByKindAreWaitedFor) {
 // hid-decode gives). umockdev emulates the node (a character device of class hidraw in its
 // sysfs); permissions are taken away from it, and from root by dropping the capabilities that
 // pass over them.
+// umockdev-run preloads its library ahead of everything: an AddressSanitizer build (the asan
+// preset) must not insist on coming first then. Other builds ignore the variable.
+std::map<std::string, std::string> asan_under_preload() {
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    return {{"ASAN_OPTIONS", std::string(asan && *asan ? std::string(asan) + ":" : "") + "verify_asan_link_order=0"}};
+}
+
 TEST(Cli, ANodeWithoutPermissionNamesTheUdevRule) {
     if (run_process({"sh", "-c", "command -v umockdev-run && command -v setpriv"}).exit_code != 0)
         GTEST_SKIP() << "needs umockdev-run (umockdev) and setpriv (util-linux)";
@@ -370,7 +379,8 @@ TEST(Cli, ANodeWithoutPermissionNamesTheUdevRule) {
         run_process({"umockdev-run", "-d", dir + "/hidraw.umockdev", "--", "sh", "-c",
                      "chmod 000 \"$(readlink \"$UMOCKDEV_DIR/dev/hidraw0\")\" && exec " + drop + "\"$0\" \"$@\"",
                      vergence_binary(), "demo", "--controller", "hid:/dev/hidraw0", "--headless", "--no-render",
-                     "--frames", "1", "--out", dir + "/out"});
+                     "--frames", "1", "--out", dir + "/out"},
+                    asan_under_preload());
     EXPECT_EQ(r.exit_code, 2) << r.err;
     ASSERT_EQ(lines(r.err).size(), 1u) << r.err;
     EXPECT_NE(r.err.find("--controller /dev/hidraw0: permission denied; install the udev rule"), std::string::npos)
