@@ -281,6 +281,11 @@ Status Session::begin_frame() {
 
 std::size_t Session::view_count() const { return impl_->chains.size(); }
 
+std::pair<int, int> Session::view_size(std::size_t view) const {
+    if (view >= impl_->chains.size()) return {0, 0};
+    return {impl_->chains[view].width, impl_->chains[view].height};
+}
+
 Result<Session::Image> Session::acquire(std::size_t view) {
     if (view >= impl_->chains.size()) return Error{"no view " + std::to_string(view)};
     Impl::Chain& c = impl_->chains[view];

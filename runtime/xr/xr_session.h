@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/quaternion.hpp>
@@ -61,6 +62,8 @@ public:
     Result<Image> acquire(std::size_t view);
     Status release(std::size_t view);
     std::size_t view_count() const;
+    // View `view`'s swapchain size (the runtime's recommended), width and height.
+    std::pair<int, int> view_size(std::size_t view) const;
     // Ends the frame: with every view's image released this frame, one projection layer of
     // them with the frame's views; otherwise no layer (shouldRender false, or nothing drawn).
     Status end_frame(const Frame& frame);
