@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -90,30 +91,35 @@ void QuietLoader::restore() {
 }
 
 Result<std::vector<std::string>> instance_extensions() {
-    std::uint32_t n = 0;
-    if (XrResult r =
-            [&] {
-                const QuietLoader quiet;
-                return xrEnumerateInstanceExtensionProperties(nullptr, 0, &n, nullptr);
-            }();
-        XR_FAILED(r))
-        return xr_error("xrEnumerateInstanceExtensionProperties", r);
-    std::vector<XrExtensionProperties> ext(n, typed<XrExtensionProperties>(XR_TYPE_EXTENSION_PROPERTIES));
-    if (XrResult r = xrEnumerateInstanceExtensionProperties(nullptr, n, &n, ext.data()); XR_FAILED(r))
-        return xr_error("xrEnumerateInstanceExtensionProperties", r);
-    ext.resize(n);
+    // The loader finds and loads the runtime here.
+    auto ext = enumerate(
+        "xrEnumerateInstanceExtensionProperties",
+        [](std::uint32_t capacity, std::uint32_t* count, XrExtensionProperties* props) {
+            const QuietLoader quiet;
+            return xrEnumerateInstanceExtensionProperties(nullptr, capacity, count, props);
+        },
+        typed<XrExtensionProperties>(XR_TYPE_EXTENSION_PROPERTIES));
+    if (!ext) return ext.error();
     std::vector<std::string> names;
-    for (const auto& e : ext) names.emplace_back(e.extensionName);
+    for (const auto& e : *ext) names.emplace_back(e.extensionName);
     return names;
 }
 
+std::string enum_name(std::string_view full, std::string_view prefix) {
+    std::string s(full.substr(full.rfind(prefix, 0) == 0 ? prefix.size() : 0));
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
 Result<Instance> Instance::create(const std::string& application_name, const std::vector<const char*>& extensions) {
-    auto offered = instance_extensions();
-    if (!offered) return offered.error();
-    for (const char* e : extensions)
-        if (std::find(offered->begin(), offered->end(), e) == offered->end())
-            return Error{std::string("the OpenXR runtime does not offer ") + e +
-                         ", which Vergence needs (vergence xr-info lists what it offers)"};
+    if (!extensions.empty()) {
+        auto offered = instance_extensions();
+        if (!offered) return offered.error();
+        for (const char* e : extensions)
+            if (std::find(offered->begin(), offered->end(), e) == offered->end())
+                return Error{std::string("the OpenXR runtime does not offer ") + e +
+                             ", which Vergence needs (vergence xr-info lists what it offers)"};
+    }
     auto create = typed<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
     std::strncpy(create.applicationInfo.applicationName, application_name.c_str(), XR_MAX_APPLICATION_NAME_SIZE - 1);
     std::strncpy(create.applicationInfo.engineName, "Vergence", XR_MAX_ENGINE_NAME_SIZE - 1);

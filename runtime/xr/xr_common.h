@@ -2,7 +2,9 @@
 // a user reads, and quieting the loader's own log while it loads the runtime.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <openxr/openxr.h>
@@ -20,6 +22,9 @@ T typed(XrStructureType type) {
 }
 
 std::string result_name(XrResult r);
+// An enum value's reflected name as Vergence prints it: lower case, without the type's prefix
+// ("XR_SESSION_STATE_FOCUSED", "XR_SESSION_STATE_" -> "focused").
+std::string enum_name(std::string_view full, std::string_view prefix);
 // The error for a failed call: what failed, and what to do about it (no runtime: where the
 // loader looked; no headset: connect it).
 Error xr_error(const char* call, XrResult r);
@@ -39,8 +44,22 @@ private:
     int saved_ = -1;
 };
 
-// An instance of the active runtime with these extensions (each must be offered), for
-// `application_name`; destroyed with the object.
+// OpenXR's two-call idiom (specification 2.11, "Buffer Size Parameters"): the count first,
+// then that many elements. `call(capacity, count, data)` is the enumeration with its other
+// arguments bound; elements start as `blank` (typed structs need their type set). `name` is
+// the function's, for the error.
+template <class T, class Call>
+Result<std::vector<T>> enumerate(const char* name, Call call, const T& blank = T{}) {
+    std::uint32_t n = 0;
+    if (XrResult r = call(0u, &n, static_cast<T*>(nullptr)); XR_FAILED(r)) return xr_error(name, r);
+    std::vector<T> items(n, blank);
+    if (XrResult r = call(n, &n, items.data()); XR_FAILED(r)) return xr_error(name, r);
+    items.resize(n);
+    return items;
+}
+
+// An instance of the active runtime with these extensions (each must be offered: with any,
+// the runtime's list is asked for first), for `application_name`; destroyed with the object.
 class Instance {
 public:
     static Result<Instance> create(const std::string& application_name, const std::vector<const char*>& extensions);

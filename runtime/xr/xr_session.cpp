@@ -3,7 +3,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cctype>
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
@@ -22,10 +21,9 @@
 namespace vergence::runtime::xr {
 
 std::string session_state_name(int state) {
-    std::string s;
     switch (static_cast<XrSessionState>(state)) {
 #define VERGENCE_XR_STATE(name, value) \
-    case name: s = #name; break;
+    case name: return enum_name(#name, "XR_SESSION_STATE_");
         // The reflection macro expands to the case labels, which clang-format cannot see.
         // clang-format off
         XR_LIST_ENUM_XrSessionState(VERGENCE_XR_STATE)
@@ -33,9 +31,6 @@ std::string session_state_name(int state) {
         default: return "state_" + std::to_string(state);
         // clang-format on
     }
-    s = s.substr(std::string("XR_SESSION_STATE_").size());
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
 }
 
 struct Session::Impl {
@@ -70,13 +65,12 @@ struct Session::Impl {
     // A colour swapchain per view at its recommended size, sRGB: the runtime reads the bytes as
     // sRGB-encoded, which Vergence's composed frames are.
     Status make_swapchains(const std::vector<XrViewConfigurationView>& configs) {
-        std::uint32_t n = 0;
-        if (XrResult r = xrEnumerateSwapchainFormats(session, 0, &n, nullptr); XR_FAILED(r))
-            return xr_error("xrEnumerateSwapchainFormats", r);
-        std::vector<std::int64_t> formats(n);
-        if (XrResult r = xrEnumerateSwapchainFormats(session, n, &n, formats.data()); XR_FAILED(r))
-            return xr_error("xrEnumerateSwapchainFormats", r);
-        if (std::find(formats.begin(), formats.begin() + n, GL_SRGB8_ALPHA8) == formats.begin() + n)
+        auto formats = enumerate<std::int64_t>("xrEnumerateSwapchainFormats",
+                                               [this](std::uint32_t capacity, std::uint32_t* count, std::int64_t* f) {
+                                                   return xrEnumerateSwapchainFormats(session, capacity, count, f);
+                                               });
+        if (!formats) return formats.error();
+        if (std::find(formats->begin(), formats->end(), GL_SRGB8_ALPHA8) == formats->end())
             return Error{"the OpenXR runtime offers no GL_SRGB8_ALPHA8 swapchain, which Vergence's sRGB frames need"};
         for (const XrViewConfigurationView& v : configs) {
             auto info = typed<XrSwapchainCreateInfo>(XR_TYPE_SWAPCHAIN_CREATE_INFO);
@@ -93,16 +87,15 @@ struct Session::Impl {
                 return xr_error("xrCreateSwapchain", r);
             chains.push_back(c);
             Chain& made = chains.back();
-            std::uint32_t images = 0;
-            if (XrResult r = xrEnumerateSwapchainImages(made.swapchain, 0, &images, nullptr); XR_FAILED(r))
-                return xr_error("xrEnumerateSwapchainImages", r);
-            std::vector<XrSwapchainImageOpenGLKHR> gl(
-                images, typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
-            if (XrResult r = xrEnumerateSwapchainImages(made.swapchain, images, &images,
-                                                        reinterpret_cast<XrSwapchainImageBaseHeader*>(gl.data()));
-                XR_FAILED(r))
-                return xr_error("xrEnumerateSwapchainImages", r);
-            for (std::uint32_t i = 0; i < images; ++i) made.textures.push_back(gl[i].image);
+            auto images = enumerate(
+                "xrEnumerateSwapchainImages",
+                [&made](std::uint32_t capacity, std::uint32_t* count, XrSwapchainImageOpenGLKHR* gl) {
+                    return xrEnumerateSwapchainImages(made.swapchain, capacity, count,
+                                                      reinterpret_cast<XrSwapchainImageBaseHeader*>(gl));
+                },
+                typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
+            if (!images) return images.error();
+            for (const auto& image : *images) made.textures.push_back(image.image);
         }
         return {};
     }
@@ -162,32 +155,29 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
     if (XrResult r = xrCreateReferenceSpace(impl->session, &space, &impl->local); XR_FAILED(r))
         return xr_error("xrCreateReferenceSpace", r);
 
-    std::uint32_t n = 0;
-    if (XrResult r = xrEnumerateEnvironmentBlendModes(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0,
-                                                      &n, nullptr);
-        XR_FAILED(r))
-        return xr_error("xrEnumerateEnvironmentBlendModes", r);
-    std::vector<XrEnvironmentBlendMode> modes(n);
-    if (XrResult r = xrEnumerateEnvironmentBlendModes(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, n,
-                                                      &n, modes.data());
-        XR_FAILED(r))
-        return xr_error("xrEnumerateEnvironmentBlendModes", r);
+    const XrSystemId system = impl->system;
+    auto modes = enumerate<XrEnvironmentBlendMode>(
+        "xrEnumerateEnvironmentBlendModes",
+        [&](std::uint32_t capacity, std::uint32_t* count, XrEnvironmentBlendMode* m) {
+            return xrEnumerateEnvironmentBlendModes(inst, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, capacity,
+                                                    count, m);
+        });
+    if (!modes) return modes.error();
     // Opaque where the runtime offers it (a headset that hides the world), else its first.
-    if (n == 0) return Error{"the OpenXR runtime offers no environment blend mode"};
-    impl->blend = std::find(modes.begin(), modes.begin() + n, XR_ENVIRONMENT_BLEND_MODE_OPAQUE) != modes.begin() + n
+    if (modes->empty()) return Error{"the OpenXR runtime offers no environment blend mode"};
+    impl->blend = std::find(modes->begin(), modes->end(), XR_ENVIRONMENT_BLEND_MODE_OPAQUE) != modes->end()
                       ? XR_ENVIRONMENT_BLEND_MODE_OPAQUE
-                      : modes.front();
-    if (XrResult r = xrEnumerateViewConfigurationViews(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, 0,
-                                                       &impl->view_count, nullptr);
-        XR_FAILED(r))
-        return xr_error("xrEnumerateViewConfigurationViews", r);
-    std::vector<XrViewConfigurationView> configs(impl->view_count,
-                                                 typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
-    if (XrResult r = xrEnumerateViewConfigurationViews(inst, impl->system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO,
-                                                       impl->view_count, &impl->view_count, configs.data());
-        XR_FAILED(r))
-        return xr_error("xrEnumerateViewConfigurationViews", r);
-    if (Status st = impl->make_swapchains(configs); !st) return st.error();
+                      : modes->front();
+    auto configs = enumerate(
+        "xrEnumerateViewConfigurationViews",
+        [&](std::uint32_t capacity, std::uint32_t* count, XrViewConfigurationView* v) {
+            return xrEnumerateViewConfigurationViews(inst, system, XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO, capacity,
+                                                     count, v);
+        },
+        typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
+    if (!configs) return configs.error();
+    impl->view_count = static_cast<std::uint32_t>(configs->size());
+    if (Status st = impl->make_swapchains(*configs); !st) return st.error();
     return std::unique_ptr<Session>(new Session(std::move(impl)));
 }
 

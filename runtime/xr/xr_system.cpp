@@ -1,8 +1,6 @@
 #include "runtime/xr/xr_system.h"
 
 #include <algorithm>
-#include <cctype>
-#include <string_view>
 
 #include <openxr/openxr.h>
 #include <openxr/openxr_reflection.h>
@@ -12,19 +10,12 @@
 namespace vergence::runtime {
 namespace {
 
-// An enum's name the way xr-info prints it: lower case, without the type's prefix.
-std::string short_name(std::string_view full, std::string_view prefix) {
-    std::string s(full.substr(full.rfind(prefix, 0) == 0 ? prefix.size() : 0));
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
 std::string view_configuration_name(XrViewConfigurationType t) {
     // The reflection macro expands to the case labels, which clang-format cannot see.
     // clang-format off
     switch (t) {
 #define VERGENCE_XR_VIEW(name, value) \
-    case name: return short_name(#name, "XR_VIEW_CONFIGURATION_TYPE_");
+    case name: return xr::enum_name(#name, "XR_VIEW_CONFIGURATION_TYPE_");
         XR_LIST_ENUM_XrViewConfigurationType(VERGENCE_XR_VIEW)
 #undef VERGENCE_XR_VIEW
         default: return "view_configuration_" + std::to_string(static_cast<int>(t));
@@ -37,7 +28,7 @@ std::string blend_mode_name(XrEnvironmentBlendMode m) {
     // clang-format off
     switch (m) {
 #define VERGENCE_XR_BLEND(name, value) \
-    case name: return short_name(#name, "XR_ENVIRONMENT_BLEND_MODE_");
+    case name: return xr::enum_name(#name, "XR_ENVIRONMENT_BLEND_MODE_");
         XR_LIST_ENUM_XrEnvironmentBlendMode(VERGENCE_XR_BLEND)
 #undef VERGENCE_XR_BLEND
         default: return "blend_mode_" + std::to_string(static_cast<int>(m));
@@ -60,7 +51,6 @@ Result<XrSystemInfo> query_xr_system() {
     auto created = xr::Instance::create("vergence xr-info", {});
     if (!created) return created.error();
     const xr::Instance instance = std::move(*created);
-    std::uint32_t n = 0;
     auto props = xr::typed<XrInstanceProperties>(XR_TYPE_INSTANCE_PROPERTIES);
     if (XrResult r = xrGetInstanceProperties(instance.get(), &props); XR_FAILED(r))
         return xr::xr_error("xrGetInstanceProperties", r);
@@ -82,36 +72,37 @@ Result<XrSystemInfo> query_xr_system() {
     info.orientation_tracking = sp.trackingProperties.orientationTracking == XR_TRUE;
     info.position_tracking = sp.trackingProperties.positionTracking == XR_TRUE;
 
-    if (XrResult r = xrEnumerateViewConfigurations(instance.get(), system, 0, &n, nullptr); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateViewConfigurations", r);
-    std::vector<XrViewConfigurationType> types(n);
-    if (XrResult r = xrEnumerateViewConfigurations(instance.get(), system, n, &n, types.data()); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateViewConfigurations", r);
-    types.resize(n);
-    if (types.empty()) return Error{"the OpenXR runtime offers no view configuration for its head-mounted display"};
+    const XrInstance inst = instance.get();
+    auto types = xr::enumerate<XrViewConfigurationType>(
+        "xrEnumerateViewConfigurations", [&](std::uint32_t capacity, std::uint32_t* count, XrViewConfigurationType* t) {
+            return xrEnumerateViewConfigurations(inst, system, capacity, count, t);
+        });
+    if (!types) return types.error();
+    if (types->empty()) return Error{"the OpenXR runtime offers no view configuration for its head-mounted display"};
     const XrViewConfigurationType type =
-        std::find(types.begin(), types.end(), XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO) != types.end()
+        std::find(types->begin(), types->end(), XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO) != types->end()
             ? XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO
-            : types.front();
+            : types->front();
     info.view_configuration = view_configuration_name(type);
 
-    if (XrResult r = xrEnumerateViewConfigurationViews(instance.get(), system, type, 0, &n, nullptr); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateViewConfigurationViews", r);
-    std::vector<XrViewConfigurationView> views(n, xr::typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
-    if (XrResult r = xrEnumerateViewConfigurationViews(instance.get(), system, type, n, &n, views.data()); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateViewConfigurationViews", r);
-    views.resize(n);
-    for (const auto& v : views)
+    auto views = xr::enumerate(
+        "xrEnumerateViewConfigurationViews",
+        [&](std::uint32_t capacity, std::uint32_t* count, XrViewConfigurationView* v) {
+            return xrEnumerateViewConfigurationViews(inst, system, type, capacity, count, v);
+        },
+        xr::typed<XrViewConfigurationView>(XR_TYPE_VIEW_CONFIGURATION_VIEW));
+    if (!views) return views.error();
+    for (const auto& v : *views)
         info.views.push_back({v.recommendedImageRectWidth, v.recommendedImageRectHeight, v.maxImageRectWidth,
                               v.maxImageRectHeight, v.recommendedSwapchainSampleCount, v.maxSwapchainSampleCount});
 
-    if (XrResult r = xrEnumerateEnvironmentBlendModes(instance.get(), system, type, 0, &n, nullptr); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateEnvironmentBlendModes", r);
-    std::vector<XrEnvironmentBlendMode> modes(n);
-    if (XrResult r = xrEnumerateEnvironmentBlendModes(instance.get(), system, type, n, &n, modes.data()); XR_FAILED(r))
-        return xr::xr_error("xrEnumerateEnvironmentBlendModes", r);
-    modes.resize(n);
-    for (XrEnvironmentBlendMode m : modes) info.blend_modes.push_back(blend_mode_name(m));
+    auto modes = xr::enumerate<XrEnvironmentBlendMode>(
+        "xrEnumerateEnvironmentBlendModes",
+        [&](std::uint32_t capacity, std::uint32_t* count, XrEnvironmentBlendMode* m) {
+            return xrEnumerateEnvironmentBlendModes(inst, system, type, capacity, count, m);
+        });
+    if (!modes) return modes.error();
+    for (XrEnvironmentBlendMode m : *modes) info.blend_modes.push_back(blend_mode_name(m));
     return info;
 }
 
