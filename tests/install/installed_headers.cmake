@@ -24,21 +24,6 @@ if(bad)
   message(FATAL_ERROR "installed headers include headers that are not installed:${bad}")
 endif()
 
-file(REMOVE_RECURSE ${WORK_DIR})
-set(launcher "")
-if(LAUNCHER)
-  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_LIST_DIR}/headers -B ${WORK_DIR} -G ${GENERATOR}
-                        -DCMAKE_CXX_COMPILER=${CXX} ${launcher} "-DCMAKE_CXX_FLAGS=${FLAGS}"
-                        "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
-                        -DCMAKE_PREFIX_PATH=${PREFIX} -DVERGENCE_PREFIX=${PREFIX}
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the header project against ${PREFIX} failed (${rc})")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR} -j2 RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "an installed header does not compile on its own, or the consumer does "
-                      "not link (the compiler's message is above)")
-endif()
+build_consumer(${CMAKE_CURRENT_LIST_DIR}/headers "the header project"
+               "an installed header does not compile on its own, or the consumer does not link"
+               -DVERGENCE_PREFIX=${PREFIX})
