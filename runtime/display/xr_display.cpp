@@ -22,6 +22,7 @@ Result<std::unique_ptr<XrDisplay>> XrDisplay::create(const XrDisplayOptions& opt
 }
 
 XrDisplay::~XrDisplay() {
+    if (!compose_fbos_.empty()) glDeleteFramebuffers(static_cast<GLsizei>(compose_fbos_.size()), compose_fbos_.data());
     session_.reset();  // its swapchain textures live in the context
     scratch_.reset();
     targets_.clear();
@@ -34,7 +35,6 @@ std::string XrDisplay::description() const {
 
 // Events first: a READY session is begun there; then the runtime's next frame.
 std::optional<Time> XrDisplay::wait_frame() {
-    composed_ = false;
     for (int polls = 0; polls < 1000 && !session_->over() && !error_; ++polls) {
         fail(session_->poll_events());
         if (session_->running()) break;
@@ -83,17 +83,17 @@ void XrDisplay::compose() {
             fail(image.error());
             return;
         }
-        GLuint fbo = 0;
-        glGenFramebuffers(1, &fbo);
+        // One framebuffer per view, made once; this frame's image attached to it.
+        if (compose_fbos_.size() <= i) compose_fbos_.resize(i + 1, 0);
+        if (compose_fbos_[i] == 0) glGenFramebuffers(1, &compose_fbos_[i]);
+        const GLuint fbo = compose_fbos_[i];
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, image->texture, 0);
         glDisable(GL_FRAMEBUFFER_SRGB);  // the compositor writes the encoded bytes itself
         compositor_->compose(stereo::OutputMode::left, views_[i].target, nullptr, fbo, {image->width, image->height});
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteFramebuffers(1, &fbo);
         fail(session_->release(i));
     }
-    composed_ = true;
 }
 
 void XrDisplay::finish() { glFinish(); }

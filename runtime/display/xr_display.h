@@ -61,10 +61,10 @@ private:
     XrDisplayOptions options_;
     std::vector<std::unique_ptr<RenderTarget>> targets_;  // each eye's, linear with depth
     std::unique_ptr<RenderTarget> scratch_;  // view_image's sRGB copy
+    std::vector<GLuint> compose_fbos_;  // per view: the acquired swapchain image is attached
     std::vector<View> views_;
     Image view_image_;
     xr::Frame frame_;
-    bool composed_ = false;
     std::optional<Error> error_;
 };
 
