@@ -39,7 +39,7 @@ constexpr std::int64_t kDefaultHeadlessFrames = 180;
 
 // The physical set-up: a screen W x H at distance D; by default 0.6 m wide with the eye
 // images' aspect, 0.65 m away.
-std::array<double, 3> demo_screen(const RunOptions& o) {
+std::array<double, 3> run_screen(const RunOptions& o) {
     std::array<double, 3> screen = o.screen.value_or(
         std::array<double, 3>{kDefaultScreen[0], kDefaultScreen[0] * o.size.height / o.size.width, kDefaultScreen[2]});
     if (o.screen &&
@@ -51,7 +51,7 @@ std::array<double, 3> demo_screen(const RunOptions& o) {
     return screen;
 }
 
-stereo::StereoRig demo_rig(const RunOptions& o, const std::array<double, 3>& screen) {
+stereo::StereoRig run_rig(const RunOptions& o, const std::array<double, 3>& screen) {
     auto rig = stereo::StereoRig::for_screen(stereo::centred_screen(screen[0], screen[1]));
     rig.set_ipd(o.ipd_mm / 1000.0);
     rig.set_convergence(o.convergence_m);
@@ -119,7 +119,7 @@ struct RunClocks {
     Clock& timeline;
 };
 
-// The run's devices (the hub, its sources, the proxies the demo reads); a replay's warnings
+// The run's devices (the hub, its sources, the proxies the application reads); a replay's warnings
 // said, and its frame count made the session's length at this rate (`frames`).
 Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epoch, double screen_distance_m,
                                 bool window, std::int64_t& frames) {
@@ -309,8 +309,8 @@ int run_application(Application& app, const RunOptions& o) {
     Result<bool> in_window = choose_window(o);
     if (!in_window) return fail(in_window.error().message);
     const bool window = *in_window;
-    const std::array<double, 3> screen = demo_screen(o);
-    stereo::StereoRig rig = demo_rig(o, screen);
+    const std::array<double, 3> screen = run_screen(o);
+    stereo::StereoRig rig = run_rig(o, screen);
     std::int64_t frames = o.frames >= 0 ? o.frames : (window ? 0 : kDefaultHeadlessFrames);
     if (!window && frames == 0 && o.replay_dir.empty()) return fail("--frames 0 (until closed) needs a window");
 

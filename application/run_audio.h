@@ -1,4 +1,4 @@
-// demo --audio: the scene's sounds, heard from the centre eye, mixed in step with the frames
+// --audio: the scene's sounds, heard from the centre eye, mixed in step with the frames
 // (OpenAL Soft's loopback device) and streamed into a WAV file as they are mixed.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The devices a demo run uses, behind one DeviceHub: the head tracker (simulated, or a
+// The devices a run uses, behind one DeviceHub: the head tracker (simulated, or a
 // recorded session's head stream), an optional simulated controller and hand, or every device of a
 // recorded session when replaying; and, when recording, the recorder that taps them all.
 #pragma once
