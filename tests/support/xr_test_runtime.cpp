@@ -14,7 +14,31 @@
 //    "display_period_ns": 11111111, "time_offset_ns": 1000000000000,
 //    "fov": [[left, right, up, down], [...]] (radians, per view), "ipd_m": 0.064,
 //    "head": {"position": [x, y, z], "orientation": [x, y, z, w]} (in LOCAL space),
-//    "exit_after_frames": -1, "loss_after_frames": -1}
+//    "exit_after_frames": -1, "loss_after_frames": -1,
+//    "stage_offset": {"position": [x, y, z], "orientation": [x, y, z, w]} (STAGE's origin in LOCAL;
+//                    identity by default),
+//    "head_motion": {"velocity_m_s": [vx, vy, vz], "yaw_rate_rad_s": r} (none by default),
+//    "interaction_profile": "/interaction_profiles/khr/simple_controller" (what the controllers are),
+//    "hands": {"left": {"grip": {"position": [x, y, z], "orientation": [x, y, z, w]},
+//                       "aim": {...} (the grip by default), "velocity_m_s": [vx, vy, vz]},
+//              "right": {...}} (in LOCAL; grips at (-0.2, -0.3, -0.4) and (0.2, -0.3, -0.4)),
+//    "inputs": [{"path": "/user/hand/right/input/trigger/value", "value": 0.8,
+//                "from_frame": 10, "to_frame": 40},
+//               {"path": "/user/hand/left/input/thumbstick", "x": 0.5, "y": -0.5, ...}, ...],
+//    "haptics_log": "file"}
+//
+// Motion is a pure function of XrTime, so runs repeat: at time t the head is "head" moved by
+// head_motion's velocity * (t - t0) and then yawed about LOCAL +y by yaw_rate * (t - t0), and
+// each hand's grip and aim are moved by its velocity * (t - t0); t0 is the first frame's
+// predicted display time. Frame n is the one whose xrWaitFrame was the n-th call (from 0); an
+// xrSyncActions after it sees the inputs whose [from_frame, to_frame) holds n (to_frame open by
+// default); anything not listed reads 0 or false. A listed value is a number or a boolean; a
+// 2D parent (thumbstick, trackpad) takes "x" and "y". Each xrApplyHapticFeedback appends
+// {"frame", "subaction", "binding", "duration_ns", "frequency", "amplitude"} to haptics_log as a
+// line of JSON, each xrStopHapticFeedback {"frame", "subaction", "stop": true}, one line per
+// bound output. An input path the profile lacks, an unknown profile or a value of the wrong
+// type in the keys from stage_offset on fails xrCreateInstance with XR_ERROR_RUNTIME_FAILURE
+// and says why on stderr.
 //
 // What it implements so far: negotiation, instance creation and properties, the system and its
 // view configuration, blend modes; XR_KHR_opengl_enable's graphics requirements and a session
@@ -23,17 +47,35 @@
 // display time is the previous one's plus the period, XrTime being CLOCK_MONOTONIC plus an
 // offset), XR_KHR_convert_timespec_time, swapchains of GL textures made in the application's
 // context (through the EGL binding's getProcAddress), and frames with a projection layer,
-// whose views' images it reads back into files when VERGENCE_XR_TEST_DUMP names a folder. Any
-// other function is XR_ERROR_FUNCTION_UNSUPPORTED.
+// whose views' images it reads back into files when VERGENCE_XR_TEST_DUMP names a folder; and
+// the input system of the specification's chapter 11 (paths, action sets and actions, suggested
+// bindings for the core profiles of 6.4, attachment, xrSyncActions and the action states, pose
+// action spaces, haptics). Any other function is XR_ERROR_FUNCTION_UNSUPPORTED.
+//
+// Input, where the specification leaves the choice to the runtime: the configured profile is
+// chosen, and XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED queued, by the first xrSyncActions
+// after xrAttachSessionActionSets in a running session (11.4: "Interaction profile selection
+// changes must only happen when xrSyncActions is called"; Monado's oxr_action.c queues it from
+// xrSyncActions too), and only if the application suggested bindings for that profile. A
+// scalar read as a boolean turns on above 0.7 and off below 0.3 (11.4 asks for a threshold and
+// "should" hysteresis). A state's lastChangeTime is the predicted display time of the frame
+// whose sync saw it change or become active. A pose action's source is its first suggested
+// binding among the hands asked for. A binding on a hand the action's subaction paths leave out
+// is not used.
 #include <time.h>
 
 #include <algorithm>
 #include <array>
+#include <climits>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +123,100 @@ struct View {
     std::uint32_t recommended_samples = 1, max_samples = 1;
 };
 
+// The core interaction profiles a hand-held controller can be (specification 6.4, "Interaction
+// Profile Paths"), each with its component subpaths: those on both hands, then those on one.
+struct Profile {
+    const char* path;
+    std::vector<std::string> both, left_only, right_only;
+};
+
+const std::vector<Profile>& profiles() {
+    static const std::vector<Profile> kProfiles = {
+        {"/interaction_profiles/khr/simple_controller",
+         {"/input/select/click", "/input/menu/click", "/input/grip/pose", "/input/aim/pose", "/output/haptic"},
+         {},
+         {}},
+        {"/interaction_profiles/htc/vive_controller",
+         {"/input/system/click", "/input/squeeze/click", "/input/menu/click", "/input/trigger/click",
+          "/input/trigger/value", "/input/trackpad/x", "/input/trackpad/y", "/input/trackpad/click",
+          "/input/trackpad/touch", "/input/grip/pose", "/input/aim/pose", "/output/haptic"},
+         {},
+         {}},
+        {"/interaction_profiles/microsoft/motion_controller",
+         {"/input/menu/click", "/input/squeeze/click", "/input/trigger/value", "/input/thumbstick/x",
+          "/input/thumbstick/y", "/input/thumbstick/click", "/input/trackpad/x", "/input/trackpad/y",
+          "/input/trackpad/click", "/input/trackpad/touch", "/input/grip/pose", "/input/aim/pose", "/output/haptic"},
+         {},
+         {}},
+        {"/interaction_profiles/oculus/touch_controller",
+         {"/input/squeeze/value", "/input/trigger/value", "/input/trigger/touch", "/input/thumbstick/x",
+          "/input/thumbstick/y", "/input/thumbstick/click", "/input/thumbstick/touch", "/input/thumbrest/touch",
+          "/input/grip/pose", "/input/aim/pose", "/output/haptic"},
+         {"/input/x/click", "/input/x/touch", "/input/y/click", "/input/y/touch", "/input/menu/click"},
+         {"/input/a/click", "/input/a/touch", "/input/b/click", "/input/b/touch", "/input/system/click"}},
+        {"/interaction_profiles/valve/index_controller",
+         {"/input/system/click",  "/input/system/touch",     "/input/a/click",          "/input/a/touch",
+          "/input/b/click",       "/input/b/touch",          "/input/squeeze/value",    "/input/squeeze/force",
+          "/input/trigger/click", "/input/trigger/value",    "/input/trigger/touch",    "/input/thumbstick/x",
+          "/input/thumbstick/y",  "/input/thumbstick/click", "/input/thumbstick/touch", "/input/trackpad/x",
+          "/input/trackpad/y",    "/input/trackpad/force",   "/input/trackpad/touch",   "/input/grip/pose",
+          "/input/aim/pose",      "/output/haptic"},
+         {},
+         {}},
+    };
+    return kProfiles;
+}
+
+const Profile* find_profile(const std::string& path) {
+    for (const Profile& p : profiles())
+        if (path == p.path) return &p;
+    return nullptr;
+}
+
+// hand: 0 left, 1 right.
+bool has_component(const Profile& p, int hand, const std::string& sub) {
+    auto in = [&](const std::vector<std::string>& list) {
+        return std::find(list.begin(), list.end(), sub) != list.end();
+    };
+    return in(p.both) || in(hand == 0 ? p.left_only : p.right_only);
+}
+
+// A parent of components (".../input/trigger"), which a suggested binding may name (11.4).
+bool has_parent(const Profile& p, int hand, const std::string& sub) {
+    if (sub.rfind("/input/", 0) != 0) return false;
+    for (const auto* list : {&p.both, hand == 0 ? &p.left_only : &p.right_only})
+        for (const std::string& c : *list)
+            if (c.rfind(sub + "/", 0) == 0) return true;
+    return false;
+}
+
+constexpr const char* kHandPaths[2] = {"/user/hand/left", "/user/hand/right"};
+
+// Which hand a path is under (0 left, 1 right, -1 neither), and the rest of it in `sub`.
+int hand_of(const std::string& path, std::string& sub) {
+    for (int h = 0; h < 2; ++h) {
+        const std::string top = kHandPaths[h];
+        if (path.rfind(top + "/", 0) == 0) {
+            sub = path.substr(top.size());
+            return h;
+        }
+    }
+    return -1;
+}
+
+struct HandConfig {
+    XrPosef grip{{0, 0, 0, 1}, {0, 0, 0}}, aim{{0, 0, 0, 1}, {0, 0, 0}};
+    XrVector3f velocity_m_s{0, 0, 0};
+};
+
+// One entry of "inputs": a component's value, or a 2D parent's x and y, over [from, to) frames.
+struct ScriptedInput {
+    std::string path;
+    float value = 0, x = 0, y = 0;
+    bool two_d = false;
+    int from_frame = 0, to_frame = INT_MAX;
+};
+
 struct Config {
     std::string runtime_name = "Vergence test runtime";
     XrVersion runtime_version = XR_MAKE_VERSION(0, 1, 0);
@@ -100,7 +236,81 @@ struct Config {
     std::array<float, 3> head_position{0.0f, 1.6f, 0.0f};
     std::array<float, 4> head_orientation{0.0f, 0.0f, 0.0f, 1.0f};
     int exit_after_frames = -1, loss_after_frames = -1;
+    XrPosef stage_offset{{0, 0, 0, 1}, {0, 0, 0}};  // STAGE's origin in LOCAL
+    XrVector3f head_velocity_m_s{0, 0, 0};
+    double head_yaw_rate_rad_s = 0;
+    std::string interaction_profile = "/interaction_profiles/khr/simple_controller";
+    std::array<HandConfig, 2> hands{
+        HandConfig{{{0, 0, 0, 1}, {-0.2f, -0.3f, -0.4f}}, {{0, 0, 0, 1}, {-0.2f, -0.3f, -0.4f}}},
+        HandConfig{{{0, 0, 0, 1}, {0.2f, -0.3f, -0.4f}}, {{0, 0, 0, 1}, {0.2f, -0.3f, -0.4f}}}};
+    std::vector<ScriptedInput> inputs;
+    std::string haptics_log;
+    std::string error;  // what is wrong with the file; xrCreateInstance fails with it
 };
+
+XrPosef pose_from(const nlohmann::json& j, XrPosef p) {
+    if (j.contains("position")) {
+        const auto v = j["position"].get<std::array<float, 3>>();
+        p.position = {v[0], v[1], v[2]};
+    }
+    if (j.contains("orientation")) {
+        const auto q = j["orientation"].get<std::array<float, 4>>();
+        p.orientation = {q[0], q[1], q[2], q[3]};
+    }
+    return p;
+}
+
+XrVector3f vector_from(const nlohmann::json& j) {
+    const auto v = j.get<std::array<float, 3>>();
+    return {v[0], v[1], v[2]};
+}
+
+// The input part of the file: the profile, the hands, the scripted inputs; an empty string, or
+// what is wrong.
+std::string read_input_config(const nlohmann::json& j, Config& c) {
+    c.interaction_profile = j.value("interaction_profile", c.interaction_profile);
+    const Profile* profile = find_profile(c.interaction_profile);
+    if (!profile)
+        return "\"interaction_profile\": \"" + c.interaction_profile +
+               "\" is not a core profile of a hand-held controller (OpenXR 1.0, 6.4)";
+    if (j.contains("hands")) {
+        for (int h = 0; h < 2; ++h) {
+            const char* name = h == 0 ? "left" : "right";
+            if (!j["hands"].contains(name)) continue;
+            const auto& hand = j["hands"][name];
+            HandConfig& out = c.hands[static_cast<std::size_t>(h)];
+            if (hand.contains("grip")) out.aim = out.grip = pose_from(hand["grip"], out.grip);
+            if (hand.contains("aim")) out.aim = pose_from(hand["aim"], out.aim);
+            if (hand.contains("velocity_m_s")) out.velocity_m_s = vector_from(hand["velocity_m_s"]);
+        }
+    }
+    if (j.contains("inputs")) {
+        for (const auto& in : j["inputs"]) {
+            ScriptedInput s;
+            s.path = in.at("path").get<std::string>();
+            s.two_d = in.contains("x") || in.contains("y");
+            s.x = in.value("x", 0.0f);
+            s.y = in.value("y", 0.0f);
+            if (in.contains("value"))
+                s.value = in["value"].is_boolean() ? (in["value"].get<bool>() ? 1.0f : 0.0f) : in["value"].get<float>();
+            s.from_frame = in.value("from_frame", 0);
+            s.to_frame = in.value("to_frame", INT_MAX);
+            std::string sub;
+            const int hand = hand_of(s.path, sub);
+            const bool known =
+                hand >= 0 &&
+                (s.two_d ? has_component(*profile, hand, sub + "/x") && has_component(*profile, hand, sub + "/y")
+                         : has_component(*profile, hand, sub) && sub.rfind("/input/", 0) == 0 &&
+                               sub.find("/pose") == std::string::npos);
+            if (!known)
+                return "\"inputs\": \"" + s.path + "\" is not " + (s.two_d ? "a 2D input" : "a button or axis") +
+                       " of " + c.interaction_profile + " (OpenXR 1.0, 6.4 lists them)";
+            c.inputs.push_back(s);
+        }
+    }
+    c.haptics_log = j.value("haptics_log", c.haptics_log);
+    return {};
+}
 
 XrEnvironmentBlendMode blend_mode(const std::string& name) {
     if (name == "additive") return XR_ENVIRONMENT_BLEND_MODE_ADDITIVE;
@@ -161,10 +371,66 @@ const Config& config() {
         }
         c.exit_after_frames = j.value("exit_after_frames", -1);
         c.loss_after_frames = j.value("loss_after_frames", -1);
+        try {
+            if (j.contains("stage_offset")) c.stage_offset = pose_from(j["stage_offset"], c.stage_offset);
+            if (j.contains("head_motion")) {
+                const auto& m = j["head_motion"];
+                if (m.contains("velocity_m_s")) c.head_velocity_m_s = vector_from(m["velocity_m_s"]);
+                c.head_yaw_rate_rad_s = m.value("yaw_rate_rad_s", 0.0);
+            }
+            c.error = read_input_config(j, c);
+        } catch (const nlohmann::json::exception& e) {
+            c.error = e.what();
+        }
+        if (!c.error.empty()) c.error = std::string("VERGENCE_XR_TEST_CONFIG ") + path + ": " + c.error;
         return c;
     }();
     return loaded;
 }
+
+// How a bound input source reads into its action (specification 11.4, "Suggested Bindings").
+enum class Read {
+    kBool,  // a click or touch: 0 or 1
+    kThreshold,  // a scalar read as a boolean: pressed above a threshold, with hysteresis
+    kScalar,  // a value, force or axis
+    kVector,  // a 2D parent's x and y
+    kPose,
+    kHaptic,
+};
+
+// An action bound, for this session, to one input source or output of the current profile.
+struct Binding {
+    int hand;  // 0 left, 1 right
+    std::string sub;  // the source under the hand: "/input/trigger/value", "/input/thumbstick"
+    Read read;
+    bool pressed = false;  // kThreshold: the state the hysteresis holds
+};
+
+// An action's state for one set of hands, as of the last xrSyncActions.
+struct ActionState {
+    bool active = false, changed = false;
+    float value = 0;  // a boolean's 0 or 1, or a float
+    XrVector2f vector{0, 0};
+    XrTime last_change = 0;
+};
+
+struct ActionSet {
+    bool live = false;
+    std::string name, localized;
+    std::uint32_t priority = 0;
+    bool attached = false;  // immutable from then on (11.4, xrAttachSessionActionSets)
+};
+
+struct Action {
+    bool live = false;  // a destroyed action's state stays, for its spaces (11.3, xrDestroyAction)
+    ActionSet* set = nullptr;
+    std::string name, localized;
+    XrActionType type = XR_ACTION_TYPE_BOOLEAN_INPUT;
+    std::vector<XrPath> subactions;
+    std::vector<Binding> bindings;  // for the session, from its first xrSyncActions
+    std::array<ActionState, 4> states;  // by the hands asked for: 1 left, 2 right, 3 both; 0 none
+    unsigned synced_hands = 0;  // the hands the last xrSyncActions made active
+};
 
 // One instance at a time (the 1.0.20 loader allows no more); its handle is this object's address.
 struct Instance {
@@ -172,6 +438,10 @@ struct Instance {
     std::vector<std::string> enabled;
     bool graphics_requirements_asked = false;  // xrGetOpenGLGraphicsRequirementsKHR, before a session
     std::deque<XrEventDataBuffer> events;  // in the order they happened
+    std::vector<std::string> paths;  // XrPath n is paths[n - 1]
+    std::deque<ActionSet> action_sets;  // addresses stay put: they are the handles
+    std::deque<Action> actions;
+    std::map<XrPath, std::vector<std::pair<Action*, XrPath>>> suggested;  // by profile: action, binding
 };
 Instance g_instance;
 constexpr XrSystemId kSystemId = 1;
@@ -217,6 +487,10 @@ XRAPI_ATTR XrResult XRAPI_CALL EnumerateInstanceExtensionProperties(const char* 
 XRAPI_ATTR XrResult XRAPI_CALL CreateInstance(const XrInstanceCreateInfo* info, XrInstance* instance) {
     if (!info || !instance || info->type != XR_TYPE_INSTANCE_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
     if (config().fail_create_instance) return XR_ERROR_RUNTIME_FAILURE;
+    if (!config().error.empty()) {
+        std::fprintf(stderr, "%s; fix the file or unset the variable\n", config().error.c_str());
+        return XR_ERROR_RUNTIME_FAILURE;
+    }
     if (g_instance.live) return XR_ERROR_LIMIT_REACHED;
     std::vector<std::string> enabled;
     for (std::uint32_t i = 0; i < info->enabledExtensionCount; ++i) {
@@ -371,7 +645,12 @@ struct Session {
     bool synchronized = false;  // the states after READY were reached
     bool waited = false, begun = false;  // the frame in flight: xrWaitFrame, then xrBeginFrame
     XrTime predicted = 0;  // of the last xrWaitFrame
+    XrTime first_predicted = 0;  // of the first: t0, where motion starts
+    int frames_waited = 0;  // the frame an xrSyncActions sees is the last waited, frames_waited - 1
     int frames_ended = 0;
+    std::vector<ActionSet*> attached;  // by xrAttachSessionActionSets
+    bool profile_chosen = false;  // by the first xrSyncActions after it
+    XrPath profile = XR_NULL_PATH;  // both hands'; XR_NULL_PATH while nothing is bound
 };
 Session g_session;
 XrSession session_handle() { return reinterpret_cast<XrSession>(&g_session); }
@@ -439,9 +718,12 @@ XRAPI_ATTR XrResult XRAPI_CALL CreateSession(XrInstance instance, const XrSessio
     return XR_SUCCESS;
 }
 
+void unbind_actions();  // what a session's end takes from the actions (below)
+
 XRAPI_ATTR XrResult XRAPI_CALL DestroySession(XrSession s) {
     if (!valid(s)) return XR_ERROR_HANDLE_INVALID;
     g_session = {};
+    unbind_actions();
     return XR_SUCCESS;
 }
 
@@ -492,6 +774,7 @@ XRAPI_ATTR XrResult XRAPI_CALL WaitFrame(XrSession s, const XrFrameWaitInfo* inf
     // Virtual pacing: no wait; the first frame is shown two periods from now.
     const XrDuration period = config().display_period_ns;
     g_session.predicted = g_session.predicted == 0 ? monotonic_now() + 2 * period : g_session.predicted + period;
+    if (g_session.frames_waited++ == 0) g_session.first_predicted = g_session.predicted;
     g_session.waited = true;
     if (!g_session.synchronized && !g_session.exit_requested) {
         g_session.synchronized = true;
@@ -545,8 +828,12 @@ XRAPI_ATTR XrResult XRAPI_CALL EndFrame(XrSession s, const XrFrameEndInfo* info)
 }
 
 // ---- spaces and views ----
+// A reference space, or an action space (action set): a pose action's source on the hands asked for.
 struct Space {
-    XrReferenceSpaceType type;
+    XrReferenceSpaceType type = XR_REFERENCE_SPACE_TYPE_LOCAL;
+    const Action* action = nullptr;
+    unsigned hands = 3;  // of an action space: 1 left, 2 right, 3 either
+    XrPosef offset{{0, 0, 0, 1}, {0, 0, 0}};  // poseInActionSpace
 };
 std::deque<Space> g_spaces;  // addresses stay put; a destroyed space is left in place
 bool valid(XrSpace s) {
@@ -592,16 +879,6 @@ XRAPI_ATTR XrResult XRAPI_CALL CreateReferenceSpace(XrSession s, const XrReferen
 
 XRAPI_ATTR XrResult XRAPI_CALL DestroySpace(XrSpace s) { return valid(s) ? XR_SUCCESS : XR_ERROR_HANDLE_INVALID; }
 
-// The head in LOCAL (and STAGE, the same here): the configured pose. Each eye is ipd/2 along
-// the head's x axis from it, looking where the head looks.
-XrPosef head_pose() {
-    const Config& c = config();
-    XrPosef p{};
-    p.orientation = {c.head_orientation[0], c.head_orientation[1], c.head_orientation[2], c.head_orientation[3]};
-    p.position = {c.head_position[0], c.head_position[1], c.head_position[2]};
-    return p;
-}
-
 XrVector3f rotate(const XrQuaternionf& q, const XrVector3f& v) {
     // v + 2 w (u x v) + 2 u x (u x v), u the quaternion's vector part
     const XrVector3f u{q.x, q.y, q.z};
@@ -611,6 +888,75 @@ XrVector3f rotate(const XrQuaternionf& q, const XrVector3f& v) {
     const XrVector3f t = cross(u, v);
     const XrVector3f t2 = cross(u, t);
     return {v.x + 2 * q.w * t.x + 2 * t2.x, v.y + 2 * q.w * t.y + 2 * t2.y, v.z + 2 * q.w * t.z + 2 * t2.z};
+}
+
+// Hamilton product: a after b.
+XrQuaternionf multiply(const XrQuaternionf& a, const XrQuaternionf& b) {
+    return {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+            a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
+}
+
+// The pose b (given in a's frame) in the frame a is given in.
+XrPosef compose(const XrPosef& a, const XrPosef& b) {
+    const XrVector3f p = rotate(a.orientation, b.position);
+    return {multiply(a.orientation, b.orientation), {a.position.x + p.x, a.position.y + p.y, a.position.z + p.z}};
+}
+
+XrPosef inverse(const XrPosef& a) {
+    const XrQuaternionf q{-a.orientation.x, -a.orientation.y, -a.orientation.z, a.orientation.w};
+    const XrVector3f p = rotate(q, a.position);
+    return {q, {-p.x, -p.y, -p.z}};
+}
+
+// Seconds since t0 (the first frame's predicted display time); 0 before the first frame.
+double since_start_s(XrTime t) {
+    if (g_session.first_predicted == 0) return 0;
+    return static_cast<double>(t - g_session.first_predicted) * 1e-9;
+}
+
+XrPosef moved(XrPosef p, const XrVector3f& velocity_m_s, double dt_s) {
+    p.position.x += static_cast<float>(velocity_m_s.x * dt_s);
+    p.position.y += static_cast<float>(velocity_m_s.y * dt_s);
+    p.position.z += static_cast<float>(velocity_m_s.z * dt_s);
+    return p;
+}
+
+// The head in LOCAL at t: the configured pose, moved, then yawed about LOCAL +y. Each eye is
+// ipd/2 along the head's x axis from it, looking where the head looks.
+XrPosef head_pose(XrTime t) {
+    const Config& c = config();
+    const double dt = since_start_s(t);
+    XrPosef p{};
+    p.orientation = {c.head_orientation[0], c.head_orientation[1], c.head_orientation[2], c.head_orientation[3]};
+    p.position = {c.head_position[0], c.head_position[1], c.head_position[2]};
+    p = moved(p, c.head_velocity_m_s, dt);
+    const double half = 0.5 * c.head_yaw_rate_rad_s * dt;
+    const XrQuaternionf yaw{0, static_cast<float>(std::sin(half)), 0, static_cast<float>(std::cos(half))};
+    p.orientation = multiply(yaw, p.orientation);
+    return p;
+}
+
+// An action space's pose source: its action's first pose binding on the hands the space asks
+// for, among those the last xrSyncActions made active.
+const Binding* pose_source(const Space& s) {
+    for (const Binding& b : s.action->bindings)
+        if (b.read == Read::kPose && (s.hands & s.action->synced_hands & (1u << b.hand))) return &b;
+    return nullptr;
+}
+
+// Where a space is in LOCAL at t; nullopt while it cannot be located (an action space whose
+// action is not active).
+std::optional<XrPosef> in_local(const Space& s, XrTime t) {
+    if (s.action) {
+        const Binding* b = pose_source(s);
+        if (!b) return std::nullopt;
+        const HandConfig& hand = config().hands[static_cast<std::size_t>(b->hand)];
+        const XrPosef source = b->sub == "/input/aim/pose" ? hand.aim : hand.grip;
+        return compose(moved(source, hand.velocity_m_s, since_start_s(t)), s.offset);
+    }
+    if (s.type == XR_REFERENCE_SPACE_TYPE_VIEW) return head_pose(t);
+    if (s.type == XR_REFERENCE_SPACE_TYPE_STAGE) return config().stage_offset;
+    return XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
 }
 
 XRAPI_ATTR XrResult XRAPI_CALL LocateViews(XrSession s, const XrViewLocateInfo* info, XrViewState* state,
@@ -623,11 +969,12 @@ XRAPI_ATTR XrResult XRAPI_CALL LocateViews(XrSession s, const XrViewLocateInfo* 
     if (!valid(info->space)) return XR_ERROR_HANDLE_INVALID;
     const Config& c = config();
     const std::size_t n = c.views.size();
-    state->viewStateFlags = XR_VIEW_STATE_ORIENTATION_VALID_BIT | XR_VIEW_STATE_POSITION_VALID_BIT |
-                            XR_VIEW_STATE_ORIENTATION_TRACKED_BIT | XR_VIEW_STATE_POSITION_TRACKED_BIT;
-    const bool in_view = space_of(info->space).type == XR_REFERENCE_SPACE_TYPE_VIEW;
-    XrPosef head = head_pose();
-    if (in_view) head = XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
+    const std::optional<XrPosef> base = in_local(space_of(info->space), info->displayTime);
+    state->viewStateFlags = base ? XR_VIEW_STATE_ORIENTATION_VALID_BIT | XR_VIEW_STATE_POSITION_VALID_BIT |
+                                       XR_VIEW_STATE_ORIENTATION_TRACKED_BIT | XR_VIEW_STATE_POSITION_TRACKED_BIT
+                                 : 0;
+    const XrPosef head =
+        base ? compose(inverse(*base), head_pose(info->displayTime)) : XrPosef{{0, 0, 0, 1}, {0, 0, 0}};
     return two_call(capacity, count, views, n, [&](XrView& v, std::size_t i) {
         const float side = n == 1 ? 0.0f : (i == 0 ? -0.5f : 0.5f);
         const XrVector3f offset = rotate(head.orientation, {side * c.ipd_m, 0, 0});
@@ -638,18 +985,554 @@ XRAPI_ATTR XrResult XRAPI_CALL LocateViews(XrSession s, const XrViewLocateInfo* 
     });
 }
 
+// Any pair of spaces: both in LOCAL at t, then the one in the other's frame.
 XRAPI_ATTR XrResult XRAPI_CALL LocateSpace(XrSpace space, XrSpace base, XrTime time, XrSpaceLocation* location) {
     if (!valid(space) || !valid(base)) return XR_ERROR_HANDLE_INVALID;
     if (!location || location->type != XR_TYPE_SPACE_LOCATION) return XR_ERROR_VALIDATION_FAILURE;
     if (time <= 0) return XR_ERROR_TIME_INVALID;
-    const bool view = space_of(space).type == XR_REFERENCE_SPACE_TYPE_VIEW;
-    const bool base_view = space_of(base).type == XR_REFERENCE_SPACE_TYPE_VIEW;
+    const std::optional<XrPosef> s = in_local(space_of(space), time), b = in_local(space_of(base), time);
+    if (!s || !b) {
+        location->locationFlags = 0;
+        location->pose = {{0, 0, 0, 1}, {0, 0, 0}};
+        return XR_SUCCESS;
+    }
     location->locationFlags = XR_SPACE_LOCATION_ORIENTATION_VALID_BIT | XR_SPACE_LOCATION_POSITION_VALID_BIT |
                               XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT | XR_SPACE_LOCATION_POSITION_TRACKED_BIT;
-    // LOCAL and STAGE coincide here; the VIEW space is the head.
-    location->pose = view == base_view ? XrPosef{{0, 0, 0, 1}, {0, 0, 0}} : head_pose();
-    if (!view && base_view) return XR_ERROR_FUNCTION_UNSUPPORTED;  // the inverse is not needed yet
+    location->pose = compose(inverse(*b), *s);
     return XR_SUCCESS;
+}
+
+// ---- input (specification chapter 11, paths of chapter 6) ----
+// A well-formed path string (6.2): [a-z0-9-_./], starting with one slash, not ending with one,
+// no empty level and no level only of periods.
+bool well_formed(const std::string& s) {
+    if (s.size() < 2 || s.size() >= XR_MAX_PATH_LENGTH || s[0] != '/' || s.back() == '/') return false;
+    for (char ch : s)
+        if (!((ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '_' || ch == '.' || ch == '/'))
+            return false;
+    for (std::size_t start = 1; start <= s.size();) {
+        const std::size_t end = std::min(s.find('/', start), s.size());
+        if (end == start || s.find_first_not_of('.', start) >= end) return false;
+        start = end + 1;
+    }
+    return true;
+}
+
+XrPath intern(const std::string& s) {
+    auto& paths = g_instance.paths;
+    const auto it = std::find(paths.begin(), paths.end(), s);
+    if (it != paths.end()) return static_cast<XrPath>(it - paths.begin() + 1);
+    paths.push_back(s);
+    return static_cast<XrPath>(paths.size());
+}
+
+bool valid_path(XrPath p) { return p != XR_NULL_PATH && p <= g_instance.paths.size(); }
+const std::string& path_string(XrPath p) { return g_instance.paths[static_cast<std::size_t>(p - 1)]; }
+
+XRAPI_ATTR XrResult XRAPI_CALL StringToPath(XrInstance instance, const char* string, XrPath* path) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!string || !path) return XR_ERROR_VALIDATION_FAILURE;
+    if (!well_formed(string)) return XR_ERROR_PATH_FORMAT_INVALID;
+    *path = intern(string);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL PathToString(XrInstance instance, XrPath path, std::uint32_t capacity,
+                                            std::uint32_t* count, char* buffer) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!valid_path(path)) return XR_ERROR_PATH_INVALID;
+    const std::string& s = path_string(path);
+    return two_call(capacity, count, buffer, s.size() + 1, [&](char& c, std::size_t i) { c = s.c_str()[i]; });
+}
+
+// The hands a subaction path names: XR_NULL_PATH both; a top-level path other than a hand none.
+unsigned hands_of(XrPath p) {
+    if (p == XR_NULL_PATH) return 3;
+    if (path_string(p) == kHandPaths[0]) return 1;
+    if (path_string(p) == kHandPaths[1]) return 2;
+    return 0;
+}
+
+// An action's or action set's name: non-empty (else XR_ERROR_NAME_INVALID) and one level of a
+// well-formed path (else XR_ERROR_PATH_FORMAT_INVALID, as 11.2 and 11.3 say).
+XrResult check_name(const char* name, std::size_t size) {
+    const std::size_t n = strnlen(name, size);
+    if (n == size) return XR_ERROR_VALIDATION_FAILURE;  // not terminated
+    if (n == 0) return XR_ERROR_NAME_INVALID;
+    const std::string level(name, n);
+    if (level.find('/') != std::string::npos || !well_formed("/" + level)) return XR_ERROR_PATH_FORMAT_INVALID;
+    return XR_SUCCESS;
+}
+
+XrResult check_localized(const char* name, std::size_t size) {
+    const std::size_t n = strnlen(name, size);
+    if (n == size) return XR_ERROR_VALIDATION_FAILURE;
+    return n == 0 ? XR_ERROR_LOCALIZED_NAME_INVALID : XR_SUCCESS;
+}
+
+template <class T>
+T* live_of(std::deque<T>& objects, const void* handle) {
+    for (T& o : objects)
+        if (&o == handle && o.live) return &o;
+    return nullptr;
+}
+ActionSet* action_set_of(XrActionSet s) { return live_of(g_instance.action_sets, s); }
+Action* action_of(XrAction a) { return live_of(g_instance.actions, a); }
+
+bool attached(const ActionSet* set) {
+    return std::find(g_session.attached.begin(), g_session.attached.end(), set) != g_session.attached.end();
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateActionSet(XrInstance instance, const XrActionSetCreateInfo* info,
+                                               XrActionSet* out) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!info || !out || info->type != XR_TYPE_ACTION_SET_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (XrResult r = check_name(info->actionSetName, sizeof info->actionSetName); XR_FAILED(r)) return r;
+    if (XrResult r = check_localized(info->localizedActionSetName, sizeof info->localizedActionSetName); XR_FAILED(r))
+        return r;
+    for (const ActionSet& set : g_instance.action_sets) {
+        if (!set.live) continue;
+        if (set.name == info->actionSetName) return XR_ERROR_NAME_DUPLICATED;
+        if (set.localized == info->localizedActionSetName) return XR_ERROR_LOCALIZED_NAME_DUPLICATED;
+    }
+    g_instance.action_sets.push_back({true, info->actionSetName, info->localizedActionSetName, info->priority, false});
+    *out = reinterpret_cast<XrActionSet>(&g_instance.action_sets.back());
+    return XR_SUCCESS;
+}
+
+// Its actions go with it (11.2).
+XRAPI_ATTR XrResult XRAPI_CALL DestroyActionSet(XrActionSet s) {
+    ActionSet* set = action_set_of(s);
+    if (!set) return XR_ERROR_HANDLE_INVALID;
+    set->live = false;
+    for (Action& a : g_instance.actions)
+        if (a.set == set) a.live = false;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateAction(XrActionSet s, const XrActionCreateInfo* info, XrAction* out) {
+    ActionSet* set = action_set_of(s);
+    if (!set) return XR_ERROR_HANDLE_INVALID;
+    if (!info || !out || info->type != XR_TYPE_ACTION_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    if (set->attached) return XR_ERROR_ACTIONSETS_ALREADY_ATTACHED;
+    switch (info->actionType) {
+        case XR_ACTION_TYPE_BOOLEAN_INPUT:
+        case XR_ACTION_TYPE_FLOAT_INPUT:
+        case XR_ACTION_TYPE_VECTOR2F_INPUT:
+        case XR_ACTION_TYPE_POSE_INPUT:
+        case XR_ACTION_TYPE_VIBRATION_OUTPUT: break;
+        default: return XR_ERROR_VALIDATION_FAILURE;
+    }
+    if (XrResult r = check_name(info->actionName, sizeof info->actionName); XR_FAILED(r)) return r;
+    if (XrResult r = check_localized(info->localizedActionName, sizeof info->localizedActionName); XR_FAILED(r))
+        return r;
+    if (info->countSubactionPaths && !info->subactionPaths) return XR_ERROR_VALIDATION_FAILURE;
+    std::vector<XrPath> subactions;
+    for (std::uint32_t i = 0; i < info->countSubactionPaths; ++i) {
+        const XrPath p = info->subactionPaths[i];
+        if (!valid_path(p)) return XR_ERROR_PATH_INVALID;
+        const std::string& top = path_string(p);
+        const bool allowed =
+            top == "/user/head" || top == kHandPaths[0] || top == kHandPaths[1] || top == "/user/gamepad";
+        if (!allowed || std::find(subactions.begin(), subactions.end(), p) != subactions.end())
+            return XR_ERROR_PATH_UNSUPPORTED;
+        subactions.push_back(p);
+    }
+    for (const Action& a : g_instance.actions) {
+        if (!a.live || a.set != set) continue;
+        if (a.name == info->actionName) return XR_ERROR_NAME_DUPLICATED;
+        if (a.localized == info->localizedActionName) return XR_ERROR_LOCALIZED_NAME_DUPLICATED;
+    }
+    Action a;
+    a.live = true;
+    a.set = set;
+    a.name = info->actionName;
+    a.localized = info->localizedActionName;
+    a.type = info->actionType;
+    a.subactions = std::move(subactions);
+    g_instance.actions.push_back(std::move(a));
+    *out = reinterpret_cast<XrAction>(&g_instance.actions.back());
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL DestroyAction(XrAction action) {
+    Action* a = action_of(action);
+    if (!a) return XR_ERROR_HANDLE_INVALID;
+    a->live = false;
+    return XR_SUCCESS;
+}
+
+// Every binding must be a path the profile lists, or a parent of some (11.4,
+// xrSuggestInteractionProfileBindings); a later call for the same profile replaces the earlier.
+XRAPI_ATTR XrResult XRAPI_CALL SuggestInteractionProfileBindings(XrInstance instance,
+                                                                 const XrInteractionProfileSuggestedBinding* info) {
+    if (!valid(instance)) return XR_ERROR_HANDLE_INVALID;
+    if (!info || info->type != XR_TYPE_INTERACTION_PROFILE_SUGGESTED_BINDING || info->countSuggestedBindings == 0 ||
+        !info->suggestedBindings)
+        return XR_ERROR_VALIDATION_FAILURE;
+    if (!valid_path(info->interactionProfile)) return XR_ERROR_PATH_INVALID;
+    const Profile* profile = find_profile(path_string(info->interactionProfile));
+    if (!profile) return XR_ERROR_PATH_UNSUPPORTED;
+    std::vector<std::pair<Action*, XrPath>> bindings;
+    for (std::uint32_t i = 0; i < info->countSuggestedBindings; ++i) {
+        const XrActionSuggestedBinding& b = info->suggestedBindings[i];
+        Action* a = action_of(b.action);
+        if (!a) return XR_ERROR_HANDLE_INVALID;
+        if (!valid_path(b.binding)) return XR_ERROR_PATH_INVALID;
+        std::string sub;
+        const int hand = hand_of(path_string(b.binding), sub);
+        if (hand < 0 || !(has_component(*profile, hand, sub) || has_parent(*profile, hand, sub)))
+            return XR_ERROR_PATH_UNSUPPORTED;
+        if (a->set->attached) return XR_ERROR_ACTIONSETS_ALREADY_ATTACHED;
+        bindings.emplace_back(a, b.binding);
+    }
+    g_instance.suggested[info->interactionProfile] = std::move(bindings);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL AttachSessionActionSets(XrSession s, const XrSessionActionSetsAttachInfo* info) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO || info->countActionSets == 0 ||
+        !info->actionSets)
+        return XR_ERROR_VALIDATION_FAILURE;
+    if (!g_session.attached.empty()) return XR_ERROR_ACTIONSETS_ALREADY_ATTACHED;
+    std::vector<ActionSet*> sets;
+    for (std::uint32_t i = 0; i < info->countActionSets; ++i) {
+        ActionSet* set = action_set_of(info->actionSets[i]);
+        if (!set) return XR_ERROR_HANDLE_INVALID;
+        sets.push_back(set);
+    }
+    for (ActionSet* set : sets) set->attached = true;
+    g_session.attached = std::move(sets);
+    return XR_SUCCESS;
+}
+
+// A suggested binding as the action reads it (11.4, "Suggested Bindings"): a boolean takes a
+// click or touch directly, a scalar through the threshold, and a parent's click before its
+// value; a float takes a scalar directly, a click as 0 or 1, and a parent's value before its
+// click; a vector a parent with x and y; a pose a pose or a parent's pose; a vibration an
+// output. Anything else leaves the action unbound there.
+std::optional<Binding> resolve(XrActionType type, const Profile& p, int hand, const std::string& sub) {
+    auto has = [&](const std::string& s) { return has_component(p, hand, s); };
+    const std::string component = sub.substr(sub.rfind('/') + 1);
+    const bool boolean = component == "click" || component == "touch";
+    const bool scalar = component == "value" || component == "force" || component == "x" || component == "y";
+    const bool input = sub.rfind("/input/", 0) == 0;
+    switch (type) {
+        case XR_ACTION_TYPE_BOOLEAN_INPUT:
+            if (has(sub) && input) {
+                if (boolean) return Binding{hand, sub, Read::kBool};
+                if (scalar) return Binding{hand, sub, Read::kThreshold};
+                return std::nullopt;
+            }
+            if (has(sub + "/click")) return Binding{hand, sub + "/click", Read::kBool};
+            if (has(sub + "/value")) return Binding{hand, sub + "/value", Read::kThreshold};
+            return std::nullopt;
+        case XR_ACTION_TYPE_FLOAT_INPUT:
+            if (has(sub) && input) {
+                if (boolean) return Binding{hand, sub, Read::kBool};
+                if (scalar) return Binding{hand, sub, Read::kScalar};
+                return std::nullopt;
+            }
+            if (has(sub + "/value")) return Binding{hand, sub + "/value", Read::kScalar};
+            if (has(sub + "/click")) return Binding{hand, sub + "/click", Read::kBool};
+            return std::nullopt;
+        case XR_ACTION_TYPE_VECTOR2F_INPUT:
+            if (has(sub + "/x") && has(sub + "/y")) return Binding{hand, sub, Read::kVector};
+            return std::nullopt;
+        case XR_ACTION_TYPE_POSE_INPUT:
+            if (has(sub) && component == "pose") return Binding{hand, sub, Read::kPose};
+            if (has(sub + "/pose")) return Binding{hand, sub + "/pose", Read::kPose};
+            return std::nullopt;
+        case XR_ACTION_TYPE_VIBRATION_OUTPUT:
+            if (has(sub) && sub.rfind("/output/", 0) == 0) return Binding{hand, sub, Read::kHaptic};
+            return std::nullopt;
+        default: return std::nullopt;
+    }
+}
+
+// The configured profile's suggested bindings, for the attached actions, and the event that
+// says so; nothing when the application suggested none for it.
+void choose_profile() {
+    g_session.profile_chosen = true;
+    const auto it = g_instance.suggested.find(intern(config().interaction_profile));
+    if (it == g_instance.suggested.end()) return;
+    const Profile& profile = *find_profile(config().interaction_profile);
+    for (const auto& [action, path] : it->second) {
+        if (!attached(action->set)) continue;
+        std::string sub;
+        const int hand = hand_of(path_string(path), sub);
+        const XrPath top = intern(kHandPaths[hand]);
+        if (!action->subactions.empty() &&
+            std::find(action->subactions.begin(), action->subactions.end(), top) == action->subactions.end())
+            continue;
+        if (auto b = resolve(action->type, profile, hand, sub)) action->bindings.push_back(*b);
+    }
+    g_session.profile = it->first;
+    XrEventDataBuffer buffer{};
+    auto* e = reinterpret_cast<XrEventDataInteractionProfileChanged*>(&buffer);
+    e->type = XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED;
+    e->session = session_handle();
+    g_instance.events.push_back(buffer);
+}
+
+void unbind_actions() {
+    for (Action& a : g_instance.actions) {
+        a.bindings.clear();
+        a.states = {};
+        a.synced_hands = 0;
+    }
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetCurrentInteractionProfile(XrSession s, XrPath top, XrInteractionProfileState* state) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!state || state->type != XR_TYPE_INTERACTION_PROFILE_STATE) return XR_ERROR_VALIDATION_FAILURE;
+    if (g_session.attached.empty()) return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+    if (!valid_path(top)) return XR_ERROR_PATH_INVALID;
+    const std::string& t = path_string(top);
+    if (t != kHandPaths[0] && t != kHandPaths[1] && t != "/user/head" && t != "/user/gamepad" && t != "/user/treadmill")
+        return XR_ERROR_PATH_UNSUPPORTED;
+    state->interactionProfile = hands_of(top) ? g_session.profile : XR_NULL_PATH;
+    return XR_SUCCESS;
+}
+
+// What the scripted inputs give a source in frame n: the last entry that covers it, else 0.
+float scripted(int hand, const std::string& sub, int frame) {
+    const std::string path = kHandPaths[hand] + sub;
+    float v = 0;
+    for (const ScriptedInput& in : config().inputs) {
+        if (frame < in.from_frame || frame >= in.to_frame) continue;
+        if (!in.two_d && in.path == path) v = in.value;
+        if (in.two_d && path == in.path + "/x") v = in.x;
+        if (in.two_d && path == in.path + "/y") v = in.y;
+    }
+    return v;
+}
+
+constexpr float kPressAbove = 0.7f, kReleaseBelow = 0.3f;  // a scalar read as a boolean
+
+// A binding's reading in frame n; a threshold's hysteresis moves on.
+ActionState reading(Binding& b, int frame) {
+    ActionState r;
+    switch (b.read) {
+        case Read::kBool: r.value = scripted(b.hand, b.sub, frame) != 0 ? 1.0f : 0.0f; break;
+        case Read::kThreshold: {
+            const float v = scripted(b.hand, b.sub, frame);
+            b.pressed = b.pressed ? v >= kReleaseBelow : v > kPressAbove;
+            r.value = b.pressed ? 1.0f : 0.0f;
+            break;
+        }
+        case Read::kScalar: r.value = scripted(b.hand, b.sub, frame); break;
+        case Read::kVector:
+            r.vector = {scripted(b.hand, b.sub + "/x", frame), scripted(b.hand, b.sub + "/y", frame)};
+            break;
+        case Read::kPose:
+        case Read::kHaptic: break;
+    }
+    return r;
+}
+
+// An action's new state from its sources' readings (11.4, "multiple inputs"): a boolean is
+// their OR, a float the largest in magnitude, a vector the longest.
+ActionState combine(const Action& a, const std::vector<ActionState>& readings, const ActionState& before, XrTime now) {
+    ActionState next;
+    next.active = !readings.empty();
+    for (const ActionState& r : readings) {
+        if (std::fabs(r.value) > std::fabs(next.value)) next.value = r.value;
+        if (std::hypot(r.vector.x, r.vector.y) > std::hypot(next.vector.x, next.vector.y)) next.vector = r.vector;
+    }
+    if (!next.active || a.type == XR_ACTION_TYPE_POSE_INPUT || a.type == XR_ACTION_TYPE_VIBRATION_OUTPUT) {
+        next.value = 0;
+        next.vector = {0, 0};
+        return next;
+    }
+    next.changed = next.value != before.value || next.vector.x != before.vector.x || next.vector.y != before.vector.y;
+    next.last_change = next.changed || !before.active ? now : before.last_change;
+    return next;
+}
+
+// The inputs of the last waited frame, into every attached action: active on the hands the
+// active action sets name, when the session is focused; inactive otherwise (11.5).
+XRAPI_ATTR XrResult XRAPI_CALL SyncActions(XrSession s, const XrActionsSyncInfo* info) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_ACTIONS_SYNC_INFO || (info->countActiveActionSets && !info->activeActionSets))
+        return XR_ERROR_VALIDATION_FAILURE;
+    for (std::uint32_t i = 0; i < info->countActiveActionSets; ++i) {
+        const XrActiveActionSet& active = info->activeActionSets[i];
+        const ActionSet* set = action_set_of(active.actionSet);
+        if (!set) return XR_ERROR_HANDLE_INVALID;
+        if (!attached(set)) return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+        if (active.subactionPath == XR_NULL_PATH) continue;
+        if (!valid_path(active.subactionPath)) return XR_ERROR_PATH_INVALID;
+        bool used = false;
+        for (const Action& a : g_instance.actions)
+            used = used || (a.set == set && std::find(a.subactions.begin(), a.subactions.end(), active.subactionPath) !=
+                                                a.subactions.end());
+        if (!used) return XR_ERROR_PATH_UNSUPPORTED;
+    }
+    if (!g_session.attached.empty() && !g_session.profile_chosen && g_session.running) choose_profile();
+    const bool focused = g_session.state == XR_SESSION_STATE_FOCUSED;
+    const int frame = g_session.frames_waited - 1;
+    const XrTime now = frame >= 0 ? g_session.predicted : monotonic_now();
+    for (Action& a : g_instance.actions) {
+        if (!attached(a.set)) continue;
+        a.synced_hands = 0;
+        for (std::uint32_t i = 0; focused && i < info->countActiveActionSets; ++i)
+            if (action_set_of(info->activeActionSets[i].actionSet) == a.set)
+                a.synced_hands |= hands_of(info->activeActionSets[i].subactionPath);
+        std::vector<ActionState> readings;
+        for (Binding& b : a.bindings) readings.push_back(reading(b, frame));
+        for (unsigned hands = 1; hands < 4; ++hands) {
+            std::vector<ActionState> seen;
+            for (std::size_t i = 0; i < a.bindings.size(); ++i)
+                if (hands & a.synced_hands & (1u << a.bindings[i].hand)) seen.push_back(readings[i]);
+            a.states[hands] = combine(a, seen, a.states[hands], now);
+        }
+    }
+    return focused ? XR_SUCCESS : XR_SESSION_NOT_FOCUSED;
+}
+
+// The hands a query's subaction path asks for: XR_NULL_PATH all the action's; else one the
+// action was made with (11.3).
+XrResult subaction_hands(const Action& a, XrPath subaction, unsigned& hands) {
+    if (subaction == XR_NULL_PATH) {
+        hands = 3;
+        return XR_SUCCESS;
+    }
+    if (!valid_path(subaction)) return XR_ERROR_PATH_INVALID;
+    if (std::find(a.subactions.begin(), a.subactions.end(), subaction) == a.subactions.end())
+        return XR_ERROR_PATH_UNSUPPORTED;
+    hands = hands_of(subaction);
+    return XR_SUCCESS;
+}
+
+// The checks every xrGetActionState* starts with, and the state it asks for.
+XrResult action_state(XrSession s, const XrActionStateGetInfo* info, XrActionType type, const ActionState*& out) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_ACTION_STATE_GET_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    const Action* a = action_of(info->action);
+    if (!a) return XR_ERROR_HANDLE_INVALID;
+    if (a->type != type) return XR_ERROR_ACTION_TYPE_MISMATCH;
+    if (!attached(a->set)) return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+    unsigned hands = 0;
+    if (XrResult r = subaction_hands(*a, info->subactionPath, hands); XR_FAILED(r)) return r;
+    out = &a->states[hands];
+    return XR_SUCCESS;
+}
+
+// What xrGetActionStateBoolean, Float and Vector2f share; `current` gives the state's value.
+template <class State, class Current>
+XrResult fill_state(XrSession s, const XrActionStateGetInfo* info, State* state, XrStructureType state_type,
+                    XrActionType type, Current current) {
+    if (!state || state->type != state_type) return XR_ERROR_VALIDATION_FAILURE;
+    const ActionState* a = nullptr;
+    if (XrResult r = action_state(s, info, type, a); XR_FAILED(r)) return r;
+    state->currentState = current(*a);
+    state->changedSinceLastSync = a->changed ? XR_TRUE : XR_FALSE;
+    state->lastChangeTime = a->last_change;
+    state->isActive = a->active ? XR_TRUE : XR_FALSE;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetActionStateBoolean(XrSession s, const XrActionStateGetInfo* info,
+                                                     XrActionStateBoolean* state) {
+    return fill_state(s, info, state, XR_TYPE_ACTION_STATE_BOOLEAN, XR_ACTION_TYPE_BOOLEAN_INPUT,
+                      [](const ActionState& a) { return a.value != 0 ? XR_TRUE : XR_FALSE; });
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetActionStateFloat(XrSession s, const XrActionStateGetInfo* info,
+                                                   XrActionStateFloat* state) {
+    return fill_state(s, info, state, XR_TYPE_ACTION_STATE_FLOAT, XR_ACTION_TYPE_FLOAT_INPUT,
+                      [](const ActionState& a) { return a.value; });
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetActionStateVector2f(XrSession s, const XrActionStateGetInfo* info,
+                                                      XrActionStateVector2f* state) {
+    return fill_state(s, info, state, XR_TYPE_ACTION_STATE_VECTOR2F, XR_ACTION_TYPE_VECTOR2F_INPUT,
+                      [](const ActionState& a) { return a.vector; });
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL GetActionStatePose(XrSession s, const XrActionStateGetInfo* info,
+                                                  XrActionStatePose* state) {
+    if (!state || state->type != XR_TYPE_ACTION_STATE_POSE) return XR_ERROR_VALIDATION_FAILURE;
+    const ActionState* a = nullptr;
+    if (XrResult r = action_state(s, info, XR_ACTION_TYPE_POSE_INPUT, a); XR_FAILED(r)) return r;
+    state->isActive = a->active ? XR_TRUE : XR_FALSE;
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL CreateActionSpace(XrSession s, const XrActionSpaceCreateInfo* info, XrSpace* out) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || !out || info->type != XR_TYPE_ACTION_SPACE_CREATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    const Action* a = action_of(info->action);
+    if (!a) return XR_ERROR_HANDLE_INVALID;
+    if (a->type != XR_ACTION_TYPE_POSE_INPUT) return XR_ERROR_ACTION_TYPE_MISMATCH;
+    unsigned hands = 0;
+    if (XrResult r = subaction_hands(*a, info->subactionPath, hands); XR_FAILED(r)) return r;
+    g_spaces.push_back({XR_REFERENCE_SPACE_TYPE_LOCAL, a, hands, info->poseInActionSpace});
+    *out = reinterpret_cast<XrSpace>(&g_spaces.back());
+    return XR_SUCCESS;
+}
+
+// The checks both haptic calls start with (11.6), and the action's outputs they reach.
+XrResult haptic_outputs(XrSession s, const XrHapticActionInfo* info, std::vector<const Binding*>& out) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_HAPTIC_ACTION_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    const Action* a = action_of(info->action);
+    if (!a) return XR_ERROR_HANDLE_INVALID;
+    if (a->type != XR_ACTION_TYPE_VIBRATION_OUTPUT) return XR_ERROR_ACTION_TYPE_MISMATCH;
+    if (!attached(a->set)) return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+    unsigned hands = 0;
+    if (XrResult r = subaction_hands(*a, info->subactionPath, hands); XR_FAILED(r)) return r;
+    for (const Binding& b : a->bindings)
+        if (b.read == Read::kHaptic && (hands & (1u << b.hand))) out.push_back(&b);
+    return XR_SUCCESS;
+}
+
+void log_haptic(const nlohmann::json& line) {
+    if (!config().haptics_log.empty()) std::ofstream(config().haptics_log, std::ios::app) << line.dump() << "\n";
+}
+
+// Output takes effect at once, not at the next sync, and only in a focused session (11.6).
+XRAPI_ATTR XrResult XRAPI_CALL ApplyHapticFeedback(XrSession s, const XrHapticActionInfo* info,
+                                                   const XrHapticBaseHeader* feedback) {
+    std::vector<const Binding*> outputs;
+    if (XrResult r = haptic_outputs(s, info, outputs); XR_FAILED(r)) return r;
+    if (!feedback || feedback->type != XR_TYPE_HAPTIC_VIBRATION) return XR_ERROR_VALIDATION_FAILURE;
+    if (g_session.state != XR_SESSION_STATE_FOCUSED) return XR_SESSION_NOT_FOCUSED;
+    const auto& v = *reinterpret_cast<const XrHapticVibration*>(feedback);
+    for (const Binding* b : outputs)
+        log_haptic({{"frame", g_session.frames_waited - 1},
+                    {"subaction", kHandPaths[b->hand]},
+                    {"binding", kHandPaths[b->hand] + b->sub},
+                    {"duration_ns", v.duration},
+                    {"frequency", v.frequency},
+                    {"amplitude", v.amplitude}});
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL StopHapticFeedback(XrSession s, const XrHapticActionInfo* info) {
+    std::vector<const Binding*> outputs;
+    if (XrResult r = haptic_outputs(s, info, outputs); XR_FAILED(r)) return r;
+    if (g_session.state != XR_SESSION_STATE_FOCUSED) return XR_SESSION_NOT_FOCUSED;
+    for (const Binding* b : outputs)
+        log_haptic({{"frame", g_session.frames_waited - 1}, {"subaction", kHandPaths[b->hand]}, {"stop", true}});
+    return XR_SUCCESS;
+}
+
+// The sources an action reads, by full path (a vector's, its 2D parent).
+XRAPI_ATTR XrResult XRAPI_CALL EnumerateBoundSourcesForAction(XrSession s,
+                                                              const XrBoundSourcesForActionEnumerateInfo* info,
+                                                              std::uint32_t capacity, std::uint32_t* count,
+                                                              XrPath* sources) {
+    if (XrResult r = session_check(s); XR_FAILED(r)) return r;
+    if (!info || info->type != XR_TYPE_BOUND_SOURCES_FOR_ACTION_ENUMERATE_INFO) return XR_ERROR_VALIDATION_FAILURE;
+    const Action* a = action_of(info->action);
+    if (!a) return XR_ERROR_HANDLE_INVALID;
+    if (!attached(a->set)) return XR_ERROR_ACTIONSET_NOT_ATTACHED;
+    std::vector<XrPath> paths;
+    for (const Binding& b : a->bindings) paths.push_back(intern(kHandPaths[b.hand] + b.sub));
+    return two_call(capacity, count, sources, paths.size(), [&](XrPath& p, std::size_t i) { p = paths[i]; });
 }
 
 // ---- swapchains: GL textures made in the application's context (current on the calling
@@ -904,6 +1787,24 @@ XRAPI_ATTR XrResult XRAPI_CALL GetInstanceProcAddr(XrInstance instance, const ch
     if (n == "xrAcquireSwapchainImage") return give(&AcquireSwapchainImage);
     if (n == "xrWaitSwapchainImage") return give(&WaitSwapchainImage);
     if (n == "xrReleaseSwapchainImage") return give(&ReleaseSwapchainImage);
+    if (n == "xrStringToPath") return give(&StringToPath);
+    if (n == "xrPathToString") return give(&PathToString);
+    if (n == "xrCreateActionSet") return give(&CreateActionSet);
+    if (n == "xrDestroyActionSet") return give(&DestroyActionSet);
+    if (n == "xrCreateAction") return give(&CreateAction);
+    if (n == "xrDestroyAction") return give(&DestroyAction);
+    if (n == "xrSuggestInteractionProfileBindings") return give(&SuggestInteractionProfileBindings);
+    if (n == "xrAttachSessionActionSets") return give(&AttachSessionActionSets);
+    if (n == "xrGetCurrentInteractionProfile") return give(&GetCurrentInteractionProfile);
+    if (n == "xrSyncActions") return give(&SyncActions);
+    if (n == "xrGetActionStateBoolean") return give(&GetActionStateBoolean);
+    if (n == "xrGetActionStateFloat") return give(&GetActionStateFloat);
+    if (n == "xrGetActionStateVector2f") return give(&GetActionStateVector2f);
+    if (n == "xrGetActionStatePose") return give(&GetActionStatePose);
+    if (n == "xrCreateActionSpace") return give(&CreateActionSpace);
+    if (n == "xrApplyHapticFeedback") return give(&ApplyHapticFeedback);
+    if (n == "xrStopHapticFeedback") return give(&StopHapticFeedback);
+    if (n == "xrEnumerateBoundSourcesForAction") return give(&EnumerateBoundSourcesForAction);
     // Extension functions: only with their extension enabled (specification, xrGetInstanceProcAddr).
     if (n == "xrGetOpenGLGraphicsRequirementsKHR" && enabled("XR_KHR_opengl_enable"))
         return give(&GetOpenGLGraphicsRequirements);
