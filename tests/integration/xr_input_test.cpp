@@ -2,9 +2,9 @@
 // with raw OpenXR calls and no Vergence client code: paths, action and action-set names,
 // suggested bindings for the five core controller profiles of the specification's 6.4, the
 // profile the runtime chooses and its event, scripted inputs read through each action type's
-// conversion (11.4), poses of action spaces moving with the configured velocity, the stage
-// offset, head motion, haptics and a session that is not focused. Expected values come from the
-// specification and from hand calculation, not from the runtime's output.
+// conversion (11.4), action-set priority, poses of action spaces moving with the configured
+// velocity, the stage offset, head motion, haptics and a session that is not focused. Expected
+// values come from the specification and from hand calculation, not from the runtime's output.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,10 +108,11 @@ protected:
         EXPECT_EQ(xrCreateReferenceSpace(session_, &info, &s), XR_SUCCESS);
         return s;
     }
-    XrActionSet action_set(const char* name = "gameplay") {
+    XrActionSet action_set(const char* name = "gameplay", std::uint32_t priority = 0) {
         auto info = typed<XrActionSetCreateInfo>(XR_TYPE_ACTION_SET_CREATE_INFO);
         std::strcpy(info.actionSetName, name);
         std::strcpy(info.localizedActionSetName, name);
+        info.priority = priority;
         XrActionSet set = XR_NULL_HANDLE;
         EXPECT_EQ(xrCreateActionSet(instance_, &info, &set), XR_SUCCESS) << name;
         return set;
@@ -141,10 +142,11 @@ protected:
         info.suggestedBindings = b.data();
         return xrSuggestInteractionProfileBindings(instance_, &info);
     }
-    XrResult attach(XrActionSet set) {
+    XrResult attach(XrActionSet set) { return attach(std::vector<XrActionSet>{set}); }
+    XrResult attach(std::vector<XrActionSet> sets) {
         auto info = typed<XrSessionActionSetsAttachInfo>(XR_TYPE_SESSION_ACTION_SETS_ATTACH_INFO);
-        info.countActionSets = 1;
-        info.actionSets = &set;
+        info.countActionSets = static_cast<std::uint32_t>(sets.size());
+        info.actionSets = sets.data();
         return xrAttachSessionActionSets(session_, &info);
     }
     void begin() {
@@ -164,11 +166,11 @@ protected:
         times_.push_back(state.predictedDisplayTime);
         return state.predictedDisplayTime;
     }
-    XrResult sync(XrActionSet set, XrPath subaction = XR_NULL_PATH) {
-        XrActiveActionSet active{set, subaction};
+    XrResult sync(XrActionSet set, XrPath subaction = XR_NULL_PATH) { return sync({{set, subaction}}); }
+    XrResult sync(std::vector<XrActiveActionSet> active) {
         auto info = typed<XrActionsSyncInfo>(XR_TYPE_ACTIONS_SYNC_INFO);
-        info.countActiveActionSets = 1;
-        info.activeActionSets = &active;
+        info.countActiveActionSets = static_cast<std::uint32_t>(active.size());
+        info.activeActionSets = active.data();
         return xrSyncActions(session_, &info);
     }
     XrActionStateBoolean boolean(XrAction a, XrPath subaction = XR_NULL_PATH) {
@@ -567,6 +569,39 @@ TEST_F(XrInputTest, AThumbstickReadsAsAVector) {
     frame();
     ASSERT_EQ(sync(set), XR_SUCCESS);
     EXPECT_FALSE(vector(move).changedSinceLastSync);
+}
+
+// 11.2: an active set of higher priority that reads the same input source (identifier, any
+// component) on the same hand hides the lower one's binding there; the other hand and other
+// sources are unaffected, and without the higher set active the lower one reads again.
+TEST_F(XrInputTest, AHigherPrioritySetHidesTheSameSource) {
+    ASSERT_NO_FATAL_FAILURE(
+        start("xr_input_priority", {{"interaction_profile", kIndex},
+                                    {"inputs",
+                                     {{{"path", "/user/hand/right/input/trigger/value"}, {"value", 1.0}},
+                                      {{"path", "/user/hand/right/input/trigger/click"}, {"value", true}},
+                                      {{"path", "/user/hand/left/input/trigger/value"}, {"value", 1.0}}}}}));
+    const XrActionSet game = action_set("gameplay", 0), menu = action_set("menu", 1);
+    const XrAction fire = action(game, "fire", XR_ACTION_TYPE_BOOLEAN_INPUT),
+                   jump = action(game, "jump", XR_ACTION_TYPE_BOOLEAN_INPUT),
+                   select = action(menu, "select", XR_ACTION_TYPE_BOOLEAN_INPUT);
+    ASSERT_EQ(suggest(kIndex, {{fire, "/user/hand/right/input/trigger/value"},
+                               {fire, "/user/hand/left/input/trigger/value"},
+                               {jump, "/user/hand/right/input/a/click"},
+                               {select, "/user/hand/right/input/trigger/click"}}),
+              XR_SUCCESS);
+    ASSERT_EQ(attach({game, menu}), XR_SUCCESS);
+    ASSERT_NO_FATAL_FAILURE(begin());
+    frame();
+    ASSERT_EQ(sync({{game, XR_NULL_PATH}, {menu, XR_NULL_PATH}}), XR_SUCCESS);
+    EXPECT_TRUE(boolean(select).currentState);
+    EXPECT_FALSE(boolean(fire, right_()).isActive);
+    EXPECT_TRUE(boolean(fire, left_()).currentState);
+    EXPECT_TRUE(boolean(jump).isActive);
+    frame();
+    ASSERT_EQ(sync(game), XR_SUCCESS);
+    EXPECT_TRUE(boolean(fire, right_()).currentState);
+    EXPECT_FALSE(boolean(select).isActive);
 }
 
 // A grip at p with orientation q moving at v: at time t it is at p + v (t - t0), t0 the first

@@ -49,8 +49,8 @@
 // context (through the EGL binding's getProcAddress), and frames with a projection layer,
 // whose views' images it reads back into files when VERGENCE_XR_TEST_DUMP names a folder; and
 // the input system of the specification's chapter 11 (paths, action sets and actions, suggested
-// bindings for the core profiles of 6.4, attachment, xrSyncActions and the action states, pose
-// action spaces, haptics). Any other function is XR_ERROR_FUNCTION_UNSUPPORTED.
+// bindings for the core profiles of 6.4, attachment, xrSyncActions and the action states with
+// action-set priority, pose action spaces, haptics). Any other function is XR_ERROR_FUNCTION_UNSUPPORTED.
 //
 // Input, where the specification leaves the choice to the runtime: the configured profile is
 // chosen, and XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED queued, by the first xrSyncActions
@@ -1351,8 +1351,24 @@ ActionState combine(const Action& a, const std::vector<ActionState>& readings, c
     return next;
 }
 
+// The input source a binding reads: its identifier, without the component ("/input/trigger").
+std::string source_of(const std::string& sub) { return sub.substr(0, sub.find('/', std::strlen("/input/"))); }
+
+// Whether an action in an active set of higher priority reads the same input source on the same
+// hand, which hides this binding (11.2, XrActionSetCreateInfo's priority).
+bool outranked(const Action& a, const Binding& b) {
+    if (b.sub.rfind("/input/", 0) != 0) return false;
+    for (const Action& other : g_instance.actions) {
+        if (other.set->priority <= a.set->priority || !(other.synced_hands & (1u << b.hand))) continue;
+        for (const Binding& o : other.bindings)
+            if (o.hand == b.hand && source_of(o.sub) == source_of(b.sub)) return true;
+    }
+    return false;
+}
+
 // The inputs of the last waited frame, into every attached action: active on the hands the
-// active action sets name, when the session is focused; inactive otherwise (11.5).
+// active action sets name, when the session is focused, unless a set of higher priority reads
+// the same source; inactive otherwise (11.5).
 XRAPI_ATTR XrResult XRAPI_CALL SyncActions(XrSession s, const XrActionsSyncInfo* info) {
     if (XrResult r = session_check(s); XR_FAILED(r)) return r;
     if (!info || info->type != XR_TYPE_ACTIONS_SYNC_INFO || (info->countActiveActionSets && !info->activeActionSets))
@@ -1375,17 +1391,20 @@ XRAPI_ATTR XrResult XRAPI_CALL SyncActions(XrSession s, const XrActionsSyncInfo*
     const int frame = g_session.frames_waited - 1;
     const XrTime now = frame >= 0 ? g_session.predicted : monotonic_now();
     for (Action& a : g_instance.actions) {
-        if (!attached(a.set)) continue;
         a.synced_hands = 0;
-        for (std::uint32_t i = 0; focused && i < info->countActiveActionSets; ++i)
+        for (std::uint32_t i = 0; focused && attached(a.set) && i < info->countActiveActionSets; ++i)
             if (action_set_of(info->activeActionSets[i].actionSet) == a.set)
                 a.synced_hands |= hands_of(info->activeActionSets[i].subactionPath);
+    }
+    for (Action& a : g_instance.actions) {
+        if (!attached(a.set)) continue;
         std::vector<ActionState> readings;
         for (Binding& b : a.bindings) readings.push_back(reading(b, frame));
         for (unsigned hands = 1; hands < 4; ++hands) {
             std::vector<ActionState> seen;
             for (std::size_t i = 0; i < a.bindings.size(); ++i)
-                if (hands & a.synced_hands & (1u << a.bindings[i].hand)) seen.push_back(readings[i]);
+                if (hands & a.synced_hands & (1u << a.bindings[i].hand) && !outranked(a, a.bindings[i]))
+                    seen.push_back(readings[i]);
             a.states[hands] = combine(a, seen, a.states[hands], now);
         }
     }
