@@ -55,13 +55,13 @@
 // Input, where the specification leaves the choice to the runtime: the configured profile is
 // chosen, and XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED queued, by the first xrSyncActions
 // after xrAttachSessionActionSets in a running session (11.4: "Interaction profile selection
-// changes must only happen when xrSyncActions is called"; Monado's oxr_action.c queues it from
-// xrSyncActions too), and only if the application suggested bindings for that profile. A
-// scalar read as a boolean turns on above 0.7 and off below 0.3 (11.4 asks for a threshold and
-// "should" hysteresis). A state's lastChangeTime is the predicted display time of the frame
-// whose sync saw it change or become active. A pose action's source is its first suggested
-// binding among the hands asked for. A binding on a hand the action's subaction paths leave out
-// is not used.
+// changes must only happen when xrSyncActions is called"; Monado's oxr_input.c queues it from
+// xrSyncActions too, older Monado at attach), and only if the application suggested bindings
+// for that profile. A scalar read as a boolean turns on above 0.7 and off below 0.3 (11.4 asks
+// for a threshold and "should" hysteresis). A state's lastChangeTime is the predicted display
+// time of the frame whose sync saw it change or become active. A pose action's source is its
+// first suggested binding among the hands asked for. A binding on a hand the action's subaction
+// paths leave out is not used.
 #include <time.h>
 
 #include <algorithm>
