@@ -1,6 +1,7 @@
 #include "runtime/frame_loop.h"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 namespace vergence::runtime {
@@ -19,9 +20,21 @@ FrameLoop::FrameLoop(Clock& clock, const FrameLoopConfig& config, Time origin)
 
 Time FrameLoop::slot_time(std::int64_t k) const { return grid_time(origin_, k, config_.display_rate_hz); }
 
-FrameTiming FrameLoop::step(FrameClient& client) {
+std::optional<FrameTiming> FrameLoop::step(FrameClient& client) {
     FrameTiming timing;
     timing.index = frames_;
+    if (client.paced()) {
+        const std::optional<Time> t = client.wait_frame();
+        if (!t) return std::nullopt;
+        // The display's own times, which a runtime keeps increasing; one that did not would
+        // run the updates backwards, so it is moved just past the previous.
+        timing.slot = next_slot_;
+        timing.slot_open = last_display_time_;
+        timing.display_time = std::max(*t, last_display_time_ + 1);
+        client.begin_frame(timing);
+        run_frame(client, timing, timing.slot_open);
+        return timing;
+    }
 
     // The frame targets the first slot still ahead of us; slots already past are dropped. The
     // slot comes from the grid, not from counting up to it: after a long stall a count would
@@ -35,9 +48,12 @@ FrameTiming FrameLoop::step(FrameClient& client) {
     timing.display_time = slot_time(k);
     clock_.sleep_until(timing.slot_open);
     client.begin_frame(timing);
+    run_frame(client, timing, clock_.now());
+    return timing;
+}
 
-    // Fixed updates for every step whose time has come.
-    const Time now = clock_.now();
+// Fixed updates for every step whose time has come.
+void FrameLoop::run_fixed_steps(FrameClient& client, Time now, FrameTiming& timing) {
     const std::int64_t due = grid_ticks_until(origin_, now, config_.update_rate_hz) - 1;
     const double dt = 1.0 / config_.update_rate_hz;
     if (due - step_index_ > config_.max_steps_per_frame) {
@@ -51,13 +67,15 @@ FrameTiming FrameLoop::step(FrameClient& client) {
         ++steps_;
         ++timing.fixed_steps;
     }
+}
 
+void FrameLoop::run_frame(FrameClient& client, FrameTiming& timing, Time steps_until) {
+    run_fixed_steps(client, steps_until, timing);
     client.frame(timing);
     if (clock_.now() > timing.display_time) ++late_frames_;
-    next_slot_ = k + 1;
+    next_slot_ = timing.slot + 1;
     last_display_time_ = timing.display_time;
     ++frames_;
-    return timing;
 }
 
 LoopEnd FrameLoop::run(FrameClient& client, const std::function<bool()>& stop) {
@@ -65,7 +83,7 @@ LoopEnd FrameLoop::run(FrameClient& client, const std::function<bool()>& stop) {
         if (config_.frame_count != 0 && frames_ >= config_.frame_count) return LoopEnd::frame_count;
         if (!client.running()) return LoopEnd::client;
         if (stop && stop()) return LoopEnd::stopped;
-        step(client);
+        if (!step(client)) return LoopEnd::client;
     }
 }
 

@@ -5,10 +5,15 @@
 // the loop is given: a VirtualClock makes the loop deterministic and as fast as the machine.
 // A run ends at its frame count, when the client stops running, or when a stop predicate
 // (a signal's flag) says so between two frames, never inside one.
+// A display that paces the frames itself (OpenXR's xrWaitFrame) replaces the display grid:
+// the client's wait_frame gives each frame's predicted display time, the previous frame's
+// display time is the slot's opening, and the fixed steps due by that opening run, so that the
+// updates are a function of the display times alone (a replay of them updates the same).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 
 #include "base/clock.h"
 
@@ -43,6 +48,11 @@ public:
     // Latch poses at timing.display_time, render, present.
     virtual void frame(const FrameTiming& timing) = 0;
     virtual bool running() const { return true; }
+    // Whether the client's display paces the frames; then wait_frame waits for the next one
+    // and gives its predicted display time (after the previous frame's), or nullopt when no
+    // frame will come (the display's session ended): the run ends as when the client stops.
+    virtual bool paced() const { return false; }
+    virtual std::optional<Time> wait_frame() { return std::nullopt; }
 };
 
 // Why run() returned.
@@ -61,8 +71,8 @@ public:
     // Runs frames until frame_count is reached, the client stops running or `stop` (asked
     // before each frame) returns true.
     LoopEnd run(FrameClient& client, const std::function<bool()>& stop = {});
-    // Runs one frame and returns its timing.
-    FrameTiming step(FrameClient& client);
+    // Runs one frame and returns its timing; nullopt when a paced client had no frame.
+    std::optional<FrameTiming> step(FrameClient& client);
 
     const FrameLoopConfig& config() const { return config_; }
     Time origin() const { return origin_; }
@@ -76,6 +86,11 @@ public:
     Time last_display_time() const { return last_display_time_; }
 
 private:
+    // The fixed steps due by `now`, at most max_steps_per_frame of them (the rest dropped).
+    void run_fixed_steps(FrameClient& client, Time now, FrameTiming& timing);
+    // The frame's updates and draw, once its timing is known; then the frame is counted.
+    void run_frame(FrameClient& client, FrameTiming& timing, Time steps_until);
+
     Clock& clock_;
     FrameLoopConfig config_;
     Time origin_;
