@@ -11,7 +11,7 @@ vergence_module(runtime
     display/stereo_output.cpp display/headless_display.cpp display/window_display.cpp display/xr_display.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
     audio/spatial_sound.cpp
-    xr/xr_common.cpp xr/xr_system.cpp xr/xr_session.cpp
+    xr/xr_common.cpp xr/xr_system.cpp xr/xr_session.cpp xr/xr_actions.cpp
   MODULES base stereo
   LIBS glm::glm PkgConfig::EPOXY
   PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF

@@ -2,16 +2,10 @@
 // every output: it begins a frame with the frame's predicted display time, asks for the views
 // to render (each an eye's pose and projection with the target to render it into), renders
 // them, and submits: compose, finish, read back what is kept, present. Implementations here:
-// headless (an EGL surfaceless context, frames read back to images; headless_display.h) and
-// a window (GLFW; window_display.h). The coming paths fit as new files beside them:
-// - OpenXR (issue 16): xrWaitFrame's predicted display time (converted to CLOCK_MONOTONIC)
-//   becomes the loop's T, so that display paces the loop and hands it T (a FrameLoop change
-//   that path brings); begin_frame is xrBeginFrame; views() are xrLocateViews' poses and
-//   asymmetric FOVs at T (wait_frame gives T, should_render the runtime's shouldRender); the
-//   targets are the display's own eye targets at the recommended size, which compose copies
-//   into the acquired swapchain images (or RenderTarget learns to wrap an outside texture)
-//   and releases them; present is xrEndFrame with one projection layer (should_render false:
-//   no views, an empty submission); set_output_mode has nothing to set.
+// headless (an EGL surfaceless context, frames read back to images; headless_display.h), a
+// window (GLFW; window_display.h), and OpenXR (xr_display.h), which paces the loop:
+// xrWaitFrame's predicted display time is the frame's (runtime/frame_loop.h), the views are
+// the runtime's, present is xrEndFrame. The coming path fits as a new file beside them:
 // - Multi-screen (issue 18): views() makes each screen's eyes from the one head pose with a
 //   rig per screen (Kooima's frustum from its corners), each with its targets; compose and
 //   present do each screen's output mode into its window or image folder; each view says its
@@ -58,9 +52,10 @@ public:
 
     // What draws: "EGL surfaceless: llvmpipe ..." or "GLFW window: ..." (stats.json's context).
     virtual std::string description() const = 0;
-    // A display that paces the frames itself (OpenXR's xrWaitFrame) waits for the next one and
-    // gives its predicted display time; nullopt where the frame loop's clock paces (headless,
-    // a window with its own pacing), as today.
+    // A display that paces the frames itself (OpenXR's xrWaitFrame; paced() true) waits for
+    // the next one and gives its predicted display time, or nullopt when no more will come;
+    // where the frame loop's clock paces (headless, a window) paced() is false.
+    virtual bool paced() const { return false; }
     virtual std::optional<Time> wait_frame() { return std::nullopt; }
     // The frame to be seen at display_time begins (a window takes its input events here).
     virtual void begin_frame(Time display_time) = 0;

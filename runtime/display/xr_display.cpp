@@ -2,7 +2,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "base/clock.h"
+#include "base/stop_request.h"
 #include "stereo/frustum.h"
+#include "stereo/rig.h"
 
 namespace vergence::runtime {
 
@@ -30,14 +33,18 @@ XrDisplay::~XrDisplay() {
 }
 
 std::string XrDisplay::description() const {
-    return "OpenXR: " + session_->runtime_name() + " on " + context_->description();
+    return "OpenXR: " + session_->runtime_name() + " " + session_->runtime_version() + " on " + context_->description();
 }
 
-// Events first: a READY session is begun there; then the runtime's next frame.
+// Events first: a READY session is begun there. A session not running yet (IDLE until the
+// runtime is ready, a headset not worn) or any more (STOPPING, until EXITING) is polled every
+// 5 ms, as long as it takes or until SIGINT or SIGTERM; then the runtime's next frame.
 std::optional<Time> XrDisplay::wait_frame() {
-    for (int polls = 0; polls < 1000 && !session_->over() && !error_; ++polls) {
+    SteadyClock clock;
+    for (;;) {
         fail(session_->poll_events());
-        if (session_->running()) break;
+        if (session_->running() || session_->over() || error_ || stop_requested()) break;
+        clock.sleep_until(clock.now() + 5'000'000);
     }
     if (!session_->running() || error_) return std::nullopt;
     auto f = session_->wait_frame();
@@ -53,23 +60,16 @@ void XrDisplay::begin_frame(Time) {
     if (session_->running()) fail(session_->begin_frame());
 }
 
-std::span<const View> XrDisplay::views(const ViewRequest&) {
+std::span<const View> XrDisplay::views(const ViewRequest& request) {
     views_.clear();
     if (!should_render()) return views_;
-    for (std::size_t i = 0; i < frame_.views.size() && i < session_->view_count(); ++i) {
-        const xr::EyeView& v = frame_.views[i];
-        stereo::Eye eye;
-        eye.name = i == 0 ? stereo::EyeName::left : stereo::EyeName::right;
-        eye.position = v.position;
-        eye.frustum = stereo::frustum_from_fov({v.angle_left, v.angle_right, v.angle_up, v.angle_down}, options_.near_m,
-                                               options_.far_m);
-        eye.view = glm::inverse(glm::translate(glm::dmat4(1.0), v.position) * glm::mat4_cast(v.orientation));
-        eye.projection = stereo::projection_matrix(eye.frustum);
+    const stereo::Eye* eyes[2] = {&request.eyes.left, &request.eyes.right};
+    for (std::size_t i = 0; i < 2 && i < session_->view_count(); ++i) {
         if (targets_.size() <= i) targets_.resize(i + 1);
         const stereo::Extent size = output_extent(i);
         if (!targets_[i] || targets_[i]->size().width != size.width || targets_[i]->size().height != size.height)
             targets_[i] = std::make_unique<RenderTarget>(size, RenderTarget::Format::linear_with_depth);
-        views_.push_back({eye, targets_[i].get(), 0});
+        views_.push_back({*eyes[i], targets_[i].get(), 0});
     }
     return views_;
 }
@@ -117,6 +117,56 @@ stereo::Extent XrDisplay::output_extent(std::size_t view) const {
     return {size.first, size.second};
 }
 
-void XrDisplay::request_exit() { fail(session_->request_exit()); }
+const Image* XrDisplay::frame_image(std::size_t) {
+    if (!options_.capture || views_.size() != 2) return nullptr;
+    const stereo::Extent eye = views_[0].target->size();
+    const stereo::Extent size = stereo::composed_extent(stereo::OutputMode::side_by_side, eye);
+    if (!captured_ || captured_->size().width != size.width || captured_->size().height != size.height)
+        captured_ = std::make_unique<RenderTarget>(size, RenderTarget::Format::rgba8);
+    compositor_->compose(stereo::OutputMode::side_by_side, views_[0].target, views_[1].target, captured_->framebuffer(),
+                         size);
+    read_pixels(captured_->framebuffer(), size, frame_image_);
+    return &frame_image_;
+}
+
+void XrDisplay::close(Duration timeout) {
+    if (session_->over()) return;
+    fail(session_->request_exit());
+    SteadyClock clock;
+    const Time until = clock.now() + timeout;
+    while (!session_->over() && !error_ && clock.now() < until) {
+        fail(session_->poll_events());
+        if (!session_->running()) {
+            clock.sleep_until(clock.now() + 5'000'000);  // STOPPING ended the session: EXITING comes
+            continue;
+        }
+        auto f = session_->wait_frame();  // until STOPPING comes, frames go on, empty
+        if (!f) {
+            fail(f.error());
+            break;
+        }
+        fail(session_->begin_frame());
+        fail(session_->end_frame(*f));
+    }
+}
+
+glm::dvec3 xr_tracking_offset(const std::string& base_space, double rest_distance_m) {
+    return {0.0, base_space == "stage" ? -1.6 : 0.0, rest_distance_m};
+}
+
+stereo::EyeViews xr_eyes(std::span<const xr::EyeView> views, const glm::dvec3& offset, double near_m, double far_m) {
+    stereo::EyeViews out;
+    if (views.size() < 2) return out;
+    const glm::dvec3 head = (views[0].position + views[1].position) * 0.5;
+    const glm::dquat q = glm::normalize(views[0].orientation);
+    const glm::dquat inv = glm::conjugate(q);
+    auto fov = [](const xr::EyeView& v) {
+        return stereo::FovAngles{v.angle_left, v.angle_right, v.angle_up, v.angle_down};
+    };
+    stereo::StereoRig rig = stereo::StereoRig::for_hmd(fov(views[0]), fov(views[1]));
+    rig.set_clip(near_m, far_m);
+    rig.set_hmd_eye_offsets(inv * (views[0].position - head), inv * (views[1].position - head));
+    return rig.eyes(head + offset, q);
+}
 
 }  // namespace vergence::runtime

@@ -1,7 +1,8 @@
 // The OpenXR display path (runtime/xr/xr_session.h): the runtime paces the frames (wait_frame
 // gives xrWaitFrame's predicted display time on CLOCK_MONOTONIC), the views are the runtime's
-// eyes at that time (their poses in LOCAL and their asymmetric fields of view; the stereo
-// rig's eyes are not used), each eye renders into its own target at the recommended size, and
+// eyes at that time (xr_eyes: their poses and asymmetric fields of view through the stereo
+// rig's HMD mode, which the client passes in the request), each eye renders into its own
+// target at the recommended size, and
 // compose writes each into its swapchain image (sRGB-encoded, as the headless frames are);
 // present is xrEndFrame with one projection layer, or none when the runtime says not to render.
 // The session's end (the runtime's exit, a loss) is close_requested().
@@ -20,8 +21,20 @@ namespace vergence::runtime {
 
 struct XrDisplayOptions {
     std::string application_name = "vergence";
-    double near_m = 0.02, far_m = 200.0;  // each eye's clip planes
+    // Keep each frame as the headset got it: frame_image(0) is both eyes side by side, as the
+    // headless path composes side-by-side (tests, --save-eyes, replay checks).
+    bool capture = false;
 };
+
+// Where the runtime's base space sits in Vergence's tracking space: its origin where a viewer
+// rests in front of the screen rig, (0, 0, rest_distance_m), and STAGE's floor 1.6 m (a
+// standing eye height) below that point, so that a scene made for the screen surrounds a
+// headset's user as it faces a monitor's.
+glm::dvec3 xr_tracking_offset(const std::string& base_space, double rest_distance_m);
+// The eyes of a frame's views (left, right; the centre between them), moved by `offset` into
+// tracking space: each view's field of view and its pose relative to the head (the views'
+// midpoint, the left view's orientation) made into matrices by the stereo rig's HMD mode.
+stereo::EyeViews xr_eyes(std::span<const xr::EyeView> views, const glm::dvec3& offset, double near_m, double far_m);
 
 class XrDisplay final : public Display {
 public:
@@ -29,6 +42,7 @@ public:
     ~XrDisplay() override;
 
     std::string description() const override;
+    bool paced() const override { return true; }
     std::optional<Time> wait_frame() override;
     void begin_frame(Time display_time) override;
     bool should_render() const override { return frame_.should_render && frame_.views_valid; }
@@ -36,17 +50,19 @@ public:
     std::span<const View> views(const ViewRequest& request) override;
     void compose() override;
     void finish() override;
-    const Image* frame_image(std::size_t) override { return nullptr; }
+    const Image* frame_image(std::size_t) override;
     const Image& view_image(std::size_t i) override;
     void present() override;
     stereo::Extent output_extent(std::size_t) const override;
     bool close_requested() const override { return session_->over() || error_.has_value(); }
 
-    // Asks the runtime to end the session (the run's end: --frames, Esc, SIGINT).
-    void request_exit();
+    // Ends the session as the specification orders (the run's end: --frames, Esc, SIGINT):
+    // xrRequestExitSession, then empty frames and events until EXITING, at most `timeout`.
+    void close(Duration timeout);
     // The first error the session met (the run then ends), if any.
     const std::optional<Error>& error() const { return error_; }
     const xr::Session& session() const { return *session_; }
+    xr::Session& session() { return *session_; }
     const xr::Frame& frame() const { return frame_; }
 
 private:
@@ -61,6 +77,8 @@ private:
     XrDisplayOptions options_;
     std::vector<std::unique_ptr<RenderTarget>> targets_;  // each eye's, linear with depth
     std::unique_ptr<RenderTarget> scratch_;  // view_image's sRGB copy
+    std::unique_ptr<RenderTarget> captured_;  // frame_image's, both eyes
+    Image frame_image_;
     std::vector<GLuint> compose_fbos_;  // per view: the acquired swapchain image is attached
     std::vector<View> views_;
     Image view_image_;

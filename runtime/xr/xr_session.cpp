@@ -15,6 +15,7 @@
 #include <openxr/openxr_platform.h>
 #include <openxr/openxr_reflection.h>
 
+#include "runtime/xr/xr_actions.h"
 #include "runtime/xr/xr_common.h"
 #include "runtime/xr/xr_system.h"
 
@@ -35,10 +36,12 @@ std::string session_state_name(int state) {
 
 struct Session::Impl {
     Instance instance;
-    std::string runtime;
+    std::string runtime, runtime_version;
     XrSystemId system = XR_NULL_SYSTEM_ID;
     XrSession session = XR_NULL_HANDLE;
-    XrSpace local = XR_NULL_HANDLE;
+    XrSpace local = XR_NULL_HANDLE;  // the base space: STAGE where offered, else LOCAL
+    std::string base_space = "local";
+    std::unique_ptr<Actions> actions;  // made after the base space, gone before it
     XrEnvironmentBlendMode blend = XR_ENVIRONMENT_BLEND_MODE_OPAQUE;
     PFN_xrConvertTimeToTimespecTimeKHR to_timespec = nullptr;
     XrSessionState state = XR_SESSION_STATE_UNKNOWN;
@@ -56,6 +59,7 @@ struct Session::Impl {
     std::vector<Chain> chains;
 
     ~Impl() {
+        actions.reset();
         for (const Chain& c : chains)
             if (c.swapchain != XR_NULL_HANDLE) xrDestroySwapchain(c.swapchain);
         if (local != XR_NULL_HANDLE) xrDestroySpace(local);
@@ -118,7 +122,8 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
     const XrInstance inst = impl->instance.get();
     auto props = typed<XrInstanceProperties>(XR_TYPE_INSTANCE_PROPERTIES);
     if (XrResult r = xrGetInstanceProperties(inst, &props); XR_FAILED(r)) return xr_error("xrGetInstanceProperties", r);
-    impl->runtime = std::string(props.runtimeName) + " " + xr_version_text(props.runtimeVersion);
+    impl->runtime = props.runtimeName;
+    impl->runtime_version = xr_version_text(props.runtimeVersion);
     auto get = typed<XrSystemGetInfo>(XR_TYPE_SYSTEM_GET_INFO);
     get.formFactor = XR_FORM_FACTOR_HEAD_MOUNTED_DISPLAY;
     if (XrResult r = xrGetSystem(inst, &get, &impl->system); XR_FAILED(r)) return xr_error("xrGetSystem", r);
@@ -149,11 +154,23 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
     if (XrResult r = xrCreateSession(inst, &create, &impl->session); XR_FAILED(r))
         return xr_error("xrCreateSession", r);
 
+    // STAGE (the floor of a room-scale set-up) where the runtime has it, else LOCAL.
+    const XrSession session = impl->session;
+    auto spaces = enumerate<XrReferenceSpaceType>(
+        "xrEnumerateReferenceSpaces", [session](std::uint32_t capacity, std::uint32_t* count, XrReferenceSpaceType* t) {
+            return xrEnumerateReferenceSpaces(session, capacity, count, t);
+        });
+    if (!spaces) return spaces.error();
+    const bool stage = std::find(spaces->begin(), spaces->end(), XR_REFERENCE_SPACE_TYPE_STAGE) != spaces->end();
     auto space = typed<XrReferenceSpaceCreateInfo>(XR_TYPE_REFERENCE_SPACE_CREATE_INFO);
-    space.referenceSpaceType = XR_REFERENCE_SPACE_TYPE_LOCAL;
+    space.referenceSpaceType = stage ? XR_REFERENCE_SPACE_TYPE_STAGE : XR_REFERENCE_SPACE_TYPE_LOCAL;
     space.poseInReferenceSpace.orientation.w = 1;
     if (XrResult r = xrCreateReferenceSpace(impl->session, &space, &impl->local); XR_FAILED(r))
         return xr_error("xrCreateReferenceSpace", r);
+    impl->base_space = stage ? "stage" : "local";
+    auto actions = Actions::create(inst, impl->session, impl->local);
+    if (!actions) return actions.error();
+    impl->actions = std::move(*actions);
 
     const XrSystemId system = impl->system;
     auto modes = enumerate<XrEnvironmentBlendMode>(
@@ -193,6 +210,7 @@ Status Session::poll_events() {
             s.running = false;
             break;
         }
+        if (event.type == XR_TYPE_EVENT_DATA_INTERACTION_PROFILE_CHANGED) s.actions->profile_changed();
         if (event.type != XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED) continue;
         const auto& changed = *reinterpret_cast<const XrEventDataSessionStateChanged*>(&event);
         s.enter(changed.state);
@@ -336,6 +354,16 @@ Status Session::end_frame(const Frame& frame) {
     return {};
 }
 
+Result<InputState> Session::sync_input(const Frame& frame) {
+    return impl_->actions->sync(frame.predicted_display_time, impl_->state == XR_SESSION_STATE_FOCUSED);
+}
+
+Status Session::pulse(Hand hand, std::int64_t duration_ns, float amplitude) {
+    return impl_->actions->pulse(hand, duration_ns, amplitude);
+}
+
+const std::string& Session::base_space() const { return impl_->base_space; }
+
 Status Session::request_exit() {
     if (!impl_->running) return {};
     if (XrResult r = xrRequestExitSession(impl_->session); XR_FAILED(r)) return xr_error("xrRequestExitSession", r);
@@ -345,5 +373,6 @@ Status Session::request_exit() {
 const std::vector<std::string>& Session::states() const { return impl_->states; }
 std::int64_t Session::frames_submitted() const { return impl_->submitted; }
 std::string Session::runtime_name() const { return impl_->runtime; }
+std::string Session::runtime_version() const { return impl_->runtime_version; }
 
 }  // namespace vergence::runtime::xr

@@ -3,7 +3,8 @@
 // specification's "Session Lifecycle" orders it (READY: begin; STOPPING: end; EXITING or
 // LOSS_PENDING: over), and its frames: xrWaitFrame's predicted display time, converted to
 // CLOCK_MONOTONIC with XR_KHR_convert_timespec_time, and each eye's pose and field of view
-// located at that time in the LOCAL space; a swapchain per view at the runtime's recommended
+// located at that time in the session's base space (STAGE where the runtime has it, else
+// LOCAL), with the head and controllers of xr_input.h; a swapchain per view at the runtime's recommended
 // size (GL_SRGB8_ALPHA8: the bytes are sRGB-encoded, as Vergence's composed frames are), and
 // frames submitted as one projection layer of the images drawn, or none.
 #pragma once
@@ -19,13 +20,14 @@
 
 #include "base/result.h"
 #include "base/time.h"
+#include "runtime/xr/xr_input.h"
 
 namespace vergence::runtime::xr {
 
 // One eye as xrLocateViews gave it: its pose in LOCAL (metres) and its field of view (the
 // tangents' angles, radians; left and down normally negative).
 struct EyeView {
-    glm::dvec3 position{0.0};
+    glm::dvec3 position{0.0};  // in the base space
     glm::dquat orientation{1, 0, 0, 0};
     double angle_left = 0, angle_right = 0, angle_up = 0, angle_down = 0;
 };
@@ -67,6 +69,13 @@ public:
     // Ends the frame: with every view's image released this frame, one projection layer of
     // them with the frame's views; otherwise no layer (shouldRender false, or nothing drawn).
     Status end_frame(const Frame& frame);
+    // The head and the controllers at the frame's predicted display time (after wait_frame).
+    Result<InputState> sync_input(const Frame& frame);
+    // A haptic pulse on a hand's controller (nothing where none is bound).
+    Status pulse(Hand hand, std::int64_t duration_ns, float amplitude);
+    // The base space: "stage" or "local".
+    const std::string& base_space() const;
+
     // Asks the runtime to stop the session (Esc, --frames, SIGINT); it then steps down to
     // STOPPING and EXITING through poll_events.
     Status request_exit();
@@ -75,6 +84,7 @@ public:
     const std::vector<std::string>& states() const;
     std::int64_t frames_submitted() const;
     std::string runtime_name() const;
+    std::string runtime_version() const;  // "major.minor.patch"
 
     struct Impl;
 

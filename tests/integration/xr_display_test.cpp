@@ -4,6 +4,7 @@
 // runtime's pose and asymmetric field of view, a single eye composed to sRGB bytes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -66,13 +67,15 @@ TEST(XrDisplay, EachEyesImageIsWhatTheHeadlessRendererDrawsForItsView) {
     ASSERT_TRUE((*renderer)->prepare(*s, items));
 
     // The frame loop's part: wait, begin, the views rendered, compose, finish, present.
+    // The eyes are the runtime's views through the rig's HMD mode (xr_eyes), tracking space
+    // being the runtime's here.
     std::vector<std::vector<runtime::View>> shown;
-    const stereo::EyeViews unused{};
     for (int i = 0; i < 50 && !(*display)->close_requested(); ++i) {
         const auto t = (*display)->wait_frame();
         if (!t) continue;
         (*display)->begin_frame(*t);
-        const auto views = (*display)->views({glm::dvec3(0.0), glm::dquat(1, 0, 0, 0), unused});
+        const stereo::EyeViews eyes = runtime::xr_eyes((*display)->frame().views, glm::dvec3(0.0), 0.02, 200.0);
+        const auto views = (*display)->views({glm::dvec3(0.0), glm::dquat(1, 0, 0, 0), eyes});
         for (const runtime::View& v : views) {
             runtime::EyeCamera cam;
             cam.view_from_world = v.eye.view;  // world = tracking here
@@ -88,6 +91,18 @@ TEST(XrDisplay, EachEyesImageIsWhatTheHeadlessRendererDrawsForItsView) {
     ASSERT_FALSE((*display)->error()) << (*display)->error()->message;
     ASSERT_EQ(shown.size(), 2u);
     EXPECT_EQ((*display)->session().states().back(), "exiting");
+
+    // Each eye's window on the near plane is its configured field of view (near * tan of each
+    // angle, as the float XrFovf holds it), and the eyes sit the runtime's 64 mm apart.
+    const double fovs[2][4] = {{-0.9, 0.7, 0.8, -0.6}, {-0.7, 0.9, 0.8, -0.6}};
+    for (std::size_t e = 0; e < 2; ++e) {
+        const stereo::Frustum& f = shown[0][e].eye.frustum;
+        EXPECT_NEAR(f.left, 0.02 * std::tan(double{static_cast<float>(fovs[e][0])}), 1e-12) << "eye " << e;
+        EXPECT_NEAR(f.right, 0.02 * std::tan(double{static_cast<float>(fovs[e][1])}), 1e-12) << "eye " << e;
+        EXPECT_NEAR(f.top, 0.02 * std::tan(double{static_cast<float>(fovs[e][2])}), 1e-12) << "eye " << e;
+        EXPECT_NEAR(f.bottom, 0.02 * std::tan(double{static_cast<float>(fovs[e][3])}), 1e-12) << "eye " << e;
+    }
+    EXPECT_NEAR(glm::length(shown[0][1].eye.position - shown[0][0].eye.position), 0.064, 1e-6);
 
     // The reference: the same views drawn into fresh targets and composed as one eye.
     for (std::size_t frame = 0; frame < shown.size(); ++frame) {
