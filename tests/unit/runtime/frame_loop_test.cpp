@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -49,6 +50,55 @@ TEST(FrameLoop, VirtualDisplaySlotsAreExactlyOnePeriodApart) {
     // Ten seconds of slots, exactly.
     EXPECT_EQ(r.frames.back().display_time - 1'000, 10'000'000'000);
     EXPECT_EQ(loop.late_frames(), 0);
+}
+
+// A display that paces the frames (OpenXR): its times are the frames', the previous frame's
+// time opens the slot, and the steps due by that opening run (at 120 Hz, step k at
+// round(k * 1e9 / 120) ns: 8.333 ms, 16.667 ms, 25 ms, ...), whatever the clock says.
+struct Paced : Recorder {
+    std::vector<Time> times;
+    std::size_t next = 0;
+    bool paced() const override { return true; }
+    std::optional<Time> wait_frame() override {
+        if (next >= times.size()) return std::nullopt;
+        return times[next++];
+    }
+};
+
+TEST(FrameLoop, APacedDisplaysTimesAreTheFramesAndTheStepsDueByThePreviousOneRun) {
+    VirtualClock clock(0);
+    FrameLoop loop(clock, FrameLoopConfig{}, 0);
+    Paced p;
+    p.clock = &clock;
+    p.times = {10'000'000, 25'000'000, 26'000'000, 90'000'000};
+    EXPECT_EQ(loop.run(p), LoopEnd::client);  // no more frames: the run ends
+    ASSERT_EQ(p.frames.size(), 4u);
+    const Time opens[] = {0, 10'000'000, 25'000'000, 26'000'000};
+    for (std::size_t n = 0; n < 4; ++n) {
+        EXPECT_EQ(p.frames[n].display_time, p.times[n]) << n;
+        EXPECT_EQ(p.frames[n].slot_open, opens[n]) << n;
+        EXPECT_EQ(p.now_at_frame[n], 0) << "the loop must not sleep: the display waited";
+    }
+    // Steps up to 0: none; up to 10 ms: step 1; up to 25 ms: steps 2 and 3 (25 ms exactly);
+    // up to 26 ms: none more.
+    EXPECT_EQ(p.frames[0].fixed_steps, 0);
+    EXPECT_EQ(p.frames[1].fixed_steps, 1);
+    EXPECT_EQ(p.frames[2].fixed_steps, 2);
+    EXPECT_EQ(p.frames[3].fixed_steps, 0);
+    EXPECT_EQ(p.step_times, (std::vector<Time>{8'333'333, 16'666'667, 25'000'000}));
+    EXPECT_EQ(loop.last_display_time(), 90'000'000);
+}
+
+TEST(FrameLoop, APacedTimeThatDoesNotIncreaseIsMovedJustPastThePrevious) {
+    VirtualClock clock(0);
+    FrameLoop loop(clock, FrameLoopConfig{}, 0);
+    Paced p;
+    p.clock = &clock;
+    p.times = {50, 40, 40};
+    loop.run(p);
+    ASSERT_EQ(p.frames.size(), 3u);
+    EXPECT_EQ(p.frames[1].display_time, 51);
+    EXPECT_EQ(p.frames[2].display_time, 52);
 }
 
 TEST(FrameLoop, FixedStepCountIsExact) {
