@@ -11,6 +11,7 @@
 #include "application/options.h"
 #include "application/signal_block.h"
 #include "devices/pose.h"
+#include "runtime/display/xr_display.h"
 #include "runtime/scene/depth_range.h"
 
 namespace vergence::application {
@@ -36,7 +37,7 @@ AppClient::AppClient(ClientSetup setup)
       stopwatch_(setup.stopwatch), auto_parallax_(o_.auto_parallax), rest_distance_m_(setup.screen_distance_m),
       keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
       summary_(out_ ? FrameSummary::kUnbounded : FrameSummary::kDefaultCapacity), audio_(std::move(setup.audio)),
-      progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {}
+      xr_(setup.xr), progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {}
 
 // The slot has opened: drain the devices, then act on the controller's bindings.
 void AppClient::begin_frame(const runtime::FrameTiming&) {
@@ -44,6 +45,7 @@ void AppClient::begin_frame(const runtime::FrameTiming&) {
         const StopSignalsBlocked blocked;  // a device bound now starts its reader thread
         devices_.hub->update(devices_.hub->clock().now());
     }
+    if (xr_) xr_->after_drain();  // this frame's headset input reaches the next frame, as in its replay
     for (const std::string& m : devices_.hub->take_messages())
         std::fprintf(stderr, "%s: %s\n", program_name(), m.c_str());
     ctx_.apply_bindings();
@@ -83,14 +85,19 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
     app_.frame(ctx_, {timing.index, timing.display_time - epoch_});
     const devices::PoseSample head = latch_head(timing.display_time);
     device_outputs_.feed(devices_, head.pose);
-    stereo::EyeViews eyes = rig_.eyes(head.pose.position, head.pose.orientation);
+    // A headset's eyes are the runtime's views of this frame; a screen's, the rig's.
+    stereo::EyeViews eyes = xr_ ? runtime::xr_eyes(xr_->frame().views, xr_->offset(), rig_.near_clip(), rig_.far_clip())
+                                : rig_.eyes(head.pose.position, head.pose.orientation);
     update_viewer(eyes);
     ctx_.scene().collect(items_);
     const stereo::ParallaxViewing viewing = check_parallax(head, eyes, rec);
 
     clock.finished = stopwatch_.now();
     clock.cpu_submitted = thread_cpu_time();
-    if (display_) render(head, eyes, timing.index, rec, clock);
+    // A frame the runtime says not to render is submitted empty (and a replay of it draws
+    // nothing either).
+    if (display_ && (!xr_ || xr_->frame().should_render)) render(head, eyes, timing.index, rec, clock);
+    else if (display_) display_->present();
     const Time end = stopwatch_.now();
 
     // CPU: this thread's own time (llvmpipe's threads and waits for them excluded);
@@ -171,7 +178,8 @@ stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& hea
         rec.parallax_near_deg = report.nearest.degrees;
         rec.parallax_far_deg = report.farthest.degrees;
         rec.over_budget = report.over_budget();
-        warn_budget(report);
+        // Its remedies (--auto-parallax, --convergence, --ipd) are the runtime's on a headset.
+        if (!xr_) warn_budget(report);
     }
     return viewing;
 }

@@ -22,6 +22,7 @@
 #include "application/run_devices.h"
 #include "application/run_options.h"
 #include "application/stats_report.h"
+#include "application/xr_run.h"
 #include "runtime/display/display.h"
 #include "runtime/frame_loop.h"
 #include "runtime/frame_stats.h"
@@ -58,6 +59,7 @@ struct ClientSetup {
     Time epoch = 0;  // the run's start: scene time 0
     double screen_distance_m = 0;  // where the head rests before a tracker speaks
     std::unique_ptr<RunAudio> audio;  // --audio
+    XrPacer* xr = nullptr;  // an OpenXR run or its replay: it paces the frames and gives the views
 };
 
 class AppClient final : public runtime::FrameClient {
@@ -68,8 +70,11 @@ public:
     void fixed_update(std::int64_t step, Time t, double dt) override;
     void frame(const runtime::FrameTiming& timing) override;
     bool running() const override {
-        return !quit_ && !ctx_.quit_requested() && !error_ && !(window() && display_->close_requested());
+        return !quit_ && !ctx_.quit_requested() && !error_ && !(window() && display_->close_requested()) &&
+               !(display_ && display_->paced() && display_->close_requested());
     }
+    bool paced() const override { return xr_ != nullptr; }
+    std::optional<Time> wait_frame() override { return xr_->wait_frame(); }
 
     // A key typed in the window.
     void on_key(runtime::Key k);
@@ -122,6 +127,7 @@ private:
     FrameSummary summary_;
     DeviceOutputs device_outputs_;
     std::unique_ptr<RunAudio> audio_;
+    XrPacer* xr_;
     glm::dvec3 centre_eye_{0.0};  // tracking space, at the last frame
     double pixels_per_radian_ = 1000;  // of an eye image at the centre eye, at the last frame
     std::vector<FrameOutput> outputs_;

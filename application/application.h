@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "base/result.h"
 #include "base/time.h"
@@ -91,7 +92,8 @@ public:
 
     // The stereo output: the mode the next frame is composed in, and the eye separation.
     // quad_buffer needs the stereo window it was started in (--stereo quad-buffer): asked for
-    // in any other run it is ignored.
+    // in any other run it is ignored. A headset shows each eye its own image (--xr): the mode
+    // stays side-by-side, how its frames are kept.
     virtual stereo::OutputMode output_mode() const = 0;
     virtual void set_output_mode(stereo::OutputMode mode) = 0;
     virtual double ipd_m() const = 0;
@@ -102,6 +104,11 @@ public:
     virtual interaction::PickWorld& pick_world() = 0;
     // Whether the viewer should collide with the scene when flying (--collide).
     virtual bool viewer_collides() const = 0;
+
+    // A haptic pulse, `seconds` long at `amplitude` (0..1), on the device with that role: a
+    // headset's controllers ("hand" the right, "left-hand" the left; --xr). Nothing happens
+    // where the device has no haptics or is not there.
+    virtual void pulse(std::string_view role, double seconds, double amplitude) = 0;
 
     // Ends the run after the current frame, as its last frame would.
     virtual void quit() = 0;

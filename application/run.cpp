@@ -3,6 +3,7 @@
 // before anything runs; the clocks, the devices, the application's scene, the display and the
 // renderer; the frame loop over an AppClient; then what the run writes at its end (stats.json,
 // the audio, the expected outputs, the summary, a replay's check).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,7 @@
 #include "base/stop_request.h"
 #include "runtime/display/headless_display.h"
 #include "runtime/display/window_display.h"
+#include "runtime/display/xr_display.h"
 #include "runtime/frame_loop.h"
 #include "runtime/render/renderer.h"
 #include "stereo/rig.h"
@@ -130,7 +132,8 @@ Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epo
     if (!devices || !devices->replay) return devices;
     for (const std::string& w : devices->replay->warnings())
         std::fprintf(stderr, "%s: warning: %s\n", program_name(), w.c_str());
-    if (!o.replay_dir.empty()) {
+    // A replay of a headset's run runs its recorded frames (XrPacer), not a rate's.
+    if (!o.replay_dir.empty() && !o.xr) {
         auto n = replay_frames(*devices->replay, frames, o.rate_hz, o.replay_dir);
         if (!n) return n.error();
         frames = *n;
@@ -147,16 +150,32 @@ void apply_fog(const RunOptions& o, runtime::Scene& scene) {
             scene.fog.mode = static_cast<runtime::FogMode>(m);
 }
 
-// The display path (a window or headless) and the renderer, the scene's meshes and programs
-// prepared. `on_key` receives a window's keys.
+// The display path (a window, headless, or a headset) and the renderer, the scene's meshes
+// and programs prepared. `on_key` receives a window's keys. A replay of a headset's run
+// (`xr_replay`) renders headless at the recorded views' size, both eyes side by side as the
+// headset run's frames are kept.
 struct Drawing {
     std::unique_ptr<runtime::Display> display;
+    runtime::XrDisplay* xr = nullptr;  // the display, when it is a headset
     std::unique_ptr<runtime::Renderer> renderer;
 };
 Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool window, bool capture,
-                             runtime::Scene& scene, std::function<void(runtime::Key)> on_key) {
+                             runtime::Scene& scene, std::function<void(runtime::Key)> on_key,
+                             const XrPacer* xr_replay) {
     Drawing d;
-    if (window) {
+    if (o.xr && !xr_replay) {
+        runtime::XrDisplayOptions xo;
+        xo.application_name = name;
+        xo.capture = capture;
+        auto x = runtime::XrDisplay::create(xo);
+        if (!x) return x.error();
+        d.xr = x->get();
+        d.display = std::move(*x);
+    } else if (xr_replay) {
+        auto h = runtime::HeadlessDisplay::create({xr_replay->width(), xr_replay->height()}, OutputMode::side_by_side);
+        if (!h) return h.error();
+        d.display = std::move(*h);
+    } else if (window) {
         runtime::WindowDisplayOptions wo;
         wo.window.size = stereo::composed_extent(o.mode, o.size);
         wo.window.title = "Vergence: " + name;
@@ -185,7 +204,7 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
 // none with --no-render. The error to print when the flags do not fit.
 Result<bool> choose_window(const RunOptions& o) {
     bool window = o.display == DisplayKind::window;
-    if (o.display == DisplayKind::automatic) window = runtime::display_available();
+    if (o.display == DisplayKind::automatic) window = !o.xr && runtime::display_available();
     if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
     if (!o.render) window = false;
     if (o.mode == OutputMode::quad_buffer && !window)
@@ -235,8 +254,8 @@ Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
 // After the loop: what the run writes and prints, and a replay's check; the exit status. From
 // here on a failure takes back the output folder; a recording is complete and stays.
 int finish_run(const RunOptions& o, const std::string& name, const runtime::FrameLoop& loop, AppClient& client,
-               const RunClocks& clocks, const runtime::Display* display, const std::optional<OutputDir>& out,
-               std::vector<FrameOutput> expected, int stop_signal) {
+               const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr,
+               const std::optional<OutputDir>& out, std::vector<FrameOutput> expected, int stop_signal) {
     auto fail_after_run = [&](const std::string& message) {
         if (out) out->abandon();
         return fail(message);
@@ -249,11 +268,12 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
     ri.clock = clocks.virtual_time ? "virtual" : "steady";
     ri.context = display ? display->description() : "none (--no-render)";
     ri.output_dir = out ? out->path() : "";
-    ri.eye_width = o.size.width;
-    ri.eye_height = o.size.height;
+    const stereo::Extent eye = xr ? stereo::Extent{xr->width(), xr->height()} : o.size;
+    ri.eye_width = eye.width;
+    ri.eye_height = eye.height;
     // A window's framebuffer as it is; otherwise the frame of the mode the run started in.
     const stereo::Extent fs =
-        display && display->has_window() ? display->output_extent(0) : stereo::composed_extent(o.mode, o.size);
+        display && display->has_window() ? display->output_extent(0) : stereo::composed_extent(o.mode, eye);
     ri.frame_width = fs.width;
     ri.frame_height = fs.height;
     ri.display_rate_hz = o.rate_hz;
@@ -268,6 +288,7 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
     ri.pick_events = client.pick_events();
     ri.moved = client.moved();
     if (stop_signal) ri.stopped_by = stop_signal_name(stop_signal);
+    if (xr) ri.xr = xr->stats_json();
     if (out)
         if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s)
             return fail_after_run(s.error().message);
@@ -311,8 +332,11 @@ int run_application(Application& app, const RunOptions& o) {
     const bool window = *in_window;
     const std::array<double, 3> screen = run_screen(o);
     stereo::StereoRig rig = run_rig(o, screen);
-    std::int64_t frames = o.frames >= 0 ? o.frames : (window ? 0 : kDefaultHeadlessFrames);
-    if (!window && frames == 0 && o.replay_dir.empty()) return fail("--frames 0 (until closed) needs a window");
+    // A headset runs until its session ends (the runtime's exit, SIGINT), or its replay until
+    // its recorded frames do.
+    std::int64_t frames = o.frames >= 0 ? o.frames : (window || o.xr ? 0 : kDefaultHeadlessFrames);
+    if (!window && !o.xr && frames == 0 && o.replay_dir.empty())
+        return fail("--frames 0 (until closed) needs a window");
 
     RunFiles files;
     if (Status s = check_run_files(o, files); !s) return files.fail_before_run(s.error().message);
@@ -320,8 +344,10 @@ int run_application(Application& app, const RunOptions& o) {
     if (real_devices && o.clock == ClockKind::virtual_clock)
         return files.fail_before_run(
             "--clock virtual cannot read real devices (--controller/--tracker hid...): use --clock steady");
-    RunClocks clocks(o, !o.replay_dir.empty() || o.clock == ClockKind::virtual_clock ||
-                            (o.clock == ClockKind::automatic && !window && !real_devices));
+    // A headset's run lives on the runtime's clock (CLOCK_MONOTONIC); its replay, virtual.
+    RunClocks clocks(
+        o, !o.replay_dir.empty() || (!o.xr && (o.clock == ClockKind::virtual_clock ||
+                                               (o.clock == ClockKind::automatic && !window && !real_devices))));
     Clock& timeline = clocks.timeline;
     const Time epoch = timeline.now();  // the run's start: the loop's origin, time 0 of the streams
     auto devices = open_devices(o, clocks, epoch, screen[2], window, frames);
@@ -341,6 +367,7 @@ int run_application(Application& app, const RunOptions& o) {
 
     // The application builds its scene and binds its inputs; then the renderer prepares it.
     RunContext context(*devices, std::move(rig), o.mode, o.collide);
+    if (o.xr) context.fix_output_mode();
     Status built;
     try {
         built = app.build(context);
@@ -349,14 +376,38 @@ int run_application(Application& app, const RunOptions& o) {
     }
     if (!built) return files.fail_before_run(built.error().message);
     apply_fog(o, context.scene());
+    std::unique_ptr<XrPacer> xr;
+    if (o.xr && !o.replay_dir.empty()) {
+        auto p = XrPacer::replay(o.replay_dir, timeline, epoch, screen[2]);
+        if (!p) return files.fail_before_run(p.error().message);
+        xr = std::move(*p);
+    }
     AppClient* client_ptr = nullptr;
     Drawing drawing;
     if (o.render) {
-        auto d = open_display(o, name, window, files.out.has_value(), context.scene(), [&client_ptr](runtime::Key k) {
-            if (client_ptr) client_ptr->on_key(k);
-        });
+        // A headset's frames are read back only where something keeps them.
+        const bool capture =
+            o.xr ? o.save_eyes || !o.check_expected.empty() || !o.write_expected.empty() : files.out.has_value();
+        auto d = open_display(
+            o, name, window, capture, context.scene(),
+            [&client_ptr](runtime::Key k) {
+                if (client_ptr) client_ptr->on_key(k);
+            },
+            xr.get());
         if (!d) return files.fail_before_run(d.error().message);
         drawing = std::move(*d);
+    }
+    if (drawing.xr) {
+        auto p = XrPacer::live(*drawing.xr, *devices->xr_inputs, epoch, screen[2]);
+        if (!p) return files.fail_before_run(p.error().message);
+        xr = std::move(*p);
+        context.set_haptics([pacer = xr.get()](std::string_view role, double seconds, double amplitude) {
+            if (role != "hand" && role != "left-hand") return;
+            const double s = std::isfinite(seconds) ? std::clamp(seconds, 0.0, 10.0) : 0.0;
+            pacer->pulse(role == "hand" ? runtime::xr::Hand::right : runtime::xr::Hand::left,
+                         static_cast<std::int64_t>(s * 1e9),
+                         static_cast<float>(std::isfinite(amplitude) ? std::clamp(amplitude, 0.0, 1.0) : 0.0));
+        });
     }
     context.seal();
     std::unique_ptr<RunAudio> audio;
@@ -366,12 +417,14 @@ int run_application(Application& app, const RunOptions& o) {
         audio = std::move(*a);
     }
     AppClient client({o, app, context, *devices, drawing.display.get(), std::move(drawing.renderer), files.out,
-                      clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio)});
+                      clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio), xr.get()});
     client_ptr = &client;
 
     // Everything before the first frame has passed: the run starts.
     if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s)
         return files.fail_before_run(s.error().message);
+    if (xr && files.session && o.replay_dir.empty())
+        if (Status s = xr->record(files.session->path()); !s) return files.fail_before_run(s.error().message);
 
     // SIGINT or SIGTERM ends the run before its next frame, and it closes as at its end.
     // An exception out of the application's hooks ends the run as an error does: the devices
@@ -384,6 +437,8 @@ int run_application(Application& app, const RunOptions& o) {
         thrown = e.what();
     }
     client_ptr = nullptr;
+    // A headset's session ends as the specification orders, whatever ended the run.
+    const Status xr_closed = xr ? xr->close() : Status{};
     if (thrown) {
         const Status closed = close_devices(*devices, loop);
         if (files.out) files.out->abandon();
@@ -404,8 +459,12 @@ int run_application(Application& app, const RunOptions& o) {
         if (files.out) files.out->abandon();
         return fail(s.error().message);
     }
-    return finish_run(o, name, loop, client, clocks, drawing.display.get(), files.out, std::move(files.expected),
-                      stop_signal);
+    if (!xr_closed) {
+        if (files.out) files.out->abandon();
+        return fail(xr_closed.error().message);
+    }
+    return finish_run(o, name, loop, client, clocks, drawing.display.get(), xr.get(), files.out,
+                      std::move(files.expected), stop_signal);
 }
 
 }  // namespace vergence::application

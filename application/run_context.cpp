@@ -31,6 +31,7 @@ void RunContext::set_output_mode(stereo::OutputMode mode) {
     // Quad-buffer stereo draws to a stereo visual's back buffers, which only a window opened
     // for it has.
     if (mode == stereo::OutputMode::quad_buffer && start_mode_ != mode) return;
+    if (mode_fixed_) return;
     mode_ = mode;
 }
 

@@ -35,8 +35,17 @@ public:
     void set_ipd(double ipd_m) override;
     interaction::PickWorld& pick_world() override { return pointers_.world(); }
     bool viewer_collides() const override { return collide_; }
+    void pulse(std::string_view role, double seconds, double amplitude) override {
+        if (haptics_) haptics_(role, seconds, amplitude);
+    }
     void quit() override { quit_ = true; }
 
+    // Where pulse() goes (a headset's controllers); none: pulses are dropped.
+    using Haptics = std::function<void(std::string_view role, double seconds, double amplitude)>;
+    void set_haptics(Haptics h) { haptics_ = std::move(h); }
+
+    // A headset's run: its frames are both eyes side by side, set_output_mode is ignored.
+    void fix_output_mode() { mode_fixed_ = true; }
     // The scene is prepared for drawing: set_scene is refused from now on.
     void seal() { sealed_ = true; }
     // The slot has opened and the devices are drained: each press binding whose button went
@@ -67,9 +76,11 @@ private:
     bool collide_;
     bool quit_ = false;
     bool sealed_ = false;
+    bool mode_fixed_ = false;
     std::vector<Press> presses_;
     std::vector<Hold> holds_;
     Pointers pointers_;
+    Haptics haptics_;
 };
 
 }  // namespace vergence::application

@@ -74,8 +74,12 @@ bool uses_real_devices(const RunOptions& o) {
 Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
                                     double screen_distance_m) {
     RunDevices dd;
-    dd.hub = std::make_unique<devices::DeviceHub>(
-        clock, virtual_clock ? devices::DeviceHub::Mode::pumped : devices::DeviceHub::Mode::threaded);
+    // A headset's devices are fed by the frame loop itself (XrInputs), so they are read there
+    // too, unless real devices need reader threads.
+    const bool xr_live = o.xr && o.replay_dir.empty();
+    dd.hub = std::make_unique<devices::DeviceHub>(clock, virtual_clock || (xr_live && !uses_real_devices(o))
+                                                             ? devices::DeviceHub::Mode::pumped
+                                                             : devices::DeviceHub::Mode::threaded);
     dd.hub->add_driver(std::make_unique<devices::PoseStreamDriver>());
     for (auto& drv : devices::hid::hid_drivers()) dd.hub->add_driver(std::move(drv));
     dd.hub->add_driver(std::make_unique<devices::usb::Xbox360Driver>());
@@ -141,7 +145,8 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
     }
     auto sim = std::make_unique<sims::SimulatedSource>();
     dd.sims = sim.get();
-    if (o.replay_dir.empty() && !tracker_replay && !hid_tracker) {
+    if (xr_live) dd.xr_inputs = std::make_unique<XrInputs>(*sim);
+    if (o.replay_dir.empty() && !tracker_replay && !hid_tracker && !o.xr) {
         auto tracker = simulated_tracker(o.tracker, screen_distance_m);
         if (!tracker) return tracker.error();
         devices::DeviceDescriptor d;

@@ -9,6 +9,7 @@
 
 #include "application/output_dir.h"
 #include "application/run_options.h"
+#include "application/xr_run.h"
 #include "base/clock.h"
 #include "devices/can/can_device.h"
 #include "devices/hub.h"
@@ -29,6 +30,7 @@ struct RunDevices {
     // --can: what the description says the runtime feeds its outputs with ("from").
     std::vector<devices::can::OutputMapping> can_outputs;
     std::string can_role;
+    std::unique_ptr<XrInputs> xr_inputs;  // --xr: the headset's head, hands and controllers
 };
 
 inline constexpr double kTrackerRateHz = 1000.0;

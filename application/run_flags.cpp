@@ -19,36 +19,54 @@ constexpr int kMaxStepsPerFrame = runtime::FrameLoopConfig{}.max_steps_per_frame
 }  // namespace
 
 void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string& name) {
-    auto last = [](CLI::Option* opt) { opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast); };
-    last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str());
-    f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange, "Interpupillary distance, mm");
-    f.numbers.number(d, "--convergence", o.convergence_m, kConvergenceRange,
-                     "Zero-parallax distance from the eyes, m (default: the screen)");
-    last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
-    last(d.add_option(
-              "--tracker", o.tracker,
-              "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), hid:/dev/hidrawN")
-             ->capture_default_str());
-    last(d.add_option("--controller", o.controller,
-                      "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
-                      "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)"));
-    last(d.add_option("--hand", o.hand,
-                      "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, seconds "
-                      "from the start); it points, and the application's bindings (the demo's: shoulders and "
-                      "triggers) grab, translate, rotate and zoom what it points at"));
+    auto last = [](CLI::Option* opt) {
+        opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+        return opt;
+    };
+    // What a headset decides itself, so that the flag has no meaning with --xr.
+    auto not_xr = [&f](CLI::Option* opt, const char* why) { f.not_with_xr.emplace_back(opt, why); };
+    constexpr const char* kRuntimeEyes = "the headset's eyes, their separation and optics are the runtime's";
+    not_xr(last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str()),
+           "a headset shows each eye its own image");
+    not_xr(f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange, "Interpupillary distance, mm"), kRuntimeEyes);
+    not_xr(f.numbers.number(d, "--convergence", o.convergence_m, kConvergenceRange,
+                            "Zero-parallax distance from the eyes, m (default: the screen)"),
+           kRuntimeEyes);
+    not_xr(last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D")),
+           "a headset's views are the runtime's, not a screen's");
+    d.add_flag("--xr", o.xr,
+               "Render to a headset through the active OpenXR runtime (its views, timing and controllers; "
+               "`vergence xr-info` says which runtime that is)");
+    not_xr(last(d.add_option("--tracker", o.tracker,
+                             "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), "
+                             "hid:/dev/hidrawN")
+                    ->capture_default_str()),
+           "the head is the headset's");
+    not_xr(last(d.add_option("--controller", o.controller,
+                             "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
+                             "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)")),
+           "the controllers are the headset's (the right one is the controller)");
+    not_xr(last(d.add_option("--hand", o.hand,
+                             "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, "
+                             "seconds from the start); it points, and the application's bindings (the demo's: "
+                             "shoulders and triggers) grab, translate, rotate and zoom what it points at")),
+           "the hands are the headset's controllers (the right one's aim is the hand)");
     last(d.add_option("--can", o.can_device,
                       "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
     last(d.add_option("--can-log", o.can_log,
                       "With --can: play this candump log on the device's interface instead of the live bus"));
-    last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
+    not_xr(last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)")),
+           "each eye renders at the runtime's recommended size");
     f.numbers.whole(d, "--frames", o.frames, 0, kMaxFrames,
                     "Frames to run (headless default 180; window: until closed)");
-    f.numbers.number(d, "--rate", o.rate_hz, kRateRange, "Display rate, Hz");
+    not_xr(f.numbers.number(d, "--rate", o.rate_hz, kRateRange, "Display rate, Hz"),
+           "the runtime paces the frames (xrWaitFrame)");
     f.update_rate = f.numbers.number(d, "--update-rate", o.update_rate_hz, kUpdateRateRange,
                                      "Fixed update rate, Hz (given: at most 12 times --rate)");
     auto* hl = d.add_flag("--headless", f.headless, "Render offscreen through EGL, write PNG frames");
     auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
     hl->excludes(wn);
+    not_xr(wn, "a desktop mirror window of an OpenXR run is not built yet: the run is headless");
     last(d.add_option("--out", o.out_dir, "Output folder (default vergence-out/" + name + ")"));
     last(d.add_option("--fog", o.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
              ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));
@@ -56,16 +74,22 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
         "--audio", o.audio,
         "Render the scene's sounds (spatial, heard from the centre eye) into this WAV file, in step with the frames"));
     d.add_flag("--collide", o.collide, "The viewer (a capsule) stops at what it flies into and slides along it");
-    d.add_flag("--auto-parallax", o.auto_parallax, "Scale the eye separation to fit the parallax budget");
+    not_xr(d.add_flag("--auto-parallax", o.auto_parallax, "Scale the eye separation to fit the parallax budget"),
+           kRuntimeEyes);
     d.add_flag("--save-eyes", o.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
     d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
-    d.add_flag("--no-render", f.no_render,
-               "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)");
-    last(d.add_option("--clock", f.clock, "virtual (headless default) or steady (window default)"));
+    not_xr(d.add_flag("--no-render", f.no_render,
+                      "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)"),
+           "a headset needs frames");
+    not_xr(last(d.add_option("--clock", f.clock, "virtual (headless default) or steady (window default)")),
+           "an OpenXR run lives on the runtime's clock (CLOCK_MONOTONIC)");
 }
 
 Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typed) {
     if (auto s = f.numbers.check(); !s) return s;
+    if (o.xr)
+        for (const auto& [option, why] : f.not_with_xr)
+            if (option->count() > 0) return Error{option->get_name() + " does not go with --xr: " + why};
     auto m = parse_mode(f.mode);
     if (!m) return m.error();
     o.mode = *m;
@@ -91,6 +115,7 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
     }
     if (!o.can_log.empty() && o.can_device.empty()) return Error{"--can-log needs --can (the device the log is for)"};
     o.write_frames = !f.no_frames && !f.no_render;
+    if (o.xr) o.mode = stereo::OutputMode::side_by_side;  // how a headset run's frames are kept
     o.render = !f.no_render;
     o.display = f.headless ? DisplayKind::headless : (f.window ? DisplayKind::window : DisplayKind::automatic);
     if (f.clock == "virtual") o.clock = ClockKind::virtual_clock;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "application/application.h"
@@ -52,6 +53,7 @@ struct RunOptions {
     std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
     std::string can_device;  // a CAN device description (JSON, docs/DEVICES.md)
     std::string can_log;  // play this candump log on the CAN device's interface instead of the bus
+    bool xr = false;  // the active OpenXR runtime's headset is the display, head and hands
     bool collide = false;  // the viewer collides with the scene and slides along it
     std::string fog;  // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
     std::string audio;  // render the scene's sounds into this WAV file
@@ -73,6 +75,8 @@ struct RunFlags {
     bool headless = false, window = false, no_frames = false, no_render = false;
     NumericFlags numbers;
     CLI::Option* update_rate = nullptr;
+    // The flags a headset makes meaningless, each with the reason --xr refuses it.
+    std::vector<std::pair<CLI::Option*, const char*>> not_with_xr;
 };
 
 // Registers the run's flags on a command (a program's own line, `vergence demo`, and the

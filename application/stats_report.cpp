@@ -129,6 +129,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
         }
         j["interaction"] = {{"events", events}, {"moved", moved}};
     }
+    if (info.xr) j["xr"] = json::parse(*info.xr);
 
     const std::string text = j.dump(1);
     const std::size_t at = text.find(json(marker).dump());

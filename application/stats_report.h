@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,7 @@ struct RunInfo {
     std::string stopped_by;  // "SIGINT" or "SIGTERM" when a signal ended the run early
     std::vector<PickEventRecord> pick_events;  // what the pick behaviours did
     std::vector<MovedNode> moved;  // and where they left what they moved
+    std::optional<std::string> xr;  // a headset's run: stats.json's "xr" object, as JSON text
 };
 
 // What the printed summary needs of a run's frames, in bounded memory, so that a run kept

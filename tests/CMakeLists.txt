@@ -127,7 +127,7 @@ set(VERGENCE_XR_TEST_RUNTIME_JSON ${CMAKE_CURRENT_BINARY_DIR}/xr/vergence_test_r
 file(GENERATE OUTPUT ${VERGENCE_XR_TEST_RUNTIME_JSON}
      CONTENT "{\"file_format_version\": \"1.0.0\", \"runtime\": {\"name\": \"Vergence test runtime\", \"library_path\": \"$<TARGET_FILE:vergence_xr_test_runtime>\"}}\n")
 vergence_test(integration_xr SOURCES integration/xr_info_test.cpp integration/xr_session_test.cpp
-          integration/xr_display_test.cpp integration/xr_input_test.cpp
+          integration/xr_display_test.cpp integration/xr_input_test.cpp integration/xr_run_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS xr)
 target_compile_definitions(integration_xr PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
 add_dependencies(integration_xr vergence_xr_test_runtime)

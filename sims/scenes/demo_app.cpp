@@ -6,6 +6,8 @@ namespace vergence::sims {
 
 Status DemoApp::build(AppContext& app) {
     DemoScene demo = build_();
+    // A collision is felt in the right hand (a headset's controller; nothing elsewhere).
+    if (demo.on_collision_entry) *demo.on_collision_entry = [&app] { app.pulse("hand", 0.05, 0.8); };
     app.set_scene(std::move(demo.scene));
     app.platform() = demo.platform;
     StandardControls::bind(app);

@@ -2,6 +2,7 @@
 // the viewer (the view platform that maps tracking space into the scene).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -18,6 +19,9 @@ namespace vergence::sims {
 struct DemoScene {
     std::unique_ptr<runtime::Scene> scene;
     runtime::ViewPlatform platform;
+    // A scene whose shapes collide calls this on each collision entry (set it before the
+    // first step); it lives in one of the scene's behaviours.
+    std::function<void()>* on_collision_entry = nullptr;
 };
 
 struct DemoInfo {

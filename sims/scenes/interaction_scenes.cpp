@@ -4,6 +4,7 @@
 // (Java 3D's PickRotate, PickTranslate and PickZoom behaviours, and a grab), colliding the
 // same way. Both print each collision event.
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include "interaction/collision_world.h"
@@ -15,8 +16,8 @@ namespace vergence::sims {
 namespace {
 
 // Runs the collision world each fixed update, after the interpolators (and the pick
-// behaviours) have moved the objects; a shape is red while it touches anything, and each
-// entry and exit is printed.
+// behaviours) have moved the objects; a shape is red while it touches anything, each entry
+// and exit is printed, and each entry calls on_entry (the demo's haptic pulse).
 class CollisionColours final : public runtime::Behavior {
 public:
     struct Armed {
@@ -29,10 +30,12 @@ public:
             shapes_[a.shape->name()] = {a.shape, a.shape->material(), 0};
         }
     }
+    std::function<void()> on_entry;
     void update(Time t) override {
         for (const auto& e : world_.step(scene_, step_++)) {
             if (e.kind == interaction::CollisionEvent::Kind::movement) continue;
             const bool entry = e.kind == interaction::CollisionEvent::Kind::entry;
+            if (entry && on_entry) on_entry();
             for (const std::string* name : {&e.a, &e.b}) {
                 auto it = shapes_.find(*name);
                 if (it == shapes_.end()) continue;
@@ -88,9 +91,11 @@ DemoScene build_collision() {
     scene->add_behavior(std::make_unique<runtime::PositionInterpolator>(runtime::Alpha(a), left, -2.0, -0.35));
     scene->add_behavior(std::make_unique<runtime::PositionInterpolator>(runtime::Alpha(a), right, 2.0, 0.35));
     using P = interaction::CollisionPrecision;
-    scene->add_behavior(std::make_unique<CollisionColours>(
-        *scene, std::vector<CollisionColours::Armed>{{sphere, P::geometry}, {box, P::box}}));
+    auto colours = std::make_unique<CollisionColours>(
+        *scene, std::vector<CollisionColours::Armed>{{sphere, P::geometry}, {box, P::box}});
     DemoScene demo;
+    demo.on_collision_entry = &colours->on_entry;
+    scene->add_behavior(std::move(colours));
     demo.scene = std::move(scene);
     demo.platform.world_units_per_metre = 5.0 / 0.3;
     return demo;
@@ -125,10 +130,12 @@ DemoScene build_pick() {
             add_shape(*t, it.name, std::make_shared<const runtime::Mesh>(std::move(it.mesh)), shiny(it.colour)));
     }
     using P = interaction::CollisionPrecision;
-    scene->add_behavior(std::make_unique<CollisionColours>(
+    auto colours = std::make_unique<CollisionColours>(
         *scene, std::vector<CollisionColours::Armed>{
-                    {top, P::box}, {shapes[0], P::box}, {shapes[1], P::sphere}, {shapes[2], P::geometry}}));
+                    {top, P::box}, {shapes[0], P::box}, {shapes[1], P::sphere}, {shapes[2], P::geometry}});
     DemoScene demo;
+    demo.on_collision_entry = &colours->on_entry;
+    scene->add_behavior(std::move(colours));
     demo.scene = std::move(scene);
     demo.platform.world_units_per_metre = 10.0;
     return demo;

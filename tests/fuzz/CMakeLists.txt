@@ -106,3 +106,8 @@ vergence_fuzz(fuzz_options
           ${PROJECT_SOURCE_DIR}/stereo/output_mode.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_options
   MAX_LEN 256)
+vergence_fuzz(fuzz_xr_frames
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_xr_frames.cpp ${PROJECT_SOURCE_DIR}/application/xr_frames.cpp
+          ${PROJECT_SOURCE_DIR}/devices/record/tum.cpp ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
+          ${PROJECT_SOURCE_DIR}/base/input_file.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_xr)
