@@ -48,6 +48,7 @@ std::optional<Time> XrDisplay::wait_frame() {
     }
     if (!session_->running() || error_) return std::nullopt;
     auto f = session_->wait_frame();
+    waited_ = clock.now();
     if (!f) {
         fail(f.error());
         return std::nullopt;
@@ -110,6 +111,7 @@ const Image& XrDisplay::view_image(std::size_t i) {
 
 void XrDisplay::present() {
     if (session_->running()) fail(session_->end_frame(frame_));
+    wait_to_end_ = SteadyClock().now() - waited_;
 }
 
 stereo::Extent XrDisplay::output_extent(std::size_t view) const {

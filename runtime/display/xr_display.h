@@ -64,6 +64,8 @@ public:
     const xr::Session& session() const { return *session_; }
     xr::Session& session() { return *session_; }
     const xr::Frame& frame() const { return frame_; }
+    // The last frame's time from xrWaitFrame returning to xrEndFrame returning (steady clock).
+    Duration wait_to_end() const { return wait_to_end_; }
 
 private:
     XrDisplay() = default;
@@ -83,6 +85,8 @@ private:
     std::vector<View> views_;
     Image view_image_;
     xr::Frame frame_;
+    Time waited_ = 0;  // when xrWaitFrame returned
+    Duration wait_to_end_ = 0;
     std::optional<Error> error_;
 };
 
