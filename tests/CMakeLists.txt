@@ -84,7 +84,6 @@ vergence_test(integration_window SOURCES integration/window_test.cpp
 add_executable(png_compare support/png_compare.cpp)
 target_link_libraries(png_compare PRIVATE vergence_runtime vergence_warnings)
 
-add_subdirectory(bench)
 add_subdirectory(install)
 
 # The real hidraw path under umockdev: hidapi's hidraw backend against emulated nodes. The
@@ -131,3 +130,6 @@ vergence_test(integration_xr SOURCES integration/xr_info_test.cpp integration/xr
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS xr)
 target_compile_definitions(integration_xr PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
 add_dependencies(integration_xr vergence_xr_test_runtime)
+
+# After the test runtime: the XR benchmark runs against it.
+add_subdirectory(bench)

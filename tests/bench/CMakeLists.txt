@@ -21,3 +21,7 @@ target_link_libraries(interaction_bench PRIVATE vergence_interaction vergence_te
 add_executable(particle_bench particle_bench.cpp)
 target_link_libraries(particle_bench PRIVATE vergence_sims_scenes vergence_test_support nlohmann_json::nlohmann_json vergence_warnings)
 add_dependencies(particle_bench vergence)
+add_executable(xr_bench xr_bench.cpp)
+target_link_libraries(xr_bench PRIVATE vergence_runtime vergence_test_support nlohmann_json::nlohmann_json vergence_warnings)
+target_compile_definitions(xr_bench PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
+add_dependencies(xr_bench vergence vergence_xr_test_runtime)
