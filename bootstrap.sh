@@ -18,7 +18,7 @@ packages=(
   # build
   g++ cmake ninja-build pkg-config git
   # libraries (docs/ARCHITECTURE.md says what each is for)
-  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libglm-dev libpng-dev
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libx11-dev libglm-dev libpng-dev
   libxxhash-dev nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev libtinygltf-dev libbullet-dev
   # text labels: FreeType and the DejaVu fonts; spatial sound: OpenAL Soft
   libfreetype-dev fonts-dejavu-core libopenal-dev

@@ -167,6 +167,8 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
         runtime::XrDisplayOptions xo;
         xo.application_name = name;
         xo.capture = capture;
+        xo.mirror = window;  // a headset's run in a window: the window mirrors it
+        xo.on_key = on_key;
         auto x = runtime::XrDisplay::create(xo);
         if (!x) return x.error();
         d.xr = x->get();
@@ -201,12 +203,13 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
 }
 
 // A window or headless: --window, --headless, or a window where a display server is reachable;
-// none with --no-render. The error to print when the flags do not fit.
+// none with --no-render. A headset's run in a window mirrors it there. The error to print when the flags do not fit.
 Result<bool> choose_window(const RunOptions& o) {
     bool window = o.display == DisplayKind::window;
-    if (o.display == DisplayKind::automatic) window = !o.xr && runtime::display_available();
+    if (o.display == DisplayKind::automatic) window = runtime::display_available();
     if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
     if (!o.render) window = false;
+    if (o.xr && !o.replay_dir.empty()) window = false;  // a headset run's replay renders headless
     if (o.mode == OutputMode::quad_buffer && !window)
         return Error{
             "quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "

@@ -36,7 +36,7 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
            "a headset's views are the runtime's, not a screen's");
     d.add_flag("--xr", o.xr,
                "Render to a headset through the active OpenXR runtime (its views, timing and controllers; "
-               "`vergence xr-info` says which runtime that is)");
+               "`vergence xr-info` says which runtime that is); in a window, the window mirrors it");
     not_xr(last(d.add_option("--tracker", o.tracker,
                              "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), "
                              "hid:/dev/hidrawN")
@@ -66,7 +66,6 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
     auto* hl = d.add_flag("--headless", f.headless, "Render offscreen through EGL, write PNG frames");
     auto* wn = d.add_flag("--window", f.window, "Open a window (needs a display)");
     hl->excludes(wn);
-    not_xr(wn, "a desktop mirror window of an OpenXR run is not built yet: the run is headless");
     last(d.add_option("--out", o.out_dir, "Output folder (default vergence-out/" + name + ")"));
     last(d.add_option("--fog", o.fog, "The scene's fog: none, linear, exp or exp2 (F cycles them in a window)")
              ->check(CLI::IsMember({"none", "linear", "exp", "exp2"})));

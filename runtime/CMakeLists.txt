@@ -14,7 +14,7 @@ vergence_module(runtime
     xr/xr_common.cpp xr/xr_system.cpp xr/xr_session.cpp xr/xr_actions.cpp
   MODULES base stereo
   LIBS glm::glm PkgConfig::EPOXY
-  PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF
+  PRIVATE_LIBS Freetype::Freetype PkgConfig::OPENAL PkgConfig::EGL PkgConfig::GLFW PkgConfig::X11 PNG::PNG PkgConfig::XXHASH TinyGLTF::TinyGLTF
                nlohmann_json::nlohmann_json OpenXR::openxr_loader
   PUBLIC_HEADERS
     view_platform.h

@@ -130,6 +130,9 @@ vergence_test(integration_xr SOURCES integration/xr_info_test.cpp integration/xr
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS xr)
 target_compile_definitions(integration_xr PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
 add_dependencies(integration_xr vergence_xr_test_runtime)
+# The window tests run a headset's mirror against it too.
+target_compile_definitions(integration_window PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
+add_dependencies(integration_window vergence_xr_test_runtime)
 
 # After the test runtime: the XR benchmark runs against it.
 add_subdirectory(bench)

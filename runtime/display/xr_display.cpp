@@ -12,13 +12,21 @@ namespace vergence::runtime {
 Result<std::unique_ptr<XrDisplay>> XrDisplay::create(const XrDisplayOptions& options) {
     std::unique_ptr<XrDisplay> d(new XrDisplay());
     d->options_ = options;
-    auto context = create_headless_context();
+    Result<std::unique_ptr<GlContext>> context = Error{""};
+    if (options.mirror) {
+        WindowOptions wo;
+        wo.title = "Vergence: " + options.application_name + " (OpenXR mirror)";
+        wo.on_key = options.on_key;
+        context = create_window_context(wo);
+    } else {
+        context = create_headless_context();
+    }
     if (!context) return context.error();
     d->context_ = std::move(*context);
     auto compositor = Compositor::create();
     if (!compositor) return compositor.error();
     d->compositor_ = std::move(*compositor);
-    auto session = xr::Session::create(options.application_name);
+    auto session = xr::Session::create(options.application_name, d->context_->glx());
     if (!session) return session.error();
     d->session_ = std::move(*session);
     return d;
@@ -58,6 +66,7 @@ std::optional<Time> XrDisplay::wait_frame() {
 }
 
 void XrDisplay::begin_frame(Time) {
+    context_->poll_events();  // a mirror window's keys and close button
     if (session_->running()) fail(session_->begin_frame());
 }
 
@@ -112,6 +121,12 @@ const Image& XrDisplay::view_image(std::size_t i) {
 void XrDisplay::present() {
     if (session_->running()) fail(session_->end_frame(frame_));
     wait_to_end_ = SteadyClock().now() - waited_;
+    // The mirror after the submission, so that it never delays the headset's frame.
+    if (options_.mirror && views_.size() == 2) {
+        compositor_->compose(stereo::OutputMode::side_by_side, views_[0].target, views_[1].target, 0,
+                             context_->framebuffer_extent());
+        context_->swap_buffers();
+    }
 }
 
 stereo::Extent XrDisplay::output_extent(std::size_t view) const {

@@ -8,6 +8,7 @@
 // The session's end (the runtime's exit, a loss) is close_requested().
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -24,6 +25,11 @@ struct XrDisplayOptions {
     // Keep each frame as the headset got it: frame_image(0) is both eyes side by side, as the
     // headless path composes side-by-side (tests, --save-eyes, replay checks).
     bool capture = false;
+    // A desktop mirror: a GLFW window (its GLX context bound through the Xlib binding) that
+    // shows both eyes side by side after each frame is submitted; its keys go to on_key, and
+    // closing it (Esc) ends the run.
+    bool mirror = false;
+    std::function<void(Key)> on_key;
 };
 
 // Where the runtime's base space sits in Vergence's tracking space: its origin where a viewer
@@ -54,7 +60,9 @@ public:
     const Image& view_image(std::size_t i) override;
     void present() override;
     stereo::Extent output_extent(std::size_t) const override;
-    bool close_requested() const override { return session_->over() || error_.has_value(); }
+    bool close_requested() const override {
+        return session_->over() || error_.has_value() || context_->close_requested();
+    }
 
     // Ends the session as the specification orders (the run's end: --frames, Esc, SIGINT):
     // xrRequestExitSession, then empty frames and events until EXITING, at most `timeout`.

@@ -32,6 +32,14 @@ public:
     virtual void swap_buffers() {}
     // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6"
     virtual std::string description() const = 0;
+    // A GLX window's X display (Display*), its GLX drawable and context (GLXContext), for
+    // OpenXR's Xlib binding; all null for an EGL context.
+    struct Glx {
+        void* display = nullptr;
+        unsigned long drawable = 0;
+        void* context = nullptr;
+    };
+    virtual Glx glx() const { return {}; }
 };
 
 // A context with no window: render into framebuffer objects only.

@@ -2,6 +2,15 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+// GLFW's native access (glfw3native.h with GLFW_EXPOSE_NATIVE_X11 and _GLX), declared here with
+// the same ABI (Display* and GLXContext are pointers, GLXWindow an XID): that header pulls in
+// Xrandr's development headers, which nothing else needs.
+extern "C" {
+void* glfwGetX11Display(void);
+unsigned long glfwGetGLXWindow(GLFWwindow* window);
+void* glfwGetGLXContext(GLFWwindow* window);
+}
+
 #include <cstdlib>
 #include <string>
 
@@ -48,6 +57,7 @@ public:
     bool close_requested() const override { return glfwWindowShouldClose(window_); }
     void swap_buffers() override { glfwSwapBuffers(window_); }
     std::string description() const override { return "GLFW window: " + current_gl_description(); }
+    Glx glx() const override { return {glfwGetX11Display(), glfwGetGLXWindow(window_), glfwGetGLXContext(window_)}; }
 
 private:
     static void key_callback(GLFWwindow* w, int key, int, int action, int) {

@@ -3,14 +3,20 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
+#include <epoxy/glx.h>
+// Xlib's macro for its return type would rename vergence::Status in what follows.
+#undef Status
 
 // openxr_platform.h declares the parts its includer asks for.
 #define XR_USE_TIMESPEC
 #define XR_USE_GRAPHICS_API_OPENGL
 #define XR_USE_PLATFORM_EGL
+#define XR_USE_PLATFORM_XLIB
 #include <openxr/openxr.h>
 #include <openxr/openxr_platform.h>
 #include <openxr/openxr_reflection.h>
@@ -113,10 +119,39 @@ struct Session::Impl {
 Session::Session(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Session::~Session() = default;
 
-Result<std::unique_ptr<Session>> Session::create(const std::string& application_name) {
+namespace {
+
+// The Xlib binding of a GLX window's context: its display, drawable and context, and the
+// framebuffer configuration and visual the context was made with (as glXQueryContext says).
+Result<XrGraphicsBindingOpenGLXlibKHR> xlib_binding(const GlContext::Glx& glx) {
+    auto b = typed<XrGraphicsBindingOpenGLXlibKHR>(XR_TYPE_GRAPHICS_BINDING_OPENGL_XLIB_KHR);
+    b.xDisplay = static_cast<Display*>(glx.display);
+    b.glxDrawable = static_cast<GLXDrawable>(glx.drawable);
+    b.glxContext = static_cast<GLXContext>(glx.context);
+    int id = 0, screen = 0;
+    if (glXQueryContext(b.xDisplay, b.glxContext, GLX_FBCONFIG_ID, &id) != Success ||
+        glXQueryContext(b.xDisplay, b.glxContext, GLX_SCREEN, &screen) != Success)
+        return Error{"an OpenXR session on a window needs its GLX context's configuration, which GLX did not give"};
+    const int wanted[] = {GLX_FBCONFIG_ID, id, None};
+    int n = 0;
+    GLXFBConfig* configs = glXChooseFBConfig(b.xDisplay, screen, wanted, &n);
+    if (!configs || n < 1) return Error{"the window's GLX framebuffer configuration is not found"};
+    b.glxFBConfig = configs[0];
+    int visual = 0;
+    glXGetFBConfigAttrib(b.xDisplay, configs[0], GLX_VISUAL_ID, &visual);
+    b.visualid = static_cast<std::uint32_t>(visual);
+    XFree(configs);
+    return b;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Session>> Session::create(const std::string& application_name, const GlContext::Glx& glx) {
     auto impl = std::make_unique<Impl>();
-    auto instance = Instance::create(application_name,
-                                     {"XR_KHR_opengl_enable", "XR_MNDX_egl_enable", "XR_KHR_convert_timespec_time"});
+    const bool window = glx.context != nullptr;
+    std::vector<const char*> extensions = {"XR_KHR_opengl_enable", "XR_KHR_convert_timespec_time"};
+    if (!window) extensions.push_back("XR_MNDX_egl_enable");  // the headless context's binding
+    auto instance = Instance::create(application_name, extensions);
     if (!instance) return instance.error();
     impl->instance = std::move(*instance);
     const XrInstance inst = impl->instance.get();
@@ -140,16 +175,23 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
                      " or newer; Vergence renders with OpenGL 3.3 core"};
     if (Status s = impl->instance.function("xrConvertTimeToTimespecTimeKHR", impl->to_timespec); !s) return s.error();
 
-    // XR_MNDX_egl_enable: the headless context, current on this thread.
+    // XR_MNDX_egl_enable: the headless context, current on this thread; or the window's.
     auto egl = typed<XrGraphicsBindingEGLMNDX>(XR_TYPE_GRAPHICS_BINDING_EGL_MNDX);
-    egl.getProcAddress = eglGetProcAddress;
-    egl.display = eglGetCurrentDisplay();
-    egl.context = eglGetCurrentContext();
-    egl.config = EGL_NO_CONFIG_KHR;  // the context was made without one (EGL_KHR_no_config_context)
-    if (egl.display == EGL_NO_DISPLAY || egl.context == EGL_NO_CONTEXT)
-        return Error{"an OpenXR session needs Vergence's EGL context current on the calling thread"};
     auto create = typed<XrSessionCreateInfo>(XR_TYPE_SESSION_CREATE_INFO);
-    create.next = &egl;
+    Result<XrGraphicsBindingOpenGLXlibKHR> xlib = Error{""};
+    if (window) {
+        xlib = xlib_binding(glx);
+        if (!xlib) return xlib.error();
+        create.next = &*xlib;
+    } else {
+        egl.getProcAddress = eglGetProcAddress;
+        egl.display = eglGetCurrentDisplay();
+        egl.context = eglGetCurrentContext();
+        egl.config = EGL_NO_CONFIG_KHR;  // the context was made without one (EGL_KHR_no_config_context)
+        if (egl.display == EGL_NO_DISPLAY || egl.context == EGL_NO_CONTEXT)
+            return Error{"an OpenXR session needs Vergence's EGL context current on the calling thread"};
+        create.next = &egl;
+    }
     create.systemId = impl->system;
     if (XrResult r = xrCreateSession(inst, &create, &impl->session); XR_FAILED(r))
         return xr_error("xrCreateSession", r);

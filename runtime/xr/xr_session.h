@@ -1,5 +1,5 @@
-// An OpenXR session on Vergence's headless EGL context (XR_KHR_opengl_enable with
-// XR_MNDX_egl_enable): the runtime's head-mounted display, the session's state machine as the
+// An OpenXR session on Vergence's OpenGL context (XR_KHR_opengl_enable): the headless EGL
+// context through XR_MNDX_egl_enable, or a GLFW window's GLX context through the Xlib binding: the runtime's head-mounted display, the session's state machine as the
 // specification's "Session Lifecycle" orders it (READY: begin; STOPPING: end; EXITING or
 // LOSS_PENDING: over), and its frames: xrWaitFrame's predicted display time, converted to
 // CLOCK_MONOTONIC with XR_KHR_convert_timespec_time, and each eye's pose and field of view
@@ -20,6 +20,7 @@
 
 #include "base/result.h"
 #include "base/time.h"
+#include "runtime/render/gl_context.h"
 #include "runtime/xr/xr_input.h"
 
 namespace vergence::runtime::xr {
@@ -43,8 +44,10 @@ struct Frame {
 
 class Session {
 public:
-    // The EGL context must be current on this thread (the frame loop's).
-    static Result<std::unique_ptr<Session>> create(const std::string& application_name);
+    // The context must be current on this thread (the frame loop's): the EGL context, or the
+    // GLX window's whose handles `glx` holds (GlContext::glx(); all null: EGL).
+    static Result<std::unique_ptr<Session>> create(const std::string& application_name,
+                                                   const GlContext::Glx& glx = {});
     ~Session();
 
     // Handles every event the runtime has queued: a READY session is begun, a STOPPING one

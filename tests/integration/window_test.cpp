@@ -171,6 +171,55 @@ TEST_F(Window, MouseDragsTranslateRotateAndZoomInEveryHalf) {
     EXPECT_NEAR(moved["orientation"][2].get<double>(), std::sin(0.15), 1e-9);
 }
 
+// A headset's run in a window (the test runtime through the real loader): the window mirrors
+// it, the session is bound through the Xlib binding to the window's GLX context, which
+// Debian's validation layer knows, so the whole frame loop runs under the layer and it must
+// say nothing; Escape in the mirror ends the session as the specification orders; each eye
+// image is what the runtime's swapchain image held.
+TEST_F(Window, AHeadsetRunMirrorsUnderTheValidationLayerAndEscapeEndsTheSession) {
+    const std::string dir = scratch_dir("window_xr");
+    // A bound controller with its trigger held, so that the actions' calls run with an active
+    // binding under the layer too.
+    const json config = {{"views",
+                          {{{"recommended_width", 96}, {"recommended_height", 80}},
+                           {{"recommended_width", 96}, {"recommended_height", 80}}}},
+                         {"interaction_profile", "/interaction_profiles/valve/index_controller"},
+                         {"inputs", {{{"path", "/user/hand/right/input/trigger/value"}, {"value", 1.0}}}}};
+    std::ofstream(dir + "/config.json") << config.dump();
+    const std::string script =
+        "export XR_RUNTIME_JSON='" VERGENCE_XR_TEST_RUNTIME_JSON "' VERGENCE_XR_TEST_CONFIG='" + dir +
+        "/config.json' VERGENCE_XR_TEST_DUMP='" + dir +
+        "' XR_ENABLE_API_LAYERS=XR_APILAYER_LUNARG_core_validation XR_CORE_VALIDATION_FILE_NAME='" + dir +
+        "/validation.txt'\n"
+        "\"$VERGENCE\" demo pick --xr --window --save-eyes --out " +
+        dir +
+        "/out & pid=$!\n"
+        "wid=$(timeout 30 xdotool search --sync --onlyvisible --name 'Vergence: pick' | head -n 1)\n"
+        "[ -n \"$wid\" ] || { echo 'no window'; kill $pid; exit 3; }\n"
+        "sleep 1\n"
+        "xdotool key --window \"$wid\" Escape\n"
+        "wait $pid\n";
+    const auto r = under_xvfb(script);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("OpenXR: Vergence test runtime"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("GLFW window"), std::string::npos) << r.out;
+    EXPECT_EQ(file_text(dir + "/validation.txt"), "") << "the validation layer said something";
+    std::ifstream in(dir + "/out/stats.json");
+    const json s = json::parse(in);
+    const std::vector<std::string> states = s["xr"]["states"];
+    ASSERT_GE(states.size(), 3u);
+    EXPECT_EQ(std::vector<std::string>(states.end() - 3, states.end()),
+              (std::vector<std::string>{"stopping", "idle", "exiting"}));
+    ASSERT_GT(s["xr"]["frames"].size(), 2u);
+    // Frame 1's left eye, as written, is what the runtime read from its swapchain image.
+    auto eye = runtime::read_png(dir + "/out/left_00001.png");
+    ASSERT_TRUE(eye);
+    const std::string dumped = file_text(dir + "/frame_1_view_0.rgba");
+    ASSERT_EQ(dumped.substr(0, 6), "96 80\n");
+    EXPECT_TRUE(std::equal(eye->rgba.begin(), eye->rgba.end(), dumped.begin() + 6,
+                           [](std::uint8_t a, char b) { return a == static_cast<std::uint8_t>(b); }));
+}
+
 TEST_F(Window, QuadBufferNeedsAStereoVisual) {
     // Xvfb offers no stereo visual: one clear line naming the other modes, exit 2.
     const auto r = under_xvfb("\"$VERGENCE\" demo helicopter --window --stereo quad-buffer --frames 2");

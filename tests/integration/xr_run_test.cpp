@@ -261,7 +261,8 @@ TEST(XrRun, WhatAHeadsetDecidesIsRefusedWithTheReasonAndNothingWritten) {
         {{"--rate", "60"}, "--rate does not go with --xr: the runtime paces the frames"},
         {{"--tracker", "sim:still"}, "--tracker does not go with --xr"},
         {{"--clock", "virtual"}, "--clock does not go with --xr"},
-        {{"--window"}, "--window does not go with --xr"},
+        {{"--no-render"}, "--no-render does not go with --xr: a headset needs frames"},
+        {{"--hand", "sim:hand.tum"}, "--hand does not go with --xr"},
     };
     for (const auto& [flags, said] : cases) {
         std::vector<std::string> args = {"demo", "helicopter", "--xr", "--out", out};

@@ -62,6 +62,7 @@
 // time of the frame whose sync saw it change or become active. A pose action's source is its
 // first suggested binding among the hands asked for. A binding on a hand the action's subaction
 // paths leave out is not used.
+#include <dlfcn.h>
 #include <time.h>
 
 #include <algorithm>
@@ -692,6 +693,16 @@ const T* find_in_chain(const void* next, XrStructureType type) {
 
 // Swapchains and what xrEndFrame does with their images (below, after the spaces).
 bool load_gl(PFNEGLGETPROCADDRESSPROC get);
+
+// glXGetProcAddressARB of the GLX library already in the process (libglvnd's libGLX, or a
+// libGL), which a GLX context's application has loaded. It takes a const GLubyte* where
+// eglGetProcAddress takes a const char*, the same pointer at the ABI.
+PFNEGLGETPROCADDRESSPROC glx_get_proc_address() {
+    for (const char* lib : {"libGLX.so.0", "libGL.so.1"})
+        if (void* h = dlopen(lib, RTLD_LAZY | RTLD_NOLOAD))
+            if (void* f = dlsym(h, "glXGetProcAddressARB")) return reinterpret_cast<PFNEGLGETPROCADDRESSPROC>(f);
+    return nullptr;
+}
 XrResult check_layer(const XrCompositionLayerBaseHeader* base);
 void dump(const XrCompositionLayerProjection& layer, int frame);
 
@@ -707,9 +718,13 @@ XRAPI_ATTR XrResult XRAPI_CALL CreateSession(XrInstance instance, const XrSessio
     if (egl && (!enabled("XR_MNDX_egl_enable") || !egl->getProcAddress || !egl->display || !egl->context))
         return XR_ERROR_GRAPHICS_DEVICE_INVALID;
     if (!egl && !xlib) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
-    // The Xlib binding's context is GLX: its functions come through the EGL loader's
-    // eglGetProcAddress only with the EGL binding; an Xlib session gets no swapchains here.
+    // The EGL binding brings its getProcAddress; the Xlib binding's context is GLX, whose
+    // functions come from the GLX library the application has loaded.
     if (egl && !load_gl(egl->getProcAddress)) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    if (!egl) {
+        const auto get = glx_get_proc_address();
+        if (!get || !load_gl(get)) return XR_ERROR_GRAPHICS_DEVICE_INVALID;
+    }
     g_session = {};
     g_session.live = true;
     *out = session_handle();
