@@ -33,7 +33,8 @@ Result<std::unique_ptr<XrDisplay>> XrDisplay::create(const XrDisplayOptions& opt
 }
 
 XrDisplay::~XrDisplay() {
-    if (!compose_fbos_.empty()) glDeleteFramebuffers(static_cast<GLsizei>(compose_fbos_.size()), compose_fbos_.data());
+    for (const auto* fbos : {&compose_fbos_, &depth_fbos_})
+        if (!fbos->empty()) glDeleteFramebuffers(static_cast<GLsizei>(fbos->size()), fbos->data());
     session_.reset();  // its swapchain textures live in the context
     scratch_.reset();
     targets_.clear();
@@ -101,6 +102,16 @@ void XrDisplay::compose() {
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, image->texture, 0);
         glDisable(GL_FRAMEBUFFER_SRGB);  // the compositor writes the encoded bytes itself
         compositor_->compose(stereo::OutputMode::left, views_[i].target, nullptr, fbo, {image->width, image->height});
+        if (image->depth) {
+            // The eye's depth as drawn (both GL_DEPTH_COMPONENT24, the same size: a blit).
+            if (depth_fbos_.size() <= i) depth_fbos_.resize(i + 1, 0);
+            if (depth_fbos_[i] == 0) glGenFramebuffers(1, &depth_fbos_[i]);
+            glBindFramebuffer(GL_DRAW_FRAMEBUFFER, depth_fbos_[i]);
+            glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, image->depth, 0);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, views_[i].target->framebuffer());
+            glBlitFramebuffer(0, 0, image->width, image->height, 0, 0, image->width, image->height, GL_DEPTH_BUFFER_BIT,
+                              GL_NEAREST);
+        }
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         fail(session_->release(i));
     }
@@ -119,6 +130,10 @@ const Image& XrDisplay::view_image(std::size_t i) {
 }
 
 void XrDisplay::present() {
+    if (!views_.empty()) {
+        frame_.near_z = views_[0].eye.frustum.near;
+        frame_.far_z = views_[0].eye.frustum.far;
+    }
     if (session_->running()) fail(session_->end_frame(frame_));
     wait_to_end_ = SteadyClock().now() - waited_;
     // The mirror after the submission, so that it never delays the headset's frame.

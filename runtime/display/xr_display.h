@@ -3,8 +3,10 @@
 // eyes at that time (xr_eyes: their poses and asymmetric fields of view through the stereo
 // rig's HMD mode, which the client passes in the request), each eye renders into its own
 // target at the recommended size, and
-// compose writes each into its swapchain image (sRGB-encoded, as the headless frames are);
-// present is xrEndFrame with one projection layer, or none when the runtime says not to render.
+// compose writes each into its swapchain image (sRGB-encoded, as the headless frames are) and,
+// where the runtime takes depth (XR_KHR_composition_layer_depth), its depth into the depth
+// swapchain's; present is xrEndFrame with one projection layer, or none when the runtime says
+// not to render.
 // The session's end (the runtime's exit, a loss) is close_requested().
 #pragma once
 
@@ -90,6 +92,7 @@ private:
     std::unique_ptr<RenderTarget> captured_;  // frame_image's, both eyes
     Image frame_image_;
     std::vector<GLuint> compose_fbos_;  // per view: the acquired swapchain image is attached
+    std::vector<GLuint> depth_fbos_;  // per view: the acquired depth image is attached
     std::vector<View> views_;
     Image view_image_;
     xr::Frame frame_;

@@ -63,11 +63,14 @@ struct Session::Impl {
         bool released_this_frame = false;
     };
     std::vector<Chain> chains;
+    std::vector<Chain> depth_chains;  // XR_KHR_composition_layer_depth: one per view, or none
+    bool depth = false;  // the runtime offers the extension (and a depth format)
 
     ~Impl() {
         actions.reset();
-        for (const Chain& c : chains)
-            if (c.swapchain != XR_NULL_HANDLE) xrDestroySwapchain(c.swapchain);
+        for (const auto* list : {&chains, &depth_chains})
+            for (const Chain& c : *list)
+                if (c.swapchain != XR_NULL_HANDLE) xrDestroySwapchain(c.swapchain);
         if (local != XR_NULL_HANDLE) xrDestroySpace(local);
         if (session != XR_NULL_HANDLE) xrDestroySession(session);
     }
@@ -82,31 +85,64 @@ struct Session::Impl {
         if (!formats) return formats.error();
         if (std::find(formats->begin(), formats->end(), GL_SRGB8_ALPHA8) == formats->end())
             return Error{"the OpenXR runtime offers no GL_SRGB8_ALPHA8 swapchain, which Vergence's sRGB frames need"};
+        // Depth in the eye targets' own format, so that it copies by a blit.
+        depth = depth && std::find(formats->begin(), formats->end(), GL_DEPTH_COMPONENT24) != formats->end();
         for (const XrViewConfigurationView& v : configs) {
-            auto info = typed<XrSwapchainCreateInfo>(XR_TYPE_SWAPCHAIN_CREATE_INFO);
-            info.usageFlags = XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_TRANSFER_DST_BIT;
-            info.format = GL_SRGB8_ALPHA8;
-            info.sampleCount = 1;
-            info.width = v.recommendedImageRectWidth;
-            info.height = v.recommendedImageRectHeight;
-            info.faceCount = info.arraySize = info.mipCount = 1;
-            Chain c;
-            c.width = static_cast<int>(info.width);
-            c.height = static_cast<int>(info.height);
-            if (XrResult r = xrCreateSwapchain(session, &info, &c.swapchain); XR_FAILED(r))
-                return xr_error("xrCreateSwapchain", r);
-            chains.push_back(c);
-            Chain& made = chains.back();
-            auto images = enumerate(
-                "xrEnumerateSwapchainImages",
-                [&made](std::uint32_t capacity, std::uint32_t* count, XrSwapchainImageOpenGLKHR* gl) {
-                    return xrEnumerateSwapchainImages(made.swapchain, capacity, count,
-                                                      reinterpret_cast<XrSwapchainImageBaseHeader*>(gl));
-                },
-                typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
-            if (!images) return images.error();
-            for (const auto& image : *images) made.textures.push_back(image.image);
+            if (Status s = make_chain(v, GL_SRGB8_ALPHA8, chains); !s) return s;
+            if (depth)
+                if (Status s = make_chain(v, GL_DEPTH_COMPONENT24, depth_chains); !s) return s;
         }
+        return {};
+    }
+
+    // A swapchain of `format` at the view's recommended size, its GL textures enumerated.
+    Status make_chain(const XrViewConfigurationView& v, std::int64_t format, std::vector<Chain>& into) {
+        auto info = typed<XrSwapchainCreateInfo>(XR_TYPE_SWAPCHAIN_CREATE_INFO);
+        info.usageFlags = format == GL_DEPTH_COMPONENT24
+                              ? XR_SWAPCHAIN_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_TRANSFER_DST_BIT
+                              : XR_SWAPCHAIN_USAGE_COLOR_ATTACHMENT_BIT | XR_SWAPCHAIN_USAGE_TRANSFER_DST_BIT;
+        info.format = format;
+        info.sampleCount = 1;
+        info.width = v.recommendedImageRectWidth;
+        info.height = v.recommendedImageRectHeight;
+        info.faceCount = info.arraySize = info.mipCount = 1;
+        Chain c;
+        c.width = static_cast<int>(info.width);
+        c.height = static_cast<int>(info.height);
+        if (XrResult r = xrCreateSwapchain(session, &info, &c.swapchain); XR_FAILED(r))
+            return xr_error("xrCreateSwapchain", r);
+        into.push_back(c);
+        Chain& made = into.back();
+        auto images = enumerate(
+            "xrEnumerateSwapchainImages",
+            [&made](std::uint32_t capacity, std::uint32_t* count, XrSwapchainImageOpenGLKHR* gl) {
+                return xrEnumerateSwapchainImages(made.swapchain, capacity, count,
+                                                  reinterpret_cast<XrSwapchainImageBaseHeader*>(gl));
+            },
+            typed<XrSwapchainImageOpenGLKHR>(XR_TYPE_SWAPCHAIN_IMAGE_OPENGL_KHR));
+        if (!images) return images.error();
+        for (const auto& image : *images) made.textures.push_back(image.image);
+        return {};
+    }
+
+    // Acquires and waits for a chain's next image; its texture.
+    Result<unsigned> acquire(Chain& c) {
+        auto acquire_info = typed<XrSwapchainImageAcquireInfo>(XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO);
+        if (XrResult r = xrAcquireSwapchainImage(c.swapchain, &acquire_info, &c.acquired); XR_FAILED(r))
+            return xr_error("xrAcquireSwapchainImage", r);
+        auto wait = typed<XrSwapchainImageWaitInfo>(XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO);
+        wait.timeout = XR_INFINITE_DURATION;
+        if (XrResult r = xrWaitSwapchainImage(c.swapchain, &wait); XR_FAILED(r))
+            return xr_error("xrWaitSwapchainImage", r);
+        if (c.acquired >= c.textures.size()) return Error{"the OpenXR runtime acquired an image it does not have"};
+        return c.textures[c.acquired];
+    }
+
+    Status release(Chain& c) {
+        auto release_info = typed<XrSwapchainImageReleaseInfo>(XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO);
+        if (XrResult r = xrReleaseSwapchainImage(c.swapchain, &release_info); XR_FAILED(r))
+            return xr_error("xrReleaseSwapchainImage", r);
+        c.released_this_frame = true;
         return {};
     }
 
@@ -151,6 +187,12 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
     const bool window = glx.context != nullptr;
     std::vector<const char*> extensions = {"XR_KHR_opengl_enable", "XR_KHR_convert_timespec_time"};
     if (!window) extensions.push_back("XR_MNDX_egl_enable");  // the headless context's binding
+    // Depth with the colour where the runtime takes it (reprojection uses it).
+    if (auto offered = instance_extensions();
+        offered && std::find(offered->begin(), offered->end(), "XR_KHR_composition_layer_depth") != offered->end()) {
+        extensions.push_back("XR_KHR_composition_layer_depth");
+        impl->depth = true;
+    }
     auto instance = Instance::create(application_name, extensions);
     if (!instance) return instance.error();
     impl->instance = std::move(*instance);
@@ -339,23 +381,21 @@ std::pair<int, int> Session::view_size(std::size_t view) const {
 Result<Session::Image> Session::acquire(std::size_t view) {
     if (view >= impl_->chains.size()) return Error{"no view " + std::to_string(view)};
     Impl::Chain& c = impl_->chains[view];
-    auto acquire_info = typed<XrSwapchainImageAcquireInfo>(XR_TYPE_SWAPCHAIN_IMAGE_ACQUIRE_INFO);
-    if (XrResult r = xrAcquireSwapchainImage(c.swapchain, &acquire_info, &c.acquired); XR_FAILED(r))
-        return xr_error("xrAcquireSwapchainImage", r);
-    auto wait = typed<XrSwapchainImageWaitInfo>(XR_TYPE_SWAPCHAIN_IMAGE_WAIT_INFO);
-    wait.timeout = XR_INFINITE_DURATION;
-    if (XrResult r = xrWaitSwapchainImage(c.swapchain, &wait); XR_FAILED(r)) return xr_error("xrWaitSwapchainImage", r);
-    if (c.acquired >= c.textures.size()) return Error{"the OpenXR runtime acquired an image it does not have"};
-    return Image{c.textures[c.acquired], c.width, c.height};
+    auto colour = impl_->acquire(c);
+    if (!colour) return colour.error();
+    Image image{*colour, 0, c.width, c.height};
+    if (impl_->depth) {
+        auto depth = impl_->acquire(impl_->depth_chains[view]);
+        if (!depth) return depth.error();
+        image.depth = *depth;
+    }
+    return image;
 }
 
 Status Session::release(std::size_t view) {
     if (view >= impl_->chains.size()) return Error{"no view " + std::to_string(view)};
-    Impl::Chain& c = impl_->chains[view];
-    auto release_info = typed<XrSwapchainImageReleaseInfo>(XR_TYPE_SWAPCHAIN_IMAGE_RELEASE_INFO);
-    if (XrResult r = xrReleaseSwapchainImage(c.swapchain, &release_info); XR_FAILED(r))
-        return xr_error("xrReleaseSwapchainImage", r);
-    c.released_this_frame = true;
+    if (Status s = impl_->release(impl_->chains[view]); !s) return s;
+    if (impl_->depth) return impl_->release(impl_->depth_chains[view]);
     return {};
 }
 
@@ -369,6 +409,7 @@ Status Session::end_frame(const Frame& frame) {
     bool drawn = !s.chains.empty() && frame.views.size() == s.chains.size();
     for (const auto& c : s.chains) drawn = drawn && c.released_this_frame;
     std::vector<XrCompositionLayerProjectionView> views;
+    std::vector<XrCompositionLayerDepthInfoKHR> depths(s.depth ? s.chains.size() : 0);
     auto layer = typed<XrCompositionLayerProjection>(XR_TYPE_COMPOSITION_LAYER_PROJECTION);
     const XrCompositionLayerBaseHeader* layers[] = {reinterpret_cast<const XrCompositionLayerBaseHeader*>(&layer)};
     if (drawn) {
@@ -383,6 +424,19 @@ Status Session::end_frame(const Frame& frame) {
                      static_cast<float>(e.angle_up), static_cast<float>(e.angle_down)};
             v.subImage.swapchain = s.chains[i].swapchain;
             v.subImage.imageRect = {{0, 0}, {s.chains[i].width, s.chains[i].height}};
+            if (s.depth && frame.near_z != frame.far_z) {
+                // OpenGL's window depth: 0 at the near plane, 1 at the far one (a frame that
+                // does not say its range has no depth layer).
+                XrCompositionLayerDepthInfoKHR& d = depths[i];
+                d = typed<XrCompositionLayerDepthInfoKHR>(XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR);
+                d.subImage.swapchain = s.depth_chains[i].swapchain;
+                d.subImage.imageRect = v.subImage.imageRect;
+                d.minDepth = 0;
+                d.maxDepth = 1;
+                d.nearZ = static_cast<float>(frame.near_z);
+                d.farZ = static_cast<float>(frame.far_z);
+                v.next = &d;
+            }
             views.push_back(v);
         }
         layer.space = s.local;

@@ -35,6 +35,7 @@ struct EyeView {
 
 struct Frame {
     std::int64_t predicted_display_time = 0;  // the runtime's XrTime
+    double near_z = 0, far_z = 0;  // the views' clip planes as drawn (a depth layer's range; equal: none)
     std::int64_t predicted_display_period = 0;  // nanoseconds
     Time display_time = 0;  // the same instant on CLOCK_MONOTONIC
     bool should_render = false;
@@ -46,8 +47,7 @@ class Session {
 public:
     // The context must be current on this thread (the frame loop's): the EGL context, or the
     // GLX window's whose handles `glx` holds (GlContext::glx(); all null: EGL).
-    static Result<std::unique_ptr<Session>> create(const std::string& application_name,
-                                                   const GlContext::Glx& glx = {});
+    static Result<std::unique_ptr<Session>> create(const std::string& application_name, const GlContext::Glx& glx = {});
     ~Session();
 
     // Handles every event the runtime has queued: a READY session is begun, a STOPPING one
@@ -59,9 +59,11 @@ public:
     Result<Frame> wait_frame();
     Status begin_frame();
     // The image of view `view`'s swapchain to draw this frame into: acquired and waited for;
-    // a GL_TEXTURE_2D of the view's size holding sRGB-encoded bytes. Release it when drawn.
+    // a GL_TEXTURE_2D of the view's size holding sRGB-encoded bytes, and where the runtime
+    // takes depth (XR_KHR_composition_layer_depth), the depth swapchain's GL_DEPTH_COMPONENT24
+    // texture of the same size (0 otherwise). Release it when drawn.
     struct Image {
-        unsigned texture = 0;
+        unsigned texture = 0, depth = 0;
         int width = 0, height = 0;
     };
     Result<Image> acquire(std::size_t view);
@@ -70,7 +72,8 @@ public:
     // View `view`'s swapchain size (the runtime's recommended), width and height.
     std::pair<int, int> view_size(std::size_t view) const;
     // Ends the frame: with every view's image released this frame, one projection layer of
-    // them with the frame's views; otherwise no layer (shouldRender false, or nothing drawn).
+    // them with the frame's views (each with its depth and the frame's near_z and far_z where
+    // the runtime takes depth); otherwise no layer (shouldRender false, or nothing drawn).
     Status end_frame(const Frame& frame);
     // The head and the controllers at the frame's predicted display time (after wait_frame).
     Result<InputState> sync_input(const Frame& frame);

@@ -4,9 +4,12 @@
 // runtime's pose and asymmetric field of view, a single eye composed to sRGB bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -23,7 +26,8 @@ namespace {
 
 using nlohmann::json;
 
-// A lit box and a sphere in front of the configured head (at 1.6 m, looking down -z).
+// A lit box and a sphere in front of the configured head (at 1.6 m, looking down -z), and a
+// wall whose front face is the plane z = -9.9, filling every view behind them.
 std::unique_ptr<runtime::Scene> scene() {
     auto s = std::make_unique<runtime::Scene>();
     s->background = {0.1f, 0.12f, 0.15f};
@@ -40,6 +44,12 @@ std::unique_ptr<runtime::Scene> scene() {
     blue.ambient = blue.diffuse = {0.1f, 0.3f, 0.9f};
     ball->add(std::make_unique<runtime::Shape>("ball", std::make_shared<const runtime::Mesh>(runtime::make_sphere(0.3)),
                                                blue));
+    auto* wall = s->root().add(std::make_unique<runtime::Transform>(
+        "wall place", glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 1.6, -10.0))));
+    runtime::Material grey;
+    grey.ambient = grey.diffuse = {0.4f, 0.4f, 0.4f};
+    wall->add(std::make_unique<runtime::Shape>(
+        "wall", std::make_shared<const runtime::Mesh>(runtime::make_box(30.0, 30.0, 0.1)), grey));
     return s;
 }
 
@@ -135,6 +145,33 @@ TEST(XrDisplay, EachEyesImageIsWhatTheHeadlessRendererDrawsForItsView) {
                 red = red || (want.rgba[p] > want.rgba[p + 1] + 60 && want.rgba[p] > want.rgba[p + 2] + 60);
             EXPECT_TRUE(red) << "eye " << e;
         }
+    }
+    // XR_KHR_composition_layer_depth (the test runtime offers it): each view's depth image is
+    // the eye's window depth, with the clip planes it was drawn with. Where the wall is seen (a
+    // corner) the depth of a plane 9.9 m ahead: f (d - n) / ((f - n) d) for OpenGL's
+    // projection and depth range [0, 1]; the box and the ball are nearer.
+    for (int e = 0; e < 2; ++e) {
+        const std::string bytes = file_text(dir + "/frame_1_view_" + std::to_string(e) + ".depth");
+        const std::size_t eol = bytes.find('\n');
+        ASSERT_NE(eol, std::string::npos) << "no depth image for view " << e;
+        std::istringstream header(bytes.substr(0, eol));
+        int w = 0, h = 0;
+        double near_z = 0, far_z = 0;
+        header >> w >> h >> near_z >> far_z;
+        ASSERT_EQ(w, 160);
+        ASSERT_EQ(h, 176);
+        EXPECT_NEAR(near_z, 0.02, 1e-7);
+        EXPECT_NEAR(far_z, 200.0, 1e-4);
+        ASSERT_EQ(bytes.size() - eol - 1, std::size_t{160} * 176 * sizeof(float));
+        std::vector<float> z(std::size_t{160} * 176);
+        std::memcpy(z.data(), bytes.data() + eol + 1, z.size() * sizeof(float));
+        const double n = 0.02, f = 200.0, d = 9.9;
+        const double wall = f * (d - n) / ((f - n) * d);
+        EXPECT_NEAR(z[2 * 160 + 2], wall, 2e-6) << "view " << e << " top-left corner";
+        EXPECT_NEAR(z[173 * 160 + 157], wall, 2e-6) << "view " << e << " bottom-right corner";
+        // The ball's nearest point is at most 2.5 - 0.3 = 2.2 m ahead.
+        const double ball = f * (2.2 - n) / ((f - n) * 2.2);
+        EXPECT_LT(*std::min_element(z.begin(), z.end()), ball + 1e-6) << "view " << e;
     }
     // The two eyes see differently (each its own pose and field of view).
     EXPECT_NE(file_text(dir + "/frame_0_view_0.rgba"), file_text(dir + "/frame_0_view_1.rgba"));

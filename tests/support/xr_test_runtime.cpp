@@ -1745,18 +1745,38 @@ void dump(const XrCompositionLayerProjection& layer, int frame) {
         std::vector<unsigned char> pixels(static_cast<std::size_t>(w) * h * 4);
         g_gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
         g_gl.ReadPixels(sub.imageRect.offset.x, sub.imageRect.offset.y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-        std::ofstream out(std::string(dir) + "/frame_" + std::to_string(frame) + "_view_" + std::to_string(v) + ".rgba",
-                          std::ios::binary);
+        const std::string stem = std::string(dir) + "/frame_" + std::to_string(frame) + "_view_" + std::to_string(v);
+        std::ofstream out(stem + ".rgba", std::ios::binary);
         out << w << " " << h << "\n";
         for (int row = h - 1; row >= 0; --row)
             out.write(reinterpret_cast<const char*>(&pixels[static_cast<std::size_t>(row) * w * 4]), w * 4);
+        g_gl.FramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+        // XR_KHR_composition_layer_depth: the depth image as floats, "W H nearZ farZ\n" first.
+        const auto* depth = find_in_chain<XrCompositionLayerDepthInfoKHR>(layer.views[v].next,
+                                                                          XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR);
+        if (!depth) continue;
+        const Swapchain* dc = swapchain_of(depth->subImage.swapchain);
+        const XrRect2Di& dr = depth->subImage.imageRect;
+        g_gl.FramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D,
+                                  dc->textures[static_cast<std::size_t>(dc->released)], 0);
+        std::vector<float> z(static_cast<std::size_t>(dr.extent.width) * dr.extent.height);
+        g_gl.ReadPixels(dr.offset.x, dr.offset.y, dr.extent.width, dr.extent.height, GL_DEPTH_COMPONENT, GL_FLOAT,
+                        z.data());
+        g_gl.FramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+        std::ofstream zout(stem + ".depth", std::ios::binary);
+        zout << dr.extent.width << " " << dr.extent.height << " " << depth->nearZ << " " << depth->farZ << "\n";
+        for (int row = dr.extent.height - 1; row >= 0; --row)
+            zout.write(reinterpret_cast<const char*>(&z[static_cast<std::size_t>(row) * dr.extent.width]),
+                       static_cast<std::streamsize>(dr.extent.width * sizeof(float)));
     }
     g_gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fbo));
     g_gl.DeleteFramebuffers(1, &fbo);
 }
 
 // A projection layer as the specification's xrEndFrame checks it: its views, each a released
-// image of a live colour swapchain, inside the image.
+// image of a live colour swapchain, inside the image; and a view's depth (XR_KHR_composition_
+// layer_depth, only with the extension enabled): a released image of a depth swapchain, inside
+// it, minDepth < maxDepth within [0, 1], nearZ and farZ different and not NaN.
 XrResult check_layer(const XrCompositionLayerBaseHeader* base) {
     if (!base || base->type != XR_TYPE_COMPOSITION_LAYER_PROJECTION) return XR_ERROR_LAYER_INVALID;
     const auto& layer = *reinterpret_cast<const XrCompositionLayerProjection*>(base);
@@ -1773,6 +1793,22 @@ XrResult check_layer(const XrCompositionLayerBaseHeader* base) {
             static_cast<std::uint32_t>(r.offset.x + r.extent.width) > c->width ||
             static_cast<std::uint32_t>(r.offset.y + r.extent.height) > c->height)
             return XR_ERROR_SWAPCHAIN_RECT_INVALID;
+        const auto* depth =
+            find_in_chain<XrCompositionLayerDepthInfoKHR>(view.next, XR_TYPE_COMPOSITION_LAYER_DEPTH_INFO_KHR);
+        if (!depth) continue;
+        if (!enabled("XR_KHR_composition_layer_depth")) return XR_ERROR_VALIDATION_FAILURE;
+        const Swapchain* d = swapchain_of(depth->subImage.swapchain);
+        if (!d) return XR_ERROR_HANDLE_INVALID;
+        if (d->format != GL_DEPTH_COMPONENT24) return XR_ERROR_VALIDATION_FAILURE;
+        if (d->released < 0) return XR_ERROR_CALL_ORDER_INVALID;
+        const XrRect2Di& dr = depth->subImage.imageRect;
+        if (dr.offset.x < 0 || dr.offset.y < 0 || dr.extent.width <= 0 || dr.extent.height <= 0 ||
+            static_cast<std::uint32_t>(dr.offset.x + dr.extent.width) > d->width ||
+            static_cast<std::uint32_t>(dr.offset.y + dr.extent.height) > d->height)
+            return XR_ERROR_SWAPCHAIN_RECT_INVALID;
+        if (!(depth->minDepth >= 0 && depth->maxDepth <= 1 && depth->minDepth < depth->maxDepth) ||
+            !(depth->nearZ != depth->farZ))
+            return XR_ERROR_VALIDATION_FAILURE;
     }
     return XR_SUCCESS;
 }
