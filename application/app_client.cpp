@@ -157,12 +157,16 @@ stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& hea
                                                   runtime::FrameRecord& rec) {
     const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
     stereo::ParallaxViewing viewing;
-    viewing.ipd_m = rig_.ipd();
-    viewing.screen_distance_m = std::max(rig_.screen().distance(eyes.centre.position), 1e-3);
-    viewing.convergence_m = rig_.convergence().value_or(viewing.screen_distance_m);
-    screen_distance_m_ = viewing.screen_distance_m;
-    viewing.screen_width_m = rig_.screen().width_m();
-    viewing.screen_width_px = o_.size.width;
+    if (xr_) {
+        viewing = hmd_viewing(eyes);
+    } else {
+        viewing.ipd_m = rig_.ipd();
+        viewing.screen_distance_m = std::max(rig_.screen().distance(eyes.centre.position), 1e-3);
+        viewing.convergence_m = rig_.convergence().value_or(viewing.screen_distance_m);
+        screen_distance_m_ = viewing.screen_distance_m;
+        viewing.screen_width_m = rig_.screen().width_m();
+        viewing.screen_width_px = o_.size.width;
+    }
     const auto range =
         runtime::visible_depth_range(items_, eyes.centre.view * tracking_from_world, eyes.centre.frustum);
     if (auto_parallax_ && range) {
@@ -182,6 +186,20 @@ stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& hea
         if (!xr_) warn_budget(report);
     }
     return viewing;
+}
+
+// A headset's optics show each eye's image as a virtual screen at their focal distance, where
+// the eyes focus whatever they converge on: that screen is what the parallax is measured on
+// (P = e D (1/F - 1/z) with D = F, so the degrees are the vergence-accommodation mismatch),
+// its width the left view's field of view at that distance, the separation the views'.
+stereo::ParallaxViewing AppClient::hmd_viewing(const stereo::EyeViews& eyes) const {
+    stereo::ParallaxViewing v;
+    v.eye_separation_m = v.ipd_m = glm::length(eyes.right.position - eyes.left.position);
+    v.screen_distance_m = v.convergence_m = kHmdFocalDistanceM;
+    const stereo::Frustum& f = eyes.left.frustum;
+    v.screen_width_m = (f.right - f.left) / f.near * kHmdFocalDistanceM;
+    v.screen_width_px = xr_->width();
+    return v;
 }
 
 namespace {

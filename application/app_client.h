@@ -45,6 +45,10 @@ private:
     bool enabled_;
 };
 
+// The distance a headset's optics focus at, which OpenXR does not say: assumed 1.5 m, a
+// typical headset's.
+inline constexpr double kHmdFocalDistanceM = 1.5;
+
 // What a run is made of, handed to its client.
 struct ClientSetup {
     const RunOptions& options;
@@ -103,6 +107,7 @@ private:
     void update_viewer(const stereo::EyeViews& eyes);
     stereo::ParallaxViewing check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
                                            runtime::FrameRecord& rec);
+    stereo::ParallaxViewing hmd_viewing(const stereo::EyeViews& eyes) const;
     void render(const devices::PoseSample& head, const stereo::EyeViews& eyes, std::int64_t index,
                 runtime::FrameRecord& rec, FrameClock& clock);
     FrameOutput frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head, std::uint64_t hash);
