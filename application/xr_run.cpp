@@ -272,6 +272,7 @@ public:
         r.views = f.views;
         keep(r, epoch_);
         input_ = display_.session().sync_input(f);
+        log_events();
         return t;
     }
     void after_drain() override {
@@ -295,11 +296,27 @@ public:
     Status close() override {
         note_wait_to_end();
         display_.close(2'000'000'000);
+        log_events();
         if (display_.error()) return *display_.error();
         return {};
     }
 
 private:
+    // Each session state entered and each controller's interaction profile, once, as it comes.
+    void log_events() {
+        const std::vector<std::string>& states = display_.session().states();
+        for (; logged_states_ < states.size(); ++logged_states_)
+            std::fprintf(stderr, "%s: OpenXR session %s\n", program_name(), states[logged_states_].c_str());
+        if (!input_) return;
+        for (int h = 0; h < 2; ++h) {
+            const std::string& profile = input_->hands[h].profile;
+            if (profile == profiles_[h]) continue;
+            profiles_[h] = profile;
+            std::fprintf(stderr, "%s: OpenXR %s controller: %s\n", program_name(), h == 0 ? "left" : "right",
+                         profile.empty() ? "none" : profile.c_str());
+        }
+    }
+
     // The frame before has ended (or the run has): its wait-to-end time is known.
     void note_wait_to_end() {
         if (!frames_.empty() && frames_.back().wait_to_end_ms < 0)
@@ -310,6 +327,8 @@ private:
     XrInputs& inputs_;
     Result<InputState> input_ = InputState{};
     bool warned_ = false;
+    std::size_t logged_states_ = 0;
+    std::string profiles_[2];
 };
 
 class ReplayPacer final : public XrPacer {

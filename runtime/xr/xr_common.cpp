@@ -116,9 +116,15 @@ Result<Instance> Instance::create(const std::string& application_name, const std
         auto offered = instance_extensions();
         if (!offered) return offered.error();
         for (const char* e : extensions)
-            if (std::find(offered->begin(), offered->end(), e) == offered->end())
+            if (std::find(offered->begin(), offered->end(), e) == offered->end()) {
+                // The headless binding has a way round: a window's GLX context.
+                const std::string instead = std::string(e) == "XR_MNDX_egl_enable"
+                                                ? "; Monado has it, or run in a window (--window), whose GLX "
+                                                  "context goes through XR_KHR_opengl_enable's Xlib binding"
+                                                : "";
                 return Error{std::string("the OpenXR runtime does not offer ") + e +
-                             ", which Vergence needs (vergence xr-info lists what it offers)"};
+                             ", which Vergence needs (vergence xr-info lists what it offers)" + instead};
+            }
     }
     auto create = typed<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
     std::strncpy(create.applicationInfo.applicationName, application_name.c_str(), XR_MAX_APPLICATION_NAME_SIZE - 1);

@@ -98,6 +98,21 @@ TEST(XrRun, StatsHoldWhatTheRuntimeServedAndEachEyeIsWhatItsSwapchainGot) {
     const std::vector<std::string> want = {"idle",    "ready",        "synchronized", "visible", "focused",
                                            "visible", "synchronized", "stopping",     "idle",    "exiting"};
     EXPECT_EQ(states, want);
+    // Each event is said once on stderr, in order: the states, and each controller's profile
+    // (the runtime's default, khr/simple_controller) when it is bound.
+    std::vector<std::string> said;
+    for (const std::string& l : lines(r.err))
+        if (l.find("OpenXR") != std::string::npos) said.push_back(l);
+    // The profiles come with the first synced frame, once the session is focused.
+    std::vector<std::string> expected_said;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+        expected_said.push_back("vergence: OpenXR session " + want[i]);
+        if (want[i] == "focused")
+            for (const char* hand : {"left", "right"})
+                expected_said.push_back(std::string("vergence: OpenXR ") + hand +
+                                        " controller: /interaction_profiles/khr/simple_controller");
+    }
+    EXPECT_EQ(said, expected_said) << r.err;
     ASSERT_EQ(x["frames"].size(), 4u);
     const std::int64_t t0 = x["frames"][0]["predicted_display_time_ns"];
     for (std::size_t i = 0; i < 4; ++i) {
@@ -282,6 +297,15 @@ TEST(XrRun, NoRuntimeOrAFailingOneIsOneLineAndNothingWritten) {
     EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
     EXPECT_NE(r.err.find("xrCreateInstance"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
+
+    // A runtime without the headless context's binding: which extension, and the way round.
+    const XrRun no_egl("xr_run_no_egl", {{"extensions", {"XR_KHR_opengl_enable", "XR_KHR_convert_timespec_time"}}});
+    r = no_egl.run({"demo", "helicopter", "--xr", "--headless", "--out", no_egl.dir + "/out"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_NE(r.err.find("does not offer XR_MNDX_egl_enable"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--window"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(no_egl.dir + "/out"));
 
     std::map<std::string, std::string> env = {{"XR_RUNTIME_JSON", failing.dir + "/nothing-here.json"}};
     r = run_process({vergence_binary(), "demo", "helicopter", "--xr", "--out", out}, env);
