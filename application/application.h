@@ -71,7 +71,8 @@ public:
     virtual runtime::ViewPlatform& platform() = 0;
 
     // The devices by role, whatever the command line plugged in: the head (--tracker), the
-    // tracked hand (--hand) and the controller (--controller, or a CAN device's --can). A
+    // tracked hand (--hand) and the controller (--controller, or a CAN device's --can); with
+    // --xr the headset, its right controller's aim pose and its right controller's buttons. A
     // proxy is always there: disconnected when no device has that role or while it is away,
     // keeping its last state, and bound again when it returns.
     virtual const devices::DeviceProxy& head() const = 0;
@@ -106,8 +107,8 @@ public:
     virtual bool viewer_collides() const = 0;
 
     // A haptic pulse, `seconds` long at `amplitude` (0..1), on the device with that role: a
-    // headset's controllers ("hand" the right, "left-hand" the left; --xr). Nothing happens
-    // where the device has no haptics or is not there.
+    // headset's controllers ("right" or "hand", the one hand() is; "left"; --xr). Nothing
+    // happens where the device has no haptics or is not there.
     virtual void pulse(std::string_view role, double seconds, double amplitude) = 0;
 
     // Ends the run after the current frame, as its last frame would.

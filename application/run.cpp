@@ -405,10 +405,10 @@ int run_application(Application& app, const RunOptions& o) {
         if (!p) return files.fail_before_run(p.error().message);
         xr = std::move(*p);
         context.set_haptics([pacer = xr.get()](std::string_view role, double seconds, double amplitude) {
-            if (role != "hand" && role != "left-hand") return;
+            const bool right = role == "hand" || role == "right";
+            if (!right && role != "left") return;
             const double s = std::isfinite(seconds) ? std::clamp(seconds, 0.0, 10.0) : 0.0;
-            pacer->pulse(role == "hand" ? runtime::xr::Hand::right : runtime::xr::Hand::left,
-                         static_cast<std::int64_t>(s * 1e9),
+            pacer->pulse(right ? runtime::xr::Hand::right : runtime::xr::Hand::left, static_cast<std::int64_t>(s * 1e9),
                          static_cast<float>(std::isfinite(amplitude) ? std::clamp(amplitude, 0.0, 1.0) : 0.0));
         });
     }

@@ -257,8 +257,9 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
     }
     dd.hub->add_source(std::move(sim));
     dd.head = &dd.hub->proxy({"", "", "head"});
-    dd.controller = &dd.hub->proxy({"", "", "controller"});
-    dd.hand = &dd.hub->proxy({"", "", "hand"});
+    // A headset's right controller is the hand that points and the controller that binds.
+    dd.controller = &dd.hub->proxy({"", "", o.xr ? "right-controller" : "controller"});
+    dd.hand = &dd.hub->proxy({"", "", o.xr ? "right" : "hand"});
     return dd;
 }
 

@@ -154,9 +154,9 @@ XrInputs::XrInputs(sims::SimulatedSource& source) : q_(std::make_shared<Queues>(
     pose("xr:head", "head", "head (the VIEW space)", q_->head);
     const char* sides[2] = {"left", "right"};
     for (int h = 0; h < 2; ++h) {
-        const std::string side = sides[h], prefix = h == 0 ? "left-" : "";
-        pose("xr:" + side + "/aim", prefix + "hand", side + " controller's aim pose", q_->aim[h]);
-        pose("xr:" + side + "/grip", h == 0 ? "left-grip" : "grip", side + " controller's grip pose", q_->grip[h]);
+        const std::string side = sides[h];
+        pose("xr:" + side + "/aim", side, side + " controller's aim pose", q_->aim[h]);
+        pose("xr:" + side + "/grip", side + "-grip", side + " controller's grip pose", q_->grip[h]);
         q_->buttons[h] = std::make_shared<Queue<devices::HidReport>>();
         devices::HidDeviceInfo info;
         info.path = "xr:" + side;
@@ -165,7 +165,7 @@ XrInputs::XrInputs(sims::SimulatedSource& source) : q_(std::make_shared<Queues>(
         info.vendor = 0x1209;  // pid.codes' test product, as the simulated gamepad
         info.product = 0x0001;
         devices::DeviceDescriptor d = devices::hid_descriptor(info);
-        d.role = prefix + "controller";
+        d.role = side + "-controller";
         d.usage_page = 0x01;  // Generic Desktop: Gamepad
         d.usage = 0x05;
         source.add(d, [info, q = q_->buttons[h]]() -> Result<devices::Transport> {

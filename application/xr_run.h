@@ -30,12 +30,13 @@ class XrDisplay;
 namespace vergence::application {
 
 // The headset's head, hands and controllers as devices of a simulated source, fed each frame:
-//   xr:head         role "head"        the VIEW space's pose
-//   xr:right/aim    role "hand"        the right controller's aim pose (its ray)
-//   xr:right/grip   role "grip"        its grip pose
-//   xr:left/aim     role "left-hand", xr:left/grip role "left-grip"
-//   xr:right        role "controller"  its buttons and thumbstick, as a gamepad
-//   xr:left         role "left-controller"
+//   xr:head         role "head"              the VIEW space's pose
+//   xr:right/aim    role "right"             the right controller's aim pose (its ray)
+//   xr:right/grip   role "right-grip"        its grip pose
+//   xr:right        role "right-controller"  its buttons and thumbstick, as a gamepad
+//   xr:left/aim, xr:left/grip, xr:left: "left", "left-grip", "left-controller"
+// The run's hand (AppContext::hand) is the right one and its controller the right's buttons
+// (xr_roles).
 // The controllers are HID gamepads with the simulated gamepad's report descriptor, so that the
 // generic HID driver reads them, hid-recorder streams record them and replay gives them back:
 // each is one pad: a and b are buttons 1 and 4, menu start (10), squeeze leftshoulder (5: what

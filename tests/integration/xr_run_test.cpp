@@ -159,10 +159,11 @@ TEST(XrRun, ARecordingReplaysHeadlessWithoutARuntimeToTheSamePixels) {
     const ProcessResult rec = xr.run({"record", "--out", session, "--", "demo", "collision", "--xr", "--frames", "12",
                                       "--save-eyes", "--out", live});
     ASSERT_EQ(rec.exit_code, 0) << rec.err;
-    for (const char* f : {"head.tum", "hand.tum", "grip.tum", "left-hand.tum", "controller.hid", "xr-frames.tsv"})
+    for (const char* f : {"head.tum", "right.tum", "right-grip.tum", "left.tum", "left-grip.tum",
+                          "right-controller.hid", "left-controller.hid", "xr-frames.tsv"})
         EXPECT_TRUE(fs::exists(session + "/" + f)) << f;
     // The a press reached the controller's stream as button 1 (its report's byte 9, bit 0).
-    EXPECT_NE(file_text(session + "/controller.hid").find("E: "), std::string::npos);
+    EXPECT_NE(file_text(session + "/right-controller.hid").find("E: "), std::string::npos);
 
     // No runtime at all: the replay must not need one.
     std::map<std::string, std::string> none = {{"XR_RUNTIME_JSON", xr.dir + "/no-such-runtime.json"}};
