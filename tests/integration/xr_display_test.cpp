@@ -20,6 +20,7 @@
 #include "runtime/scene/scene.h"
 #include "runtime/scene/shapes.h"
 #include "tests/support/process.h"
+#include "tests/support/xr_test_env.h"
 
 namespace vergence::test {
 namespace {
@@ -60,9 +61,7 @@ TEST(XrDisplay, EachEyesImageIsWhatTheHeadlessRendererDrawsForItsView) {
                           {{{"recommended_width", 160}, {"recommended_height", 176}},
                            {{"recommended_width", 160}, {"recommended_height", 176}}}},
                          {"fov", {{-0.9, 0.7, 0.8, -0.6}, {-0.7, 0.9, 0.8, -0.6}}}};
-    std::ofstream(dir + "/config.json") << config.dump();
-    setenv("XR_RUNTIME_JSON", VERGENCE_XR_TEST_RUNTIME_JSON, 1);
-    setenv("VERGENCE_XR_TEST_CONFIG", (dir + "/config.json").c_str(), 1);
+    use_xr_test_runtime(dir, config);
     setenv("VERGENCE_XR_TEST_DUMP", dir.c_str(), 1);
 
     auto display = runtime::XrDisplay::create({});

@@ -24,6 +24,7 @@
 
 #include "runtime/render/gl_context.h"
 #include "tests/support/process.h"
+#include "tests/support/xr_test_env.h"
 
 namespace vergence::test {
 namespace {
@@ -52,9 +53,7 @@ protected:
     void start(const std::string& name, json config) {
         dir_ = scratch_dir(name);
         if (!config.contains("display_period_ns")) config["display_period_ns"] = kPeriod;
-        std::ofstream(dir_ + "/config.json") << config.dump();
-        setenv("XR_RUNTIME_JSON", VERGENCE_XR_TEST_RUNTIME_JSON, 1);
-        setenv("VERGENCE_XR_TEST_CONFIG", (dir_ + "/config.json").c_str(), 1);
+        use_xr_test_runtime(dir_, config);
         auto gl = runtime::create_headless_context();
         ASSERT_TRUE(gl) << gl.error().message;
         gl_ = std::move(*gl);
@@ -810,10 +809,7 @@ TEST_F(XrInputTest, AnUnfocusedSyncLeavesActionsInactive) {
 // says which path on stderr.
 TEST_F(XrInputTest, AnInputTheProfileLacksFailsTheInstance) {
     dir_ = scratch_dir("xr_input_bad_config");
-    std::ofstream(dir_ + "/config.json")
-        << json{{"inputs", {{{"path", "/user/hand/right/input/trigger/value"}, {"value", 1}}}}}.dump();
-    setenv("XR_RUNTIME_JSON", VERGENCE_XR_TEST_RUNTIME_JSON, 1);
-    setenv("VERGENCE_XR_TEST_CONFIG", (dir_ + "/config.json").c_str(), 1);
+    use_xr_test_runtime(dir_, json{{"inputs", {{{"path", "/user/hand/right/input/trigger/value"}, {"value", 1}}}}});
     ::testing::internal::CaptureStderr();
     const XrResult r = create_instance();
     const std::string err = ::testing::internal::GetCapturedStderr();

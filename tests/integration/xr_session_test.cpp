@@ -17,6 +17,7 @@
 #include "runtime/render/gl_context.h"
 #include "runtime/xr/xr_session.h"
 #include "tests/support/process.h"
+#include "tests/support/xr_test_env.h"
 
 namespace vergence::test {
 namespace {
@@ -30,9 +31,7 @@ class XrSessionTest : public ::testing::Test {
 protected:
     void start(const std::string& name, const json& config) {
         dir_ = scratch_dir(name);
-        std::ofstream(dir_ + "/config.json") << config.dump();
-        setenv("XR_RUNTIME_JSON", VERGENCE_XR_TEST_RUNTIME_JSON, 1);
-        setenv("VERGENCE_XR_TEST_CONFIG", (dir_ + "/config.json").c_str(), 1);
+        use_xr_test_runtime(dir_, config);
         auto gl = runtime::create_headless_context();
         ASSERT_TRUE(gl) << gl.error().message;
         gl_ = std::move(*gl);
