@@ -203,7 +203,8 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
 }
 
 // A window or headless: --window, --headless, or a window where a display server is reachable;
-// none with --no-render. A headset's run in a window mirrors it there. The error to print when the flags do not fit.
+// none with --no-render. A headset's run in a window mirrors it there. The error to print when
+// the flags do not fit.
 Result<bool> choose_window(const RunOptions& o) {
     bool window = o.display == DisplayKind::window;
     if (o.display == DisplayKind::automatic) window = runtime::display_available();

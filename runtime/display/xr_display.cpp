@@ -1,6 +1,6 @@
 #include "runtime/display/xr_display.h"
 
-#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "base/clock.h"
 #include "base/stop_request.h"

@@ -1,12 +1,14 @@
 // An OpenXR session on Vergence's OpenGL context (XR_KHR_opengl_enable): the headless EGL
-// context through XR_MNDX_egl_enable, or a GLFW window's GLX context through the Xlib binding: the runtime's head-mounted display, the session's state machine as the
+// context through XR_MNDX_egl_enable, or a GLFW window's GLX context through the Xlib
+// binding. The runtime's head-mounted display, the session's state machine as the
 // specification's "Session Lifecycle" orders it (READY: begin; STOPPING: end; EXITING or
 // LOSS_PENDING: over), and its frames: xrWaitFrame's predicted display time, converted to
 // CLOCK_MONOTONIC with XR_KHR_convert_timespec_time, and each eye's pose and field of view
 // located at that time in the session's base space (STAGE where the runtime has it, else
-// LOCAL), with the head and controllers of xr_input.h; a swapchain per view at the runtime's recommended
-// size (GL_SRGB8_ALPHA8: the bytes are sRGB-encoded, as Vergence's composed frames are), and
-// frames submitted as one projection layer of the images drawn, or none.
+// LOCAL), with the head and controllers of xr_input.h; a swapchain per view at the runtime's
+// recommended size (GL_SRGB8_ALPHA8: the bytes are sRGB-encoded, as Vergence's composed
+// frames are), with a depth swapchain where the runtime takes depth, and frames submitted as
+// one projection layer of the images drawn, or none.
 #pragma once
 
 #include <cstdint>
