@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
-#include <mutex>
 
 #include <nlohmann/json.hpp>
 
 #include "application/options.h"
+#include "application/push_feeds.h"
 #include "devices/device_identity.h"
 #include "runtime/display/xr_display.h"
 #include "sims/devices/simulated_controller.h"
@@ -22,64 +20,6 @@ using runtime::xr::EyeView;
 using runtime::xr::HandInput;
 using runtime::xr::InputState;
 using runtime::xr::Located;
-
-// A queue one thread fills (the frame loop, after the drain) and a device's reader empties.
-template <class T>
-class Queue {
-public:
-    void push(T item) {
-        {
-            const std::lock_guard lock(mutex_);
-            items_.push_back(std::move(item));
-        }
-        ready_.notify_one();
-    }
-    std::optional<T> pop(Duration timeout) {
-        std::unique_lock lock(mutex_);
-        if (items_.empty() && timeout > 0) ready_.wait_for(lock, std::chrono::nanoseconds(timeout));
-        if (items_.empty()) return std::nullopt;
-        T item = std::move(items_.front());
-        items_.pop_front();
-        return item;
-    }
-
-private:
-    std::mutex mutex_;
-    std::condition_variable ready_;
-    std::deque<T> items_;
-};
-
-class PushPose final : public devices::PoseStream {
-public:
-    PushPose(std::string name, std::shared_ptr<Queue<devices::PoseReading>> q)
-        : name_(std::move(name)), q_(std::move(q)) {}
-    const std::string& name() const override { return name_; }
-    Result<std::optional<devices::PoseReading>> read(Duration timeout) override { return q_->pop(timeout); }
-
-private:
-    std::string name_;
-    std::shared_ptr<Queue<devices::PoseReading>> q_;
-};
-
-class PushHid final : public devices::HidTransport {
-public:
-    PushHid(devices::HidDeviceInfo info, std::shared_ptr<Queue<devices::HidReport>> q)
-        : info_(std::move(info)), q_(std::move(q)) {}
-    const devices::HidDeviceInfo& info() const override { return info_; }
-    Result<std::vector<std::uint8_t>> report_descriptor() override { return sims::controller_descriptor(); }
-    Result<std::optional<devices::HidReport>> read(Duration timeout) override { return q_->pop(timeout); }
-    Status write(std::span<const std::uint8_t>) override { return {}; }  // the gamepad has no output reports
-    Result<std::vector<std::uint8_t>> get_feature(std::uint8_t, std::size_t) override {
-        return Error{"an OpenXR controller has no feature reports"};
-    }
-    Status set_feature(std::span<const std::uint8_t>) override {
-        return Error{"an OpenXR controller has no feature reports"};
-    }
-
-private:
-    devices::HidDeviceInfo info_;
-    std::shared_ptr<Queue<devices::HidReport>> q_;
-};
 
 // The simulated gamepad's 11-byte report (sims/devices/simulated_controller.h): x, y, z, rz
 // as 16-bit little-endian, the hat (8: centred, its null state) and padding, 16 buttons.
@@ -131,25 +71,20 @@ nlohmann::json views_json(const std::vector<EyeView>& views) {
 // ---- the devices ----
 
 struct XrInputs::Queues {
-    std::shared_ptr<Queue<devices::PoseReading>> head, aim[2], grip[2];
-    std::shared_ptr<Queue<devices::HidReport>> buttons[2];
+    PoseFeed head, aim[2], grip[2];
+    std::unique_ptr<HidFeed> buttons[2];
     std::vector<std::uint8_t> last_report[2];
 };
 
 XrInputs::XrInputs(sims::SimulatedSource& source) : q_(std::make_shared<Queues>()) {
     auto pose = [&source](const std::string& path, const std::string& role, const std::string& what,
-                          std::shared_ptr<Queue<devices::PoseReading>>& q) {
-        q = std::make_shared<Queue<devices::PoseReading>>();
+                          const PoseFeed& feed) {
         devices::DeviceDescriptor d;
         d.path = path;
         d.name = "OpenXR " + what;
         d.role = role;
         d.transport = devices::TransportKind::pose;
-        source.add(d, [q, role]() -> Result<devices::Transport> {
-            devices::Transport t;
-            t.pose = std::make_unique<PushPose>(role, q);
-            return t;
-        });
+        source.add(d, [&feed, role]() -> Result<devices::Transport> { return feed.transport(role); });
     };
     pose("xr:head", "head", "head (the VIEW space)", q_->head);
     const char* sides[2] = {"left", "right"};
@@ -157,43 +92,39 @@ XrInputs::XrInputs(sims::SimulatedSource& source) : q_(std::make_shared<Queues>(
         const std::string side = sides[h];
         pose("xr:" + side + "/aim", side, side + " controller's aim pose", q_->aim[h]);
         pose("xr:" + side + "/grip", side + "-grip", side + " controller's grip pose", q_->grip[h]);
-        q_->buttons[h] = std::make_shared<Queue<devices::HidReport>>();
         devices::HidDeviceInfo info;
         info.path = "xr:" + side;
         info.name = "OpenXR " + side + " controller";
         info.bus = 6;  // BUS_VIRTUAL
         info.vendor = 0x1209;  // pid.codes' test product, as the simulated gamepad
         info.product = 0x0001;
+        q_->buttons[h] = std::make_unique<HidFeed>(info, sims::controller_descriptor());
         devices::DeviceDescriptor d = devices::hid_descriptor(info);
         d.role = side + "-controller";
         d.usage_page = 0x01;  // Generic Desktop: Gamepad
         d.usage = 0x05;
-        source.add(d, [info, q = q_->buttons[h]]() -> Result<devices::Transport> {
-            devices::Transport t;
-            t.hid = std::make_unique<PushHid>(info, q);
-            return t;
-        });
+        source.add(d, [feed = q_->buttons[h].get()]() -> Result<devices::Transport> { return feed->transport(); });
     }
 }
 
 XrInputs::~XrInputs() = default;
 
 void XrInputs::publish(const InputState& in, Time t) {
-    auto push = [t, this](Queue<devices::PoseReading>& q, const Located& l) {
+    auto push = [t, this](PoseFeed& feed, const Located& l) {
         if (!l.position_valid && !l.orientation_valid) return;
         devices::PoseReading r;
         r.arrival = t;
         r.sample.time = t;
         r.sample.pose = tracking_pose(l, offset_);
         r.sample.origin = devices::PoseOrigin::exact;
-        q.push(r);
+        feed.push(r);
     };
-    push(*q_->head, in.head);
+    push(q_->head, in.head);
     for (int h = 0; h < 2; ++h) {
         const HandInput& hand = in.hands[h];
         if (!hand.active) continue;
-        push(*q_->aim[h], hand.aim);
-        push(*q_->grip[h], hand.grip);
+        push(q_->aim[h], hand.aim);
+        push(q_->grip[h], hand.grip);
         // A report when something changed, as a HID gamepad sends them.
         std::vector<std::uint8_t> report = gamepad_report(hand);
         if (report == q_->last_report[h]) continue;

@@ -11,6 +11,7 @@ public:
 
     Result<bool> read_input(Duration timeout) override {
         auto r = stream_->read(timeout);
+        if (std::string s = stream_->status(); s != status_) set_status(status_ = std::move(s));
         if (!r) return r.error();
         if (!*r) return false;
         const PoseReading& p = **r;
@@ -26,6 +27,7 @@ public:
 
 private:
     std::unique_ptr<PoseStream> stream_;
+    std::string status_;  // the stream's, as last set
 };
 
 }  // namespace

@@ -22,6 +22,9 @@ public:
     // The next pose, waiting at most `timeout`; nullopt when none is due. An error means the
     // source is gone.
     virtual Result<std::optional<PoseReading>> read(Duration timeout) = 0;
+    // The stream's condition as the device's status: empty while all is well ("not tracked"
+    // while an optical tracker has lost the body).
+    virtual std::string status() const { return {}; }
 };
 
 }  // namespace vergence::devices
