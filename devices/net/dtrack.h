@@ -1,0 +1,90 @@
+// ART DTrack2's UDP ASCII output: the parser of one datagram and a receiver that binds a UDP
+// port and hands each body's and flystick's reports on as NetEvents (net_reports.h).
+// Grammar as DTrack's SDK and VRPN's vrpn_Tracker_DTrack read it: lines separated by CR LF,
+// each starting with its keyword; `fr` the frame counter, `ts` the timestamp (seconds since
+// midnight, UTC), `6dcal` the number of calibrated bodies, `6d` the standard bodies
+// ([id qu][sx sy sz eta theta phi][b0 ... b8]: quality, position in mm, Euler angles in
+// degrees, rotation matrix column by column), `6df2` the flysticks (their count, then
+// [id qu nbt nct][sx sy sz][b0 ... b8][bt ... ct ...]: buttons as bit words, controllers
+// -1..1), `3d` markers (counted), and any other line skipped with a count.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "base/clock.h"
+#include "base/result.h"
+#include "devices/net/net_reports.h"
+
+namespace vergence::devices::net {
+
+struct DtrackBody {
+    int id = 0;  // as DTrack numbers them (from 0)
+    double quality = 0;  // below 0: not tracked
+    glm::dvec3 position_mm{0.0};
+    glm::dmat3 rotation{1.0};  // DTrack's b0..b8, column by column (glm's column order)
+};
+
+struct DtrackFlystick {
+    int id = 0;
+    double quality = 0;
+    glm::dvec3 position_mm{0.0};
+    glm::dmat3 rotation{1.0};
+    std::vector<bool> buttons;  // nbt of them, button 0 first
+    std::vector<double> controllers;  // nct of them, -1..1
+};
+
+struct DtrackFrame {
+    std::optional<std::uint64_t> frame;  // fr
+    std::optional<double> timestamp_s;  // ts
+    std::optional<int> calibrated_bodies;  // 6dcal
+    std::vector<DtrackBody> bodies;  // 6d
+    std::vector<DtrackFlystick> flysticks;  // 6df2
+    int markers = 0;  // 3d
+    int skipped_lines = 0;  // lines of other kinds (6dmt, 6dmt2, 6dj, gl, 6di, ...)
+    int malformed_lines = 0;  // lines of a known kind that did not parse (skipped)
+};
+
+// Parses one datagram. A malformed line (a missing bracket or field, a number that is not
+// one, NaN) is counted and skipped; the rest of the datagram still counts.
+DtrackFrame parse_dtrack(std::string_view datagram);
+
+// After "dtrack:": [ADDR:]PORT[#ID] (ADDR default 127.0.0.1, an IPv4 address; 0.0.0.0 for
+// every interface).
+struct DtrackAddress {
+    std::string bind = "127.0.0.1";
+    std::uint16_t port = 0;
+    std::optional<int> id;  // the body or flystick
+};
+Result<DtrackAddress> parse_dtrack_address(std::string_view spec);
+
+class DtrackReceiver {
+public:
+    // Binds the port (an error naming the address if it cannot) and reads datagrams on a
+    // thread of its own: each body's pose (millimetres made metres, the rotation matrix made
+    // a quaternion; an untracked body a pose event with tracked false) and each flystick's
+    // pose, button changes and controllers go to `sink`; times on `clock`, from `ts` through
+    // an OffsetEstimator where the datagram has one, else the arrival.
+    static Result<std::unique_ptr<DtrackReceiver>> start(const DtrackAddress& address, Clock& clock, NetSink sink);
+    ~DtrackReceiver();
+    DtrackReceiver(const DtrackReceiver&) = delete;
+    DtrackReceiver& operator=(const DtrackReceiver&) = delete;
+
+    NetStats stats() const;
+    std::uint16_t port() const;  // the bound port (when 0 was asked for, the one given)
+
+    struct Impl;
+
+private:
+    explicit DtrackReceiver(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vergence::devices::net
