@@ -7,6 +7,8 @@
 // degrees, rotation matrix column by column), `6df2` the flysticks (their count, then
 // [id qu nbt nct][sx sy sz][b0 ... b8][bt ... ct ...]: buttons as bit words, controllers
 // -1..1), `3d` markers (counted), and any other line skipped with a count.
+// Sources: ART's DTrack2 user manual, Technical Appendix B.2 ("Output of Measurement Data via
+// Ethernet"), DTrackSDK's DTrackParser.cpp and VRPN's vrpn_Tracker_DTrack.C.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
@@ -48,6 +51,7 @@ struct DtrackFrame {
     std::vector<DtrackBody> bodies;  // 6d
     std::vector<DtrackFlystick> flysticks;  // 6df2
     int markers = 0;  // 3d
+    int lines = 0;  // non-empty lines read, of every kind
     int skipped_lines = 0;  // lines of other kinds (6dmt, 6dmt2, 6dj, gl, 6di, ...)
     int malformed_lines = 0;  // lines of a known kind that did not parse (skipped)
 };
@@ -55,6 +59,10 @@ struct DtrackFrame {
 // Parses one datagram. A malformed line (a missing bracket or field, a number that is not
 // one, NaN) is counted and skipped; the rest of the datagram still counts.
 DtrackFrame parse_dtrack(std::string_view datagram);
+
+// The unit quaternion of a rotation matrix (Shepperd's method: from the largest of w, x, y, z,
+// so that no square root of a small difference is taken), re-normalised, w >= 0.
+glm::dquat rotation_quaternion(const glm::dmat3& rotation);
 
 // After "dtrack:": [ADDR:]PORT[#ID] (ADDR default 127.0.0.1, an IPv4 address; 0.0.0.0 for
 // every interface).
