@@ -95,6 +95,11 @@ vergence_fuzz(fuzz_tum
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_tum.cpp ${PROJECT_SOURCE_DIR}/devices/record/tum.cpp
           ${PROJECT_SOURCE_DIR}/base/text_lines.cpp ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_text)
+vergence_fuzz(fuzz_dtrack
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_dtrack.cpp ${PROJECT_SOURCE_DIR}/devices/net/dtrack.cpp
+          ${PROJECT_SOURCE_DIR}/devices/net/clock_offset.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_dtrack
+  MAX_LEN 8192)
 vergence_fuzz(fuzz_script
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_script.cpp ${PROJECT_SOURCE_DIR}/sims/devices/simulated_controller.cpp
           ${PROJECT_SOURCE_DIR}/sims/devices/simulated_hid.cpp ${PROJECT_SOURCE_DIR}/devices/hid/report_descriptor.cpp
