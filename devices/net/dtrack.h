@@ -32,7 +32,7 @@ struct DtrackBody {
     int id = 0;  // as DTrack numbers them (from 0)
     double quality = 0;  // below 0: not tracked
     glm::dvec3 position_mm{0.0};
-    glm::dmat3 rotation{1.0};  // DTrack's b0..b8, column by column (glm's column order)
+    glm::dmat3 rotation{1.0};  // DTrack's b0..b8, column by column (glm's column order); identity when untracked
 };
 
 struct DtrackFlystick {
@@ -56,8 +56,10 @@ struct DtrackFrame {
     int malformed_lines = 0;  // lines of a known kind that did not parse (skipped)
 };
 
-// Parses one datagram. A malformed line (a missing bracket or field, a number that is not
-// one, NaN) is counted and skipped; the rest of the datagram still counts.
+// Parses one datagram. A malformed line (a missing bracket or field, an extra one, a count
+// that disagrees with the blocks or is absurd, a number that is not one, NaN or infinite, a
+// tracked target whose matrix is no rotation) is counted and skipped; the rest of the
+// datagram still counts. Flystick i of a 6df2 line must have id i, as in DTrack's SDK.
 DtrackFrame parse_dtrack(std::string_view datagram);
 
 // The unit quaternion of a rotation matrix (Shepperd's method: from the largest of w, x, y, z,
@@ -79,7 +81,10 @@ public:
     // thread of its own: each body's pose (millimetres made metres, the rotation matrix made
     // a quaternion; an untracked body a pose event with tracked false) and each flystick's
     // pose, button changes and controllers go to `sink`; times on `clock`, from `ts` through
-    // an OffsetEstimator where the datagram has one, else the arrival.
+    // an OffsetEstimator where the datagram has one, else the arrival. `sensor` is the body's
+    // id for 6d and the flystick's for 6df2: both count from 0, and a NetEvent does not say
+    // which it was, so body 0 and flystick 0 are both sensor 0 (stats' sensors lists both).
+    // Every body and flystick is handed on; address.id is for whoever makes a device of them.
     static Result<std::unique_ptr<DtrackReceiver>> start(const DtrackAddress& address, Clock& clock, NetSink sink);
     ~DtrackReceiver();
     DtrackReceiver(const DtrackReceiver&) = delete;
