@@ -135,5 +135,22 @@ add_dependencies(integration_xr vergence_xr_test_runtime)
 target_compile_definitions(integration_window PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
 add_dependencies(integration_window vergence_xr_test_runtime)
 
+# Network tracker peers (label net): a VRPN server and an ART DTrack sender written from the
+# protocol facts (shared/protocols/VRPN.md, ART's DTrack2 output format), never from
+# devices/net's clients; as a library for in-process tests and as programs for CLI tests,
+# whose paths other tests get as VERGENCE_VRPN_TEST_SERVER and VERGENCE_DTRACK_TEST_SENDER.
+add_library(vergence_net_peers STATIC support/vrpn_peer.cpp support/dtrack_sender.cpp support/peer_cli.cpp)
+target_include_directories(vergence_net_peers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vergence_net_peers PUBLIC vergence_base PRIVATE vergence_warnings)
+add_executable(vrpn_test_server support/vrpn_test_server.cpp)
+target_link_libraries(vrpn_test_server PRIVATE vergence_net_peers vergence_warnings)
+add_executable(dtrack_test_sender support/dtrack_test_sender.cpp)
+target_link_libraries(dtrack_test_sender PRIVATE vergence_net_peers vergence_warnings)
+set(VERGENCE_NET_PEER_DEFINITIONS VERGENCE_VRPN_TEST_SERVER="$<TARGET_FILE:vrpn_test_server>"
+    VERGENCE_DTRACK_TEST_SENDER="$<TARGET_FILE:dtrack_test_sender>")
+vergence_test(integration_net_peers SOURCES integration/net_peers_test.cpp LIBS vergence_net_peers LABELS net)
+target_compile_definitions(integration_net_peers PRIVATE ${VERGENCE_NET_PEER_DEFINITIONS})
+add_dependencies(integration_net_peers vrpn_test_server dtrack_test_sender)
+
 # After the test runtime: the XR benchmark runs against it.
 add_subdirectory(bench)
