@@ -55,11 +55,12 @@ std::string matrix_columns(const DtrackMat3& r) {
 const std::string kZeroMatrix = "0.000000 0.000000 0.000000 0.000000 0.000000 0.000000 0.000000 0.000000 0.000000";
 
 std::string body_blocks(const DtrackBodyConfig& b, double t_s, bool lost) {
-    if (lost) return "[" + std::to_string(b.id) + " -1.000][0.000 0.000 0.000 0.0000 0.0000 0.0000][" + kZeroMatrix + "]";
+    if (lost)
+        return "[" + std::to_string(b.id) + " -1.000][0.000 0.000 0.000 0.0000 0.0000 0.0000][" + kZeroMatrix + "]";
     const DtrackPose p = b.pose ? b.pose(t_s) : DtrackPose{};
     const std::array<double, 3> a = dtrack_angles(p.rot);
-    return "[" + std::to_string(b.id) + " " + fixed(b.quality, 3) + "][" + position_mm(p.pos_m) + " " +
-           fixed(a[0], 4) + " " + fixed(a[1], 4) + " " + fixed(a[2], 4) + "][" + matrix_columns(p.rot) + "]";
+    return "[" + std::to_string(b.id) + " " + fixed(b.quality, 3) + "][" + position_mm(p.pos_m) + " " + fixed(a[0], 4) +
+           " " + fixed(a[1], 4) + " " + fixed(a[2], 4) + "][" + matrix_columns(p.rot) + "]";
 }
 
 std::string flystick_blocks(const DtrackFlystickConfig& f, int id, double t_s) {

@@ -142,7 +142,8 @@ Status parse_flystick(const std::string& text, DtrackSenderConfig& config) {
                 joy.push_back(*d);
             }
         } else {
-            return Error{"--flystick: unknown key '" + key + "' (pos, axis, deg, deg_s, lost, buttons, joysticks, press, joy)"};
+            return Error{"--flystick: unknown key '" + key +
+                         "' (pos, axis, deg, deg_s, lost, buttons, joysticks, press, joy)"};
         }
     }
     f.pose = pose.script();

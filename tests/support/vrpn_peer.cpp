@@ -138,10 +138,9 @@ std::string pos_quat_payload(int sensor, const VrpnSensorPose& p, std::size_t ke
 }
 
 std::array<double, 4> quat_mul(const std::array<double, 4>& a, const std::array<double, 4>& b) {
-    return {a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
-            a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
-            a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
-            a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
+    return {
+        a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1], a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+        a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3], a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2]};
 }
 
 std::string addr_text(const sockaddr_in& a) {
@@ -250,8 +249,9 @@ struct VrpnPeer::Impl {
     std::vector<int> live_fds;
 
     void log_line(const char* kind, const WallTime& t, const std::string& rest) {
-        if (log) std::fprintf(log, "%s %lld.%06lld %s\n", kind, static_cast<long long>(t.sec),
-                              static_cast<long long>(t.usec), rest.c_str());
+        if (log)
+            std::fprintf(log, "%s %lld.%06lld %s\n", kind, static_cast<long long>(t.sec),
+                         static_cast<long long>(t.usec), rest.c_str());
     }
     static std::string g(double v) {
         char b[32];
@@ -327,6 +327,8 @@ std::int32_t VrpnPeer::Impl::sender_id(const std::string& name) const {
 
 void VrpnPeer::Impl::add_connection(int fd, const sockaddr_in& from, bool tcp_only, const std::string& lob_key) {
     set_send_timeout(fd, config.send_timeout_s);
+    if (config.send_buffer_bytes > 0)
+        ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &config.send_buffer_bytes, sizeof config.send_buffer_bytes);
     Connection c;
     c.fd = fd;
     c.addr = addr_text(from);
@@ -495,8 +497,8 @@ Message VrpnPeer::Impl::states_message(std::size_t device) {
         put32(m.payload, static_cast<std::uint32_t>(s));
         states += " " + std::to_string(s);
     }
-    log_line("button_states", m.time, config.buttons[device].name + " " +
-                                          std::to_string(button_states[device].size()) + states);
+    log_line("button_states", m.time,
+             config.buttons[device].name + " " + std::to_string(button_states[device].size()) + states);
     return m;
 }
 
@@ -659,8 +661,9 @@ void VrpnPeer::Impl::fire_button(std::size_t device, const VrpnButtonEvent& e) {
     put32(m.payload, static_cast<std::uint32_t>(e.button));
     put32(m.payload, static_cast<std::uint32_t>(e.state));
     if (deliver({m}) > 0)
-        log_line("button", m.time, g(e.t_s) + " " + config.buttons[device].name + " " + std::to_string(e.button) +
-                                       " " + std::to_string(e.state));
+        log_line("button", m.time,
+                 g(e.t_s) + " " + config.buttons[device].name + " " + std::to_string(e.button) + " " +
+                     std::to_string(e.state));
 }
 
 void VrpnPeer::Impl::reap() {
@@ -702,8 +705,7 @@ void VrpnPeer::Impl::do_restart(double pause_s) {
         pollfd p{wake[0], POLLIN, 0};
         ::poll(&p, 1, static_cast<int>(std::max<Duration>(1, (until - clock.now()) / kNanosPerMilli)));
         char drain[64];
-        while (::read(wake[0], drain, sizeof drain) > 0) {
-        }
+        while (::read(wake[0], drain, sizeof drain) > 0) {}
     }
     // The same port again; a port another process took meanwhile is tried for 5 s.
     const Time give_up = clock.now() + 5 * kNanosPerSecond;
@@ -726,8 +728,7 @@ void VrpnPeer::Impl::poll_sockets(Time until) {
     if (::ppoll(fds.data(), fds.size(), &ts, nullptr) <= 0) return;
     if (fds[0].revents) {
         char drain[64];
-        while (::read(wake[0], drain, sizeof drain) > 0) {
-        }
+        while (::read(wake[0], drain, sizeof drain) > 0) {}
     }
     for (std::size_t i = 1; i < first_connection; ++i) {
         if (!fds[i].revents) continue;
@@ -741,8 +742,7 @@ void VrpnPeer::Impl::poll_sockets(Time until) {
     for (; i < fds.size(); ++i) {
         if (!fds[i].revents) continue;
         char discard[2048];
-        while (::recv(fds[i].fd, discard, sizeof discard, MSG_DONTWAIT) > 0) {
-        }
+        while (::recv(fds[i].fd, discard, sizeof discard, MSG_DONTWAIT) > 0) {}
     }
 }
 
@@ -791,8 +791,7 @@ Result<std::unique_ptr<VrpnPeer>> VrpnPeer::start(VrpnPeerConfig config) {
     p.config = std::move(config);
     if (!p.config.log_path.empty()) {
         p.log = std::fopen(p.config.log_path.c_str(), "w");
-        if (!p.log)
-            return Error{"vrpn_peer: cannot write the log " + p.config.log_path + ": " + std::strerror(errno)};
+        if (!p.log) return Error{"vrpn_peer: cannot write the log " + p.config.log_path + ": " + std::strerror(errno)};
     }
     p.senders.push_back("VRPN Control");  // sender 0, as VRPN's (vrpn_CONTROL)
     for (const auto& t : p.config.trackers) p.senders.push_back(t.name);

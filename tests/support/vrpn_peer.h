@@ -97,6 +97,7 @@ struct VrpnPeerConfig {
     // the client does with a server of another major version.
     bool wrong_cookie = false;
     double send_timeout_s = 10;  // a TCP send blocked this long drops that client
+    int send_buffer_bytes = 0;  // SO_SNDBUF of each connection; 0: the system's (tests of a stall)
 };
 
 // The peer runs on its own thread from start() until stop() or destruction.

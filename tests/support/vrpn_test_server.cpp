@@ -76,7 +76,9 @@ Status parse_tracker(const std::string& value, VrpnPeerConfig& peer) {
         else if (key == "base_z") motion.base_z_m = *v;
         else if (key == "spacing") motion.spacing_m = *v;
         else if (key == "phase_step") motion.phase_step_rad = *v;
-        else return Error{"--tracker: unknown key '" + key + "' (radius, orbit_hz, spin_hz, base_z, spacing, phase_step, velocity)"};
+        else
+            return Error{"--tracker: unknown key '" + key +
+                         "' (radius, orbit_hz, spin_hz, base_z, spacing, phase_step, velocity)"};
     }
     t.pose = [motion](int s, double t_s) { return motion.at(s, t_s); };
     peer.trackers.push_back(t);
@@ -213,8 +215,8 @@ int main(int argc, char** argv) {
     }
     if (!options->port_file.empty()) {
         const std::string text = std::to_string((*peer)->port()) + "\n";
-        Status s = write_whole_file(
-            options->port_file, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+        Status s =
+            write_whole_file(options->port_file, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
         if (!s) {
             std::fprintf(stderr, "vrpn_test_server: %s\n", s.error().message.c_str());
             return 1;
