@@ -12,9 +12,9 @@
 // Positions in mm (3 decimals), angles in degrees (4 decimals), the rotation matrix column by
 // column (6 decimals), qualities 3 decimals, joystick values 2 decimals: the precisions of
 // DTrack's own frames. The matrix R turns body coordinates into room coordinates, and the
-// angles are those with R = Rx(eta) * Ry(theta) * Rz(phi); checked against three frames that
-// DTrack sent (quoted in VRPN's vrpn_Tracker_DTrack / ART's SDK examples), which it matches to
-// 1e-6. An untracked flystick keeps its place in 6df2 with quality -1 and zeros (its buttons
+// angles are those with R = Rx(eta) * Ry(theta) * Rz(phi): checked against three 6d blocks
+// quoted in public code that reads DTrack (the example packet of ART's DTrackSDK Python binding,
+// an "actual frame sample" comment, a test packet), all three matching it to 1e-6. An untracked flystick keeps its place in 6df2 with quality -1 and zeros (its buttons
 // still count); an untracked standard body leaves the 6d line (6dcal still counts it), or, with
 // list_lost_bodies, stays in it as [id -1.000] and zeros.
 #pragma once
