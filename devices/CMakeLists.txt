@@ -4,7 +4,7 @@ vergence_module(devices
           hid/descriptor_text.cpp hid/descriptor_file.cpp hid/hidraw_node.cpp hid/hid_device.cpp hid/generic_driver.cpp hid/sony_driver.cpp
           hid/dk2_driver.cpp hid/hid_drivers.cpp hid/hidraw_source.cpp imu_filter.cpp
           usb/libusb_source.cpp usb/xbox360_driver.cpp
-          net/clock_offset.cpp net/dtrack.cpp
+          net/clock_offset.cpp net/dtrack.cpp net/vrpn_wire.cpp net/vrpn_client.cpp
           record/hid_recorder.cpp record/tum.cpp record/candump.cpp
           record/usb_log.cpp record/json_fields.cpp record/session.cpp record/recorder.cpp replay/replay_source.cpp
   MODULES base
