@@ -270,19 +270,26 @@ std::optional<std::vector<double>> decode_vrpn_analog_channel(std::span<const st
 }
 
 std::optional<glm::dvec3> vrpn_angular_velocity(const VrpnTrackerRate& rate, const glm::dquat& orientation) {
-    const double norm = glm::length(rate.rotation);
-    const double body_norm = glm::length(orientation);
-    if (!(rate.dt_s > 0) || std::abs(norm - 1) > 1e-3 || !(body_norm > 0)) return std::nullopt;
-    glm::dquat q = rate.rotation / norm;
+    const auto body = unit_quaternion(orientation);
+    if (!(rate.dt_s > 0) || !body || std::abs(glm::length(rate.rotation) - 1) > 1e-3) return std::nullopt;
+    glm::dquat q = glm::normalize(rate.rotation);
     if (q.w < 0) q = -q;  // the shorter way round: angle in [0, pi]
     const glm::dvec3 v(q.x, q.y, q.z);
     const double s = glm::length(v);
     // angle about the unit axis v/s is 2 atan2(s, w); near zero the axis times angle is 2 v.
     const glm::dvec3 rotvec = s < 1e-12 ? 2.0 * v : v * (2 * std::atan2(s, q.w) / s);
-    const glm::dvec3 world = rotvec / rate.dt_s;  // tracker axes: the delta acts on the left
-    // ω_body = R^T ω_world, R the body's orientation.
-    const glm::dquat r = orientation / body_norm;
-    return glm::conjugate(r) * world;
+    // The rotation is about the tracker's axes (the delta acts on the left); in the body's
+    // own frame that is R^T w, R the body's orientation.
+    const glm::dvec3 w = glm::conjugate(*body) * (rotvec / rate.dt_s);
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z)) return std::nullopt;  // a tiny dt
+    return w;
+}
+
+std::optional<glm::dquat> unit_quaternion(const glm::dquat& q) {
+    // Scaled by its largest component first, so that neither 1e-200 nor 1e200 over- or underflows.
+    const double m = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+    if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
+    return glm::normalize(q / m);
 }
 
 namespace {
@@ -344,12 +351,12 @@ void VrpnDeviceReader::read_device(const VrpnMessage& m, std::string_view type, 
     NetEvent e;
     if (type == kVrpnTrackerPosQuat) {
         auto r = decode_vrpn_pos_quat(m.payload);
-        const double norm = r ? glm::length(r->orientation) : 0;
-        if (!r || !(norm > 0)) {
+        const auto unit = r ? unit_quaternion(r->orientation) : std::nullopt;
+        if (!unit) {
             ++stats.malformed;
             return;
         }
-        r->orientation /= norm;
+        r->orientation = *unit;
         if (last_pose_.size() < kMaxSensors || last_pose_.contains(r->sensor)) last_pose_[r->sensor] = *r;
         e.kind = NetEvent::Kind::pose;
         e.sensor = r->sensor;

@@ -185,8 +185,11 @@ std::optional<std::vector<double>> decode_vrpn_analog_channel(std::span<const st
 // The angular velocity, rad/s in the body frame, of a Velocity report whose rotation
 // `rate.rotation` is made in `rate.dt_s` about the tracker's axes (VRPN's dead reckoning
 // applies it on the left: vrpn_Tracker_DeadReckoning.C, sendNewPrediction), for a body whose
-// orientation is `orientation`. Empty when dt is not positive or the quaternion not a unit.
+// orientation is `orientation`. Empty when dt is not positive, the quaternion not a unit, or
+// the rate beyond a double.
 std::optional<glm::dvec3> vrpn_angular_velocity(const VrpnTrackerRate& rate, const glm::dquat& orientation);
+// `q` made a unit quaternion; empty for a zero one.
+std::optional<glm::dquat> unit_quaternion(const glm::dquat& q);
 
 // One connection's reading of one device (the sender `device`): keeps the peer's name tables
 // from its descriptions, skips every other device's traffic (there is no subscription), and

@@ -116,3 +116,8 @@ vergence_fuzz(fuzz_xr_frames
           ${PROJECT_SOURCE_DIR}/devices/record/tum.cpp ${PROJECT_SOURCE_DIR}/base/text_lines.cpp
           ${PROJECT_SOURCE_DIR}/base/input_file.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_xr)
+vergence_fuzz(fuzz_vrpn
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_vrpn.cpp ${PROJECT_SOURCE_DIR}/devices/net/vrpn_wire.cpp
+          ${PROJECT_SOURCE_DIR}/devices/net/clock_offset.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_vrpn
+  MAX_LEN 8192)

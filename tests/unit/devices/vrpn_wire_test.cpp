@@ -265,6 +265,20 @@ TEST(VrpnPayloads, VelocityCarriesItsRotationAndDt) {
     bad = *r;
     bad.rotation = glm::dquat(2, 0, 0, 0);
     EXPECT_FALSE(vrpn_angular_velocity(bad, glm::dquat(1, 0, 0, 0)));
+    bad = *r;
+    bad.dt_s = 1e-320;  // pi / 2 over it is beyond a double
+    EXPECT_FALSE(vrpn_angular_velocity(bad, glm::dquat(1, 0, 0, 0)));
+}
+
+TEST(VrpnPayloads, QuaternionsOfAnySizeAreMadeUnits) {
+    const auto big = unit_quaternion(glm::dquat(0.8e200, 0, 0, 0.6e200));  // its length would overflow
+    ASSERT_TRUE(big);
+    EXPECT_NEAR(big->w, 0.8, 1e-15);
+    EXPECT_NEAR(big->z, 0.6, 1e-15);
+    const auto tiny = unit_quaternion(glm::dquat(0, 1e-300, 0, 0));  // and this one underflow
+    ASSERT_TRUE(tiny);
+    EXPECT_EQ(tiny->x, 1.0);
+    EXPECT_FALSE(unit_quaternion(glm::dquat(0, 0, 0, 0)));
 }
 
 TEST(VrpnPayloads, ButtonsAndAnalogs) {
