@@ -98,30 +98,28 @@ std::vector<std::uint8_t> encode_vrpn_message(const VrpnHeader& header, std::spa
     return out;
 }
 
+namespace {
+
+// A system message: `type`, the header's sender field `sender`, `text` and its NUL after `prefix`.
+std::vector<std::uint8_t> encode_system(std::int32_t type, std::int32_t sender, std::vector<std::uint8_t> prefix,
+                                        std::string_view text, std::uint32_t tv_sec, std::int32_t tv_usec) {
+    prefix.insert(prefix.end(), text.begin(), text.end());
+    prefix.push_back(0);
+    return encode_vrpn_message({0, tv_sec, tv_usec, sender, type, 0}, prefix);
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> encode_vrpn_name_description(std::int32_t type, std::int32_t id, std::string_view name,
                                                        std::uint32_t tv_sec, std::int32_t tv_usec) {
-    std::vector<std::uint8_t> payload;
-    put_u32(payload, static_cast<std::uint32_t>(name.size() + 1));
-    payload.insert(payload.end(), name.begin(), name.end());
-    payload.push_back(0);
-    VrpnHeader h;
-    h.tv_sec = tv_sec;
-    h.tv_usec = tv_usec;
-    h.sender = id;
-    h.type = type;
-    return encode_vrpn_message(h, payload);
+    std::vector<std::uint8_t> length;
+    put_u32(length, static_cast<std::uint32_t>(name.size() + 1));
+    return encode_system(type, id, std::move(length), name, tv_sec, tv_usec);
 }
 
 std::vector<std::uint8_t> encode_vrpn_udp_description(std::uint16_t port, std::string_view ip, std::uint32_t tv_sec,
                                                       std::int32_t tv_usec) {
-    std::vector<std::uint8_t> payload(ip.begin(), ip.end());
-    payload.push_back(0);
-    VrpnHeader h;
-    h.tv_sec = tv_sec;
-    h.tv_usec = tv_usec;
-    h.sender = port;
-    h.type = kVrpnUdpDescription;
-    return encode_vrpn_message(h, payload);
+    return encode_system(kVrpnUdpDescription, port, {}, ip, tv_sec, tv_usec);
 }
 
 std::vector<std::uint8_t> encode_vrpn_lob(std::string_view ip, std::uint16_t tcp_port) {
@@ -296,6 +294,15 @@ namespace {
 
 constexpr std::size_t kMaxSensors = 256;  // sensors listed in NetStats and remembered for Velocity
 
+NetEvent pose_event(const VrpnPosQuat& p) {
+    NetEvent e;
+    e.kind = NetEvent::Kind::pose;
+    e.sensor = p.sensor;
+    e.pose.position = p.position;
+    e.pose.orientation = p.orientation;
+    return e;
+}
+
 }  // namespace
 
 VrpnDeviceReader::VrpnDeviceReader(std::string device, Time after) : device_(std::move(device)), last_time_(after) {}
@@ -358,10 +365,7 @@ void VrpnDeviceReader::read_device(const VrpnMessage& m, std::string_view type, 
         }
         r->orientation = *unit;
         if (last_pose_.size() < kMaxSensors || last_pose_.contains(r->sensor)) last_pose_[r->sensor] = *r;
-        e.kind = NetEvent::Kind::pose;
-        e.sensor = r->sensor;
-        e.pose.position = r->position;
-        e.pose.orientation = r->orientation;
+        e = pose_event(*r);
         place(e, m.header, arrival, out, stats);
     } else if (type == kVrpnTrackerVelocity) {
         const auto r = decode_vrpn_tracker_rate(m.payload);
@@ -371,10 +375,7 @@ void VrpnDeviceReader::read_device(const VrpnMessage& m, std::string_view type, 
         }
         const auto it = last_pose_.find(r->sensor);
         if (it == last_pose_.end()) return;  // no pose yet to go with
-        e.kind = NetEvent::Kind::pose;
-        e.sensor = r->sensor;
-        e.pose.position = it->second.position;
-        e.pose.orientation = it->second.orientation;
+        e = pose_event(it->second);
         e.pose.linear_velocity = r->linear;
         e.pose.angular_velocity = vrpn_angular_velocity(*r, it->second.orientation);
         place(e, m.header, arrival, out, stats);
