@@ -240,15 +240,23 @@ Fd VrpnClient::Impl::connect_tcp(std::string& reason) {
 // The default mode: listen on the local address that routes to the server, lob "<ip> <port>"
 // to the server's UDP port every 2 s, and accept the server's connection back.
 Fd VrpnClient::Impl::connect_back(std::string& reason) {
-    Fd lob = make_socket(SOCK_DGRAM);
-    if (!lob.ok() || ::connect(lob.get(), reinterpret_cast<const sockaddr*>(&server), sizeof server) != 0) {
-        reason = errno_text("no route to " + where());
-        return {};
+    // A connected UDP socket names the local address that routes to the server.
+    sockaddr_in local{};
+    {
+        Fd route = make_socket(SOCK_DGRAM);
+        if (!route.ok() || ::connect(route.get(), reinterpret_cast<const sockaddr*>(&server), sizeof server) != 0) {
+            reason = errno_text("no route to " + where());
+            return {};
+        }
+        local = socket_name(route.get());
     }
-    sockaddr_in local = socket_name(lob.get());
+    // The lobs go from an unconnected socket: a connected one would swallow the next lob to
+    // report the ICMP "port unreachable" of a server not up yet.
+    Fd lob = make_socket(SOCK_DGRAM);
     Fd listener = make_socket(SOCK_STREAM);
     local.sin_port = 0;
-    if (!listener.ok() || ::bind(listener.get(), reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0 ||
+    if (!lob.ok() || !listener.ok() ||
+        ::bind(listener.get(), reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0 ||
         ::listen(listener.get(), 1) != 0) {
         reason = errno_text("cannot listen on " + ip_text(local));
         return {};
@@ -258,8 +266,9 @@ Fd VrpnClient::Impl::connect_back(std::string& reason) {
     set_state("waiting for the server to connect back (lobbed to " + where() + ", listening on " + ip_text(local) +
               ":" + std::to_string(port) + ")");
     while (!stopping) {
-        // A refused lob (ECONNREFUSED from an earlier ICMP) only means the server is not up yet.
-        (void)::send(lob.get(), datagram.data(), datagram.size(), MSG_NOSIGNAL);
+        // A lob that cannot go (no route yet) is tried again with the next.
+        (void)::sendto(lob.get(), datagram.data(), datagram.size(), MSG_NOSIGNAL,
+                       reinterpret_cast<const sockaddr*>(&server), sizeof server);
         const Time next_lob = clock.now() + kLobInterval;
         while (!stopping && wait_for(listener.get(), POLLIN, next_lob)) {
             sockaddr_in peer{};
