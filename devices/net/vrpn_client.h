@@ -1,4 +1,4 @@
-// A VRPN client (../shared/protocols/VRPN.md has the protocol facts it follows): one named
+// A VRPN client (docs/VRPN.md has the protocol facts it follows): one named
 // device on one server, in either of VRPN's connection modes, read by a thread of its own
 // that drains every socket continuously (a VRPN server blocks every client when one stops
 // reading), reconnecting when the server goes away and comes back. It hands on the device's

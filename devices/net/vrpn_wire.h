@@ -1,4 +1,4 @@
-// VRPN's wire protocol without sockets (../shared/protocols/VRPN.md; vrpn_Connection.C at
+// VRPN's wire protocol without sockets (docs/VRPN.md; vrpn_Connection.C at
 // 893c7496): the 24-byte cookie, the framing of messages (a 24-byte big-endian header whose
 // length counts the unpadded payload, the payload padded to a multiple of 8), a framer for
 // the TCP byte stream and a splitter for UDP datagrams that carry several messages, the

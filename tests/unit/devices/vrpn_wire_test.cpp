@@ -1,5 +1,5 @@
 // VRPN's wire protocol (devices/net/vrpn_wire.h) against byte layouts written out by hand from
-// ../shared/protocols/VRPN.md: the cookie and its version check, a Pos_Quat message with its
+// docs/VRPN.md: the cookie and its version check, a Pos_Quat message with its
 // header, padding to 8 that is not counted in the length, two messages in one datagram, a
 // message split across TCP reads, the name descriptions and UDP_DESCRIPTION, the payloads, the
 // device reader's filtering by sender and its counts of what it skips; and parse_vrpn_address.
