@@ -126,6 +126,9 @@ VERGENCE_PARSE_NUMBERS(3)
 VERGENCE_PARSE_NUMBERS(4)
 VERGENCE_PARSE_NUMBERS(6)
 #undef VERGENCE_PARSE_NUMBERS
+// --tracker-transform: seven named components.
+template Result<std::array<double, 7>> parse_numbers<7>(const std::string&, const std::string&,
+                                                        const std::array<NumberComponent, 7>&);
 
 Result<std::int64_t> frames_for_duration(const std::string& what, double duration_s, double rate_hz) {
     const double frames = std::ceil(duration_s * rate_hz);  // NaN fails both comparisons

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "application/net_devices.h"
 #include "application/options.h"
 #include "base/input_file.h"
 #include "base/json_nesting.h"
@@ -45,7 +46,9 @@ Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, double
         m.base = {0, 0, d};
         return SimulatedTracker::wobble(m);
     }
-    return Error{"unknown tracker '" + spec + "'; choose one of: sim:still, sim:orbit, sim:wobble, replay:DIR"};
+    return Error{"unknown tracker '" + spec +
+                 "'; choose one of: sim:still, sim:orbit, sim:wobble, replay:DIR, hid, hid:/dev/hidrawN, "
+                 "vrpn:NAME@HOST[:PORT][#SENSOR], vrpn:NAME@tcp://HOST:PORT[#SENSOR], dtrack:[ADDR:]PORT[#BODY]"};
 }
 
 // "hid" (any device) or "hid:/dev/hidrawN" (that node): the node, or "" for any.
@@ -68,7 +71,8 @@ Status check_session_folder(const std::string& spec, const std::string& dir) {
 
 bool uses_real_devices(const RunOptions& o) {
     return o.replay_dir.empty() && (hid_spec(o.tracker) || hid_spec(o.controller) || o.controller == "usb" ||
-                                    (!o.can_device.empty() && o.can_log.empty()));
+                                    (!o.can_device.empty() && o.can_log.empty()) || net_spec(o.tracker) ||
+                                    net_spec(o.hand) || net_spec(o.controller));
 }
 
 Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
@@ -143,10 +147,30 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         dd.replay = src->get();
         dd.hub->add_source(std::move(*src));
     }
+    // Network trackers (VRPN, DTrack): one source of theirs, the clients started now.
+    if (o.replay_dir.empty()) {
+        NetDeviceSpecs net;
+        net.tracker = o.tracker;
+        net.hand = o.hand;
+        net.controller = o.controller;
+        if (!o.tracker_transform.empty()) {
+            auto t = parse_tracker_transform(o.tracker_transform);
+            if (!t) return t.error();
+            net.transform = *t;
+        }
+        if (!o.controller_map.empty()) {
+            auto m = load_controller_map(o.controller_map);
+            if (!m) return m.error();
+            net.controller_map = std::move(*m);
+        }
+        auto source = make_net_source(net, clock);
+        if (!source) return source.error();
+        if (*source) dd.hub->add_source(std::move(*source));
+    }
     auto sim = std::make_unique<sims::SimulatedSource>();
     dd.sims = sim.get();
     if (xr_live) dd.xr_inputs = std::make_unique<XrInputs>(*sim);
-    if (o.replay_dir.empty() && !tracker_replay && !hid_tracker && !o.xr) {
+    if (o.replay_dir.empty() && !tracker_replay && !hid_tracker && !o.xr && !net_spec(o.tracker)) {
         auto tracker = simulated_tracker(o.tracker, screen_distance_m);
         if (!tracker) return tracker.error();
         devices::DeviceDescriptor d;
@@ -162,13 +186,14 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
             return tr;
         });
     }
-    if (!o.hand.empty() && o.replay_dir.empty()) {
+    if (!o.hand.empty() && o.replay_dir.empty() && !net_spec(o.hand)) {
         // A tracked hand controller (its pose from the tracking system, its buttons on the
         // controller): a TUM trajectory in tracking metres, times from the run's start,
         // played as keyframes.
         if (o.hand.rfind("sim:", 0) != 0)
             return Error{"--hand " + o.hand +
-                         ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line)"};
+                         ": expected sim:FILE (a TUM trajectory: t tx ty tz qx qy qz qw per line), "
+                         "vrpn:NAME@HOST[:PORT][#SENSOR] or dtrack:[ADDR:]PORT#BODY"};
         auto tum = devices::record::read_tum(o.hand.substr(4), std::nullopt);
         if (!tum) return tum.error();
         for (const std::string& w : tum->warnings) std::fprintf(stderr, "%s: warning: %s\n", program_name(), w.c_str());
@@ -202,10 +227,12 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         if (!src) return src.error();
         dd.hub->add_source(std::move(*src));
     }
-    if (!o.controller.empty() && o.replay_dir.empty() && !hid_controller && o.controller != "usb") {
+    if (!o.controller.empty() && o.replay_dir.empty() && !hid_controller && o.controller != "usb" &&
+        !net_spec(o.controller)) {
         if (o.controller.rfind("sim:", 0) != 0)
             return Error{"--controller " + o.controller +
-                         ": expected sim:SCRIPT (a controller script file), hid, hid:/dev/hidrawN or usb"};
+                         ": expected sim:SCRIPT (a controller script file), hid, hid:/dev/hidrawN, usb, "
+                         "vrpn:NAME@HOST[:PORT] or dtrack:[ADDR:]PORT#FLYSTICK"};
         auto script = sims::load_controller_script(o.controller.substr(4));
         if (!script) return script.error();
         sims::SimulatedHidConfig cfg = sims::controller_config(std::move(*script));

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "application/net_devices.h"
 #include "application/run_options.h"
 #include "runtime/frame_loop.h"
 
@@ -39,22 +40,32 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
                "`vergence xr-info` says which runtime that is); in a window, the window mirrors it");
     not_xr(last(d.add_option("--tracker", o.tracker,
                              "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), "
-                             "hid:/dev/hidrawN")
+                             "hid:/dev/hidrawN, vrpn:NAME@HOST[:PORT][#SENSOR], vrpn:NAME@tcp://HOST:PORT[#SENSOR] "
+                             "(VRPN), dtrack:[ADDR:]PORT[#BODY] (ART DTrack)")
                     ->capture_default_str()),
            "the head is the headset's");
     not_xr(last(d.add_option("--controller", o.controller,
                              "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
-                             "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol)")),
+                             "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol), vrpn:NAME@HOST[:PORT] "
+                             "(a VRPN device's buttons and analogs), dtrack:[ADDR:]PORT#FLYSTICK")),
            "the controllers are the headset's (the right one is the controller)");
     not_xr(last(d.add_option("--hand", o.hand,
                              "A tracked hand controller: sim:FILE, its path as a TUM trajectory (tracking metres, "
-                             "seconds from the start); it points, and the application's bindings (the demo's: "
+                             "seconds from the start), or a network tracker's sensor (vrpn:..., dtrack:...#BODY); "
+                             "it points, and the application's bindings (the demo's: "
                              "shoulders and triggers) grab, translate, rotate and zoom what it points at")),
            "the hands are the headset's controllers (the right one's aim is the hand)");
     last(d.add_option("--can", o.can_device,
                       "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
     last(d.add_option("--can-log", o.can_log,
                       "With --can: play this candump log on the device's interface instead of the live bus"));
+    not_xr(last(d.add_option("--tracker-transform", o.tracker_transform,
+                             "TX,TY,TZ,QX,QY,QZ,QW: where a network tracker's (VRPN, DTrack) space sits in "
+                             "tracking space (metres, then a unit quaternion): its poses p become R p + t")),
+           "the head and hands are the headset's");
+    last(d.add_option("--controller-map", o.controller_map,
+                      "FILE.json: which gamepad control each of a network controller's buttons and analog "
+                      "channels is (docs/FORMATS.md); without it they are numbered"));
     not_xr(last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)")),
            "each eye renders at the runtime's recommended size");
     f.numbers.whole(d, "--frames", o.frames, 0, kMaxFrames,
@@ -113,6 +124,10 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
         return Error{buf};
     }
     if (!o.can_log.empty() && o.can_device.empty()) return Error{"--can-log needs --can (the device the log is for)"};
+    if (!o.tracker_transform.empty())
+        if (auto t = parse_tracker_transform(o.tracker_transform); !t) return t.error();
+    if (!o.controller_map.empty() && !net_spec(o.controller))
+        return Error{"--controller-map is for a network controller (--controller vrpn:... or dtrack:...)"};
     o.write_frames = !f.no_frames && !f.no_render;
     if (o.xr) o.mode = stereo::OutputMode::side_by_side;  // how a headset run's frames are kept
     o.render = !f.no_render;

@@ -50,7 +50,9 @@ struct RunOptions {
     bool write_frames = true;
     bool render = true;  // false: no OpenGL; the loop, devices and rig still run
     std::string controller;  // sim:SCRIPT, hid, hid:/dev/hidrawN
-    std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres)
+    std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres); vrpn:, dtrack:
+    std::string tracker_transform;  // TX,TY,TZ,QX,QY,QZ,QW: network trackers' space in tracking space
+    std::string controller_map;  // a network controller's buttons and axes as gamepad controls (JSON)
     std::string can_device;  // a CAN device description (JSON, docs/DEVICES.md)
     std::string can_log;  // play this candump log on the CAN device's interface instead of the bus
     bool xr = false;  // the active OpenXR runtime's headset is the display, head and hands

@@ -151,6 +151,10 @@ set(VERGENCE_NET_PEER_DEFINITIONS VERGENCE_VRPN_TEST_SERVER="$<TARGET_FILE:vrpn_
 vergence_test(integration_net_peers SOURCES integration/net_peers_test.cpp LIBS vergence_net_peers LABELS net)
 target_compile_definitions(integration_net_peers PRIVATE ${VERGENCE_NET_PEER_DEFINITIONS})
 add_dependencies(integration_net_peers vrpn_test_server dtrack_test_sender)
+# Vergence against the peers: network trackers through the CLI.
+vergence_test(integration_net SOURCES integration/net_tracker_test.cpp LABELS net)
+target_compile_definitions(integration_net PRIVATE ${VERGENCE_NET_PEER_DEFINITIONS})
+add_dependencies(integration_net vrpn_test_server dtrack_test_sender)
 
 # After the test runtime: the XR benchmark runs against it.
 add_subdirectory(bench)

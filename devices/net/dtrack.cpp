@@ -432,6 +432,7 @@ void DtrackReceiver::Impl::flystick_events(const DtrackFlystick& s, const std::f
     NetEvent e;
     e.kind = NetEvent::Kind::pose;
     e.sensor = s.id;
+    e.flystick = true;
     e.pose = to_pose(s.quality, s.position_mm, s.rotation);
     emit(e);
     // Buttons that changed since the last datagram; on the first, those pressed.
@@ -442,6 +443,7 @@ void DtrackReceiver::Impl::flystick_events(const DtrackFlystick& s, const std::f
         NetEvent b;
         b.kind = NetEvent::Kind::button;
         b.sensor = s.id;
+        b.flystick = true;
         b.index = static_cast<int>(i);
         b.pressed = s.buttons[i];
         emit(b);
@@ -451,6 +453,7 @@ void DtrackReceiver::Impl::flystick_events(const DtrackFlystick& s, const std::f
     NetEvent a;
     a.kind = NetEvent::Kind::analog;
     a.sensor = s.id;
+    a.flystick = true;
     a.values = s.controllers;
     emit(a);
 }

@@ -82,8 +82,8 @@ public:
     // a quaternion; an untracked body a pose event with tracked false) and each flystick's
     // pose, button changes and controllers go to `sink`; times on `clock`, from `ts` through
     // an OffsetEstimator where the datagram has one, else the arrival. `sensor` is the body's
-    // id for 6d and the flystick's for 6df2: both count from 0, and a NetEvent does not say
-    // which it was, so body 0 and flystick 0 are both sensor 0 (stats' sensors lists both).
+    // id for 6d and the flystick's for 6df2 (both count from 0), a flystick's events marked
+    // `flystick` (stats' sensors lists both kinds' ids).
     // Every body and flystick is handed on; address.id is for whoever makes a device of them.
     static Result<std::unique_ptr<DtrackReceiver>> start(const DtrackAddress& address, Clock& clock, NetSink sink);
     ~DtrackReceiver();

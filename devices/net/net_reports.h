@@ -35,6 +35,7 @@ struct NetEvent {
         analog,  // every analog channel of `sensor` (VRPN Channel; DTrack flystick controllers)
     } kind = Kind::pose;
     int sensor = 0;
+    bool flystick = false;  // DTrack: a flystick's report (flysticks are numbered apart from bodies)
     NetPose pose;
     int index = 0;
     bool pressed = false;

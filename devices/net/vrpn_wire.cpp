@@ -287,6 +287,10 @@ std::optional<glm::dquat> unit_quaternion(const glm::dquat& q) {
     // Scaled by its largest component first, so that neither 1e-200 nor 1e200 over- or underflows.
     const double m = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
     if (!(m > 0) || !std::isfinite(m)) return std::nullopt;
+    // One that is a unit already, to a double's rounding, is kept as sent: a recording then
+    // holds the server's very numbers.
+    const double length = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    if (std::abs(length - 1.0) < 1e-12) return q;
     return glm::normalize(q / m);
 }
 

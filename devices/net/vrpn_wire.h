@@ -188,7 +188,8 @@ std::optional<std::vector<double>> decode_vrpn_analog_channel(std::span<const st
 // orientation is `orientation`. Empty when dt is not positive, the quaternion not a unit, or
 // the rate beyond a double.
 std::optional<glm::dvec3> vrpn_angular_velocity(const VrpnTrackerRate& rate, const glm::dquat& orientation);
-// `q` made a unit quaternion; empty for a zero one.
+// `q` made a unit quaternion (kept as it is when it is one to a double's rounding); empty for
+// a zero one.
 std::optional<glm::dquat> unit_quaternion(const glm::dquat& q);
 
 // One connection's reading of one device (the sender `device`): keeps the peer's name tables
