@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/commands.h"
+#include "application/net_devices.h"
 #include "application/options.h"
 #include "application/run_devices.h"
 #include "base/text_lines.h"
@@ -92,17 +93,33 @@ int list_usb(bool json) {
 }
 
 // hid, usb: list the hidraw devices, the USB interfaces, and their drivers instead of the
-// demo's devices.
-int run_devices(const RunOptions& o, bool json, bool hid, bool usb) {
+// demo's devices. Network trackers (vrpn:, dtrack:) are given `wait_s` to come, on the steady
+// clock, and what each client has seen is listed after the devices.
+int run_devices(const RunOptions& o, bool json, bool hid, bool usb, double wait_s) {
     if (hid || usb) {
         if (hid) list_hid(json);
         if (usb) list_usb(json);
         return 0;
     }
-    VirtualClock clock(0);
-    auto devices = make_run_devices(o, clock, true, 0, kDefaultScreen[2]);
+    VirtualClock virtual_clock(0);
+    SteadyClock steady;
+    const bool network = net_spec(o.tracker) || net_spec(o.hand) || net_spec(o.controller);
+    Clock& clock = network ? static_cast<Clock&>(steady) : virtual_clock;
+    const Time start = clock.now();
+    auto devices = make_run_devices(o, clock, !network, start, kDefaultScreen[2]);
     if (!devices) return fail(devices.error().message);
-    devices->hub->update(0);
+    devices->hub->update(start);
+    const std::size_t wanted =
+        (net_spec(o.tracker) ? 1u : 0u) + (net_spec(o.hand) ? 1u : 0u) + (net_spec(o.controller) ? 1u : 0u);
+    for (Time until = start + static_cast<Time>(wait_s * 1e9); network && clock.now() < until;) {
+        std::size_t seen = 0;
+        for (const auto& d : devices->hub->devices()) seen += d.descriptor.source == "net" ? 1 : 0;
+        if (seen == wanted) break;
+        clock.sleep_until(clock.now() + 20'000'000);
+        devices->hub->update(clock.now());
+    }
+    const std::vector<NetClientStats> network_stats =
+        devices->net ? net_client_stats(*devices->net) : std::vector<NetClientStats>{};
     for (const std::string& m : devices->hub->take_messages()) std::fprintf(stderr, "vergence: %s\n", m.c_str());
     const auto list = devices->hub->devices();
     if (json) {
@@ -126,6 +143,17 @@ int run_devices(const RunOptions& o, bool json, bool hid, bool usb) {
             entry["overflows"] = d.overflows;
             j["devices"].push_back(std::move(entry));
         }
+        if (network) {
+            j["network"] = nlohmann::json::array();
+            for (const auto& n : network_stats)
+                j["network"].push_back({{"address", n.address},
+                                        {"state", n.stats.state},
+                                        {"sensors", n.stats.sensors},
+                                        {"messages", n.stats.messages},
+                                        {"malformed", n.stats.malformed},
+                                        {"unknown", n.stats.unknown},
+                                        {"reconnects", n.stats.reconnects}});
+        }
         std::printf("%s\n", j.dump(2).c_str());
         return 0;
     }
@@ -141,6 +169,15 @@ int run_devices(const RunOptions& o, bool json, bool hid, bool usb) {
         std::printf("    role %s; channels: %s\n", d.descriptor.role.empty() ? "-" : d.descriptor.role.c_str(),
                     ch.c_str());
     }
+    for (const auto& n : network_stats) {
+        std::string sensors;
+        for (int id : n.stats.sensors) sensors += (sensors.empty() ? "" : " ") + std::to_string(id);
+        std::printf(
+            "%s: %s; sensors seen: %s; %llu messages, %llu malformed, %llu skipped, %llu reconnects\n",
+            n.address.c_str(), n.stats.state.c_str(), sensors.empty() ? "none" : sensors.c_str(),
+            static_cast<unsigned long long>(n.stats.messages), static_cast<unsigned long long>(n.stats.malformed),
+            static_cast<unsigned long long>(n.stats.unknown), static_cast<unsigned long long>(n.stats.reconnects));
+    }
     return 0;
 }
 
@@ -151,14 +188,21 @@ Command add_devices_command(CLI::App& cli) {
         bool json = false, hid = false, usb = false;
         RunOptions options;
         std::string session;
+        double wait_s = 2.0;
     };
     auto s = std::make_shared<State>();
     s->options.tracker = "sim:still";
     auto* dv = cli.add_subcommand("devices", "List the devices the hub sees");
     dv->add_flag("--json", s->json, "Print JSON");
-    dv->add_option("--tracker", s->options.tracker, "Simulated head tracker (sim:still, sim:orbit, sim:wobble)")
+    dv->add_option("--tracker", s->options.tracker,
+                   "Head tracker: sim:still, sim:orbit, sim:wobble, vrpn:NAME@HOST[:PORT][#SENSOR], "
+                   "vrpn:NAME@tcp://HOST:PORT[#SENSOR], dtrack:[ADDR:]PORT[#BODY]")
         ->capture_default_str();
-    dv->add_option("--controller", s->options.controller, "A simulated controller: sim:SCRIPT");
+    dv->add_option("--hand", s->options.hand, "A tracked hand: vrpn:..., dtrack:...#BODY");
+    dv->add_option("--controller", s->options.controller,
+                   "A controller: sim:SCRIPT, vrpn:NAME@HOST[:PORT], dtrack:[ADDR:]PORT#FLYSTICK");
+    dv->add_option("--wait", s->wait_s, "Seconds network trackers are given to appear (default 2)")
+        ->check(CLI::Range(0.0, 60.0));
     dv->add_option("--session", s->session, "A recorded session's devices");
     dv->add_flag("--hid", s->hid, "List the HID devices (hidraw) and the driver each would get");
     dv->add_flag("--usb", s->usb, "List the USB interfaces (libusb) and the driver each would get");
@@ -168,7 +212,7 @@ Command add_devices_command(CLI::App& cli) {
                         return fail(st.error().message);
                     s->options.tracker = "replay:" + s->session;
                 }
-                return run_devices(s->options, s->json, s->hid, s->usb);
+                return run_devices(s->options, s->json, s->hid, s->usb, s->wait_s);
             }};
 }
 

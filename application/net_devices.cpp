@@ -287,6 +287,14 @@ public:
     }
 
     std::vector<std::unique_ptr<Client>>& clients() { return clients_; }
+    std::vector<NetClientStats> stats() const {
+        std::vector<NetClientStats> out;
+        for (const auto& c : clients_)
+            out.push_back({c->key, c->vrpn     ? c->vrpn->stats()
+                                   : c->dtrack ? c->dtrack->stats()
+                                               : devices::net::NetStats{}});
+        return out;
+    }
 
 private:
     void feed_pose(Entry& e, const NetEvent& ev) {
@@ -404,6 +412,11 @@ Result<std::unique_ptr<devices::DeviceSource>> make_net_source(const NetDeviceSp
         }
     }
     return std::unique_ptr<devices::DeviceSource>(std::move(source));
+}
+
+std::vector<NetClientStats> net_client_stats(const devices::DeviceSource& source) {
+    const auto* net = dynamic_cast<const NetSource*>(&source);
+    return net ? net->stats() : std::vector<NetClientStats>{};
 }
 
 }  // namespace vergence::application

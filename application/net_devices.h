@@ -24,6 +24,7 @@
 #include "base/clock.h"
 #include "base/result.h"
 #include "devices/device.h"
+#include "devices/net/net_reports.h"
 
 namespace vergence::application {
 
@@ -67,5 +68,13 @@ struct NetDeviceSpecs {
 // started (a host that does not resolve, a port that cannot be bound: an error), and their
 // devices come as the data does.
 Result<std::unique_ptr<devices::DeviceSource>> make_net_source(const NetDeviceSpecs& specs, Clock& clock);
+
+// What each client of a network source has seen (`vergence devices`): its server or port, its
+// state, the sensors (bodies, flysticks) seen and its counts. Empty for another source.
+struct NetClientStats {
+    std::string address;  // "vrpn:Tracker0@127.0.0.1:3883", "dtrack:127.0.0.1:5000"
+    devices::net::NetStats stats;
+};
+std::vector<NetClientStats> net_client_stats(const devices::DeviceSource& source);
 
 }  // namespace vergence::application

@@ -165,6 +165,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         }
         auto source = make_net_source(net, clock);
         if (!source) return source.error();
+        dd.net = source->get();
         if (*source) dd.hub->add_source(std::move(*source));
     }
     auto sim = std::make_unique<sims::SimulatedSource>();

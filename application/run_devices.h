@@ -22,6 +22,7 @@ namespace vergence::application {
 struct RunDevices {
     std::unique_ptr<devices::DeviceHub> hub;
     sims::SimulatedSource* sims = nullptr;  // owned by the hub
+    devices::DeviceSource* net = nullptr;  // the network trackers' (net_devices.h), owned by the hub
     devices::replay::ReplaySource* replay = nullptr;  // owned by the hub
     std::unique_ptr<devices::record::SessionRecorder> recorder;  // made when a recording starts
     devices::DeviceProxy* head = nullptr;  // role "head"

@@ -263,6 +263,30 @@ TEST(NetTracker, GarbageAmongTheReportsIsSkippedAndTheGoodOnesArriveExactly) {
     }
 }
 
+TEST(NetTracker, DevicesListsTheNetworkDevicesTheirStateAndTheSensorsSeen) {
+    const std::string dir = scratch_dir("net_vrpn_devices");
+    VrpnServer server(dir, {"--tracker", "Tracker0:3:100", "--buttons", "Button0:4"});
+    ASSERT_GT(server.port, 0);
+    const std::string at = "127.0.0.1:" + std::to_string(server.port);
+    const ProcessResult r = vergence({"devices", "--json", "--tracker", "vrpn:Tracker0@" + at, "--hand",
+                                      "vrpn:Tracker0@" + at + "#2", "--controller", "vrpn:Button0@" + at});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = json::parse(r.out);
+    std::map<std::string, std::string> roles;  // role -> driver
+    for (const json& d : j["devices"])
+        if (d["source"] == "net") roles[d["role"]] = d["driver"];
+    EXPECT_EQ(roles, (std::map<std::string, std::string>{
+                         {"controller", "hid-generic"}, {"hand", "pose-stream"}, {"head", "pose-stream"}}));
+    ASSERT_EQ(j["network"].size(), 2u) << "one client per VRPN device";
+    for (const json& n : j["network"]) {
+        EXPECT_EQ(n["malformed"], 0);
+        if (n["address"] == "vrpn:Tracker0@" + at) {
+            EXPECT_EQ(n["sensors"], json({0, 1, 2}));
+            EXPECT_NE(n["state"].get<std::string>().find("receiving"), std::string::npos) << n.dump();
+        }
+    }
+}
+
 // A UDP port free on 127.0.0.1 now (the receiver binds it right after).
 int free_udp_port() {
     const int fd = socket(AF_INET, SOCK_DGRAM, 0);
