@@ -77,11 +77,13 @@ Result<ControllerMap> load_controller_map(const std::string& path) {
             if (!control.is_string())
                 return Error{"--controller-map " + path + ": " + key + " " + index + ": expected a control's name"};
             const std::string name = control.get<std::string>();
-            const bool ok =
-                key == "buttons" ? devices::gamepad_button(name).has_value() : devices::gamepad_axis(name).has_value();
+            // A button may be a trigger: the generic pad reads its triggers from buttons 7 and 8.
+            const bool ok = key == "buttons"
+                                ? devices::gamepad_button(name) || name == "lefttrigger" || name == "righttrigger"
+                                : devices::gamepad_axis(name).has_value();
             if (!ok)
                 return Error{"--controller-map " + path + ": " + key + " " + index + ": \"" + name +
-                             "\" is not a gamepad " + (key == "buttons" ? "button" : "axis") +
+                             "\" is not a gamepad " + (key == "buttons" ? "button (or trigger)" : "axis") +
                              " (docs/DEVICES.md, \"The standard gamepad vocabulary\")"};
             (key == "buttons" ? m.buttons : m.axes)[i] = name;
         }

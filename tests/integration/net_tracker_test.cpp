@@ -203,15 +203,16 @@ std::vector<std::pair<bool, bool>> first_two_buttons(const std::string& hid) {
     return out;
 }
 
-TEST(NetTracker, AVrpnControllersButtonChangesArriveInOrder) {
+TEST(NetTracker, AVrpnControllersButtonChangesArriveInOrderAndItsChannelsAreItsAxes) {
     const std::string dir = scratch_dir("net_vrpn_buttons");
-    VrpnServer server(dir, {"--tracker", "Tracker0:1:100", "--buttons", "Button0:4:0.3@0=1,0.5@1=1,0.7@0=0,0.9@1=0"});
+    // A wand: its buttons and its analog channels (a joystick at 0.5, -0.25) under one name.
+    VrpnServer server(dir, {"--tracker", "Tracker0:1:100", "--buttons", "Wand:4:0.3@0=1,0.5@1=1,0.7@0=0,0.9@1=0",
+                            "--analog", "Wand:2:50:0=0.5/-0.25"});
     ASSERT_GT(server.port, 0);
     const std::string at = "127.0.0.1:" + std::to_string(server.port);
-    const ProcessResult r =
-        vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--headless", "--size", "64x36",
-                  "--no-frames", "--frames", "150", "--tracker", "vrpn:Tracker0@" + at, "--controller",
-                  "vrpn:Button0@" + at, "--out", dir + "/out"});
+    const ProcessResult r = vergence({"record", "--out", dir + "/session", "--", "demo", "helicopter", "--headless",
+                                      "--size", "64x36", "--no-frames", "--frames", "150", "--tracker",
+                                      "vrpn:Tracker0@" + at, "--controller", "vrpn:Wand@" + at, "--out", dir + "/out"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto reports = first_two_buttons(dir + "/session/controller.hid");
     const std::vector<std::pair<bool, bool>> want = {{true, false}, {true, true}, {false, true}, {false, false}};
@@ -220,6 +221,9 @@ TEST(NetTracker, AVrpnControllersButtonChangesArriveInOrder) {
     for (const auto& b : reports)
         if (changes.empty() ? b != std::pair{false, false} : b != changes.back()) changes.push_back(b);
     EXPECT_EQ(changes, want);
+    // Channels 0 and 1 are the pad's X and Y: round(0.5 * 32767) = 16384, round(-0.25 * 32767)
+    // = -8192, little-endian.
+    EXPECT_NE(file_text(dir + "/session/controller.hid").find(" 20 00 40 00 e0 "), std::string::npos);
 }
 
 TEST(NetTracker, AServerThatGoesAndComesBackIsAHotplugAndTheRunGoesOn) {
