@@ -25,3 +25,6 @@ add_executable(xr_bench xr_bench.cpp)
 target_link_libraries(xr_bench PRIVATE vergence_runtime vergence_test_support nlohmann_json::nlohmann_json vergence_warnings)
 target_compile_definitions(xr_bench PRIVATE VERGENCE_XR_TEST_RUNTIME_JSON="${VERGENCE_XR_TEST_RUNTIME_JSON}")
 add_dependencies(xr_bench vergence vergence_xr_test_runtime)
+# After the net peers library (tests/CMakeLists.txt adds this folder last).
+add_executable(net_bench net_bench.cpp)
+target_link_libraries(net_bench PRIVATE vergence_application vergence_devices vergence_net_peers vergence_warnings)
