@@ -13,7 +13,8 @@
 // as y, so that served and received are counted over the same reports: the peers' pose scripts
 // count what they serve with t_s in the window, the listener what arrives with t_s in it.
 //   net_bench [--seconds S] [--vrpn-sensors]
-// --vrpn-sensors: one VRPN tracker with 8 sensors instead of 8 trackers of 1 sensor.
+// --vrpn-sensors: one VRPN tracker with 8 sensors instead of 8 trackers of 1 sensor. Prints
+// markdown tables for docs/PERFORMANCE.md; exits 2 when a served report did not arrive.
 #include <algorithm>
 #include <array>
 #include <atomic>
