@@ -1,4 +1,5 @@
-// `vergence rig`: the rig's eyes for one head position, as JSON or as a table.
+// `vergence rig`: the rig's eyes for one head position, as JSON or as a table; for one screen
+// or for every screen of a display file.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include "app/commands.h"
 #include "application/cli_flags.h"
+#include "application/display_file.h"
 #include "application/options.h"
 #include "stereo/rig.h"
 
@@ -21,6 +23,8 @@ namespace {
 struct RigOptions {
     bool json = false;
     double ipd_mm = 63.0;
+    bool ipd_given = false;  // a display file's ipd_mm gives way to --ipd
+    std::string display;  // a display file instead of --screen
     std::optional<std::array<double, 3>> screen;
     std::optional<std::array<double, 3>> head;
     std::optional<double> convergence_m;
@@ -50,6 +54,9 @@ nlohmann::json eye_json(const stereo::Eye& e) {
               {"far", e.frustum.far}}}};
 }
 
+// The eyes as `vergence rig --json` prints them (docs/FORMATS.md): left, then right.
+nlohmann::json eyes_json(const stereo::EyeViews& eyes) { return {eye_json(eyes.left), eye_json(eyes.right)}; }
+
 void print_eye(const stereo::Eye& e) {
     std::printf("%s eye at (%.6f, %.6f, %.6f)\n", std::string(stereo::eye_name(e.name)).c_str(), e.position.x,
                 e.position.y, e.position.z);
@@ -64,10 +71,46 @@ void print_eye(const stereo::Eye& e) {
 
 double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
+void apply_viewing(const RigOptions& o, stereo::StereoRig& rig) {
+    rig.set_convergence(o.convergence_m);
+    rig.set_clip(o.near_m, o.far_m);
+}
+
+// Every screen of a display file from one head: --head, else the file's head, else the origin.
+int run_display_rig(const RigOptions& o) {
+    auto display = load_display_file(o.display);
+    if (!display) return fail(display.error().message);
+    stereo::StereoRig rig = display_rig(*display);
+    if (o.ipd_given) rig.set_ipd(o.ipd_mm / 1000.0);
+    apply_viewing(o, rig);
+    const glm::dvec3 head =
+        o.head ? glm::dvec3((*o.head)[0], (*o.head)[1], (*o.head)[2]) : display->head.value_or(glm::dvec3(0.0));
+    // Kooima's frustum divides by the head's distance from each screen's plane.
+    for (std::size_t i = 0; i < rig.screen_count(); ++i)
+        if (rig.screen(i).distance(head) < 0.001)
+            return fail("--head: the head must be in front of every screen (at least 0.001 m); it is " +
+                        std::to_string(rig.screen(i).distance(head)) + " m from screen \"" + display->screens[i].name +
+                        "\" of " + o.display);
+    nlohmann::json screens = nlohmann::json::array();
+    for (std::size_t i = 0; i < rig.screen_count(); ++i) {
+        const stereo::EyeViews eyes = rig.eyes(head, glm::dquat(1, 0, 0, 0), i);
+        if (o.json) {
+            screens.push_back({{"name", display->screens[i].name}, {"eyes", eyes_json(eyes)}});
+        } else {
+            std::printf("screen %s\n", display->screens[i].name.c_str());
+            print_eye(eyes.left);
+            print_eye(eyes.right);
+        }
+    }
+    if (o.json) std::printf("%s\n", nlohmann::json{{"screens", screens}}.dump(2).c_str());
+    return 0;
+}
+
 // Each number's own range is checked where the flags are read (add_rig_command, parse_number);
 // here, how they must relate.
 int run_rig(const RigOptions& o) {
     if (!(o.far_m > o.near_m)) return fail("--far must be greater than --near");
+    if (!o.display.empty()) return run_display_rig(o);
 
     stereo::StereoRig rig;
     glm::dvec3 head{0.0};
@@ -87,11 +130,10 @@ int run_rig(const RigOptions& o) {
         if (head.z < 0.001) return fail("--head: the head must be in front of the screen (z at least 0.001 m)");
     }
     rig.set_ipd(o.ipd_mm / 1000.0);
-    rig.set_convergence(o.convergence_m);
-    rig.set_clip(o.near_m, o.far_m);
+    apply_viewing(o, rig);
     const stereo::EyeViews eyes = rig.eyes(head, glm::dquat(1, 0, 0, 0));
     if (o.json) {
-        const nlohmann::json j = {{"eyes", {eye_json(eyes.left), eye_json(eyes.right)}}};
+        const nlohmann::json j = {{"eyes", eyes_json(eyes)}};
         std::printf("%s\n", j.dump(2).c_str());
     } else {
         print_eye(eyes.left);
@@ -112,9 +154,11 @@ Command add_rig_command(CLI::App& cli) {
     RigOptions& rig = s->rig;
     auto* r = cli.add_subcommand("rig", "Print the stereo rig's eyes for one head position");
     r->add_flag("--json", rig.json, "Print JSON");
-    s->numbers.number(*r, "--ipd", rig.ipd_mm, kIpdRange, "Interpupillary distance, mm");
+    auto* ri = s->numbers.number(*r, "--ipd", rig.ipd_mm, kIpdRange, "Interpupillary distance, mm");
     auto* rs = r->add_option("--screen", s->screen, "Screen W,H,D (default 0.6,0.3375,0.65)");
-    r->add_option("--head", s->head, "Head position X,Y,Z in metres (default 0,0,D)");
+    auto* rd = r->add_option("--display", rig.display,
+                             "A display file (docs/FORMATS.md): every screen's eyes, instead of --screen");
+    r->add_option("--head", s->head, "Head position X,Y,Z in metres (default 0,0,D; a display file's head)");
     s->numbers.number(*r, "--convergence", rig.convergence_m, kConvergenceRange,
                       "Zero-parallax distance from the eyes, m");
     s->numbers.number(*r, "--near", rig.near_m, {0.001, 1000, "m"}, "Near clip distance, m");
@@ -123,8 +167,17 @@ Command add_rig_command(CLI::App& cli) {
     auto* rf = r->add_option("--fov", s->fov, "HMD field of view L,R,U,D in degrees (left, down negative)");
     rh->excludes(rs);
     rf->needs(rh);
-    return {r, [s] {
+    return {r, [s, ri, rs, rd, rh] {
                 if (auto st = s->numbers.check(); !st) return fail(st.error().message);
+                if (rd->count() > 0 && rs->count() > 0)
+                    return fail("--display and --screen: the display file gives the screens; give one or the other");
+                if (rd->count() > 0 && rh->count() > 0)
+                    return fail(
+                        "--display and --hmd: a display file's screens are not a head-mounted display; give "
+                        "one or the other");
+                if (rd->count() > 0 && s->rig.display.empty())
+                    return fail("--display: expected a display file, FILE.json");
+                s->rig.ipd_given = ri->count() > 0;
                 if (!s->screen.empty()) {
                     auto v = parse_numbers<3>("--screen", s->screen, kScreenComponents);
                     if (!v) return fail(v.error().message);

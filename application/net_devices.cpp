@@ -43,13 +43,16 @@ Result<TrackerTransform> parse_tracker_transform(const std::string& text) {
                                 {"QW", kUnit}}});
     if (!v) return v.error();
     const auto& n = *v;
-    const glm::dquat q(n[6], n[3], n[4], n[5]);
-    const double len = glm::length(q);
-    if (std::abs(len - 1.0) > 1e-3)
-        return Error{"--tracker-transform " + text +
-                     ": the rotation QX,QY,QZ,QW must be a unit quaternion (its length is " + std::to_string(len) +
-                     ")"};
-    return TrackerTransform{{n[0], n[1], n[2]}, glm::normalize(q)};
+    auto t = make_tracker_transform({n[0], n[1], n[2]}, glm::dquat(n[6], n[3], n[4], n[5]));
+    if (!t) return Error{"--tracker-transform " + text + ": the rotation QX,QY,QZ,QW " + t.error().message};
+    return t;
+}
+
+Result<TrackerTransform> make_tracker_transform(const glm::dvec3& translation_m, const glm::dquat& rotation) {
+    const double len = glm::length(rotation);
+    if (!(std::abs(len - 1.0) <= 1e-3))
+        return Error{"must be a unit quaternion (its length is " + std::to_string(len) + ")"};
+    return TrackerTransform{translation_m, glm::normalize(rotation)};
 }
 
 Result<ControllerMap> load_controller_map(const std::string& path) {

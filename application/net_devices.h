@@ -38,6 +38,9 @@ struct TrackerTransform {
     glm::dquat rotation{1, 0, 0, 0};
 };
 Result<TrackerTransform> parse_tracker_transform(const std::string& text);
+// The same from its numbers (a display file's tracker_transform): the rotation must be a unit
+// quaternion within 1e-3, and is normalized; an error says so and gives its length.
+Result<TrackerTransform> make_tracker_transform(const glm::dvec3& translation_m, const glm::dquat& rotation);
 
 // --controller-map FILE.json (docs/FORMATS.md): {"buttons": {"0": "a", ...}, "axes": {"0":
 // "leftx", ...}}: the gamepad control each of the device's buttons and analog channels is.
