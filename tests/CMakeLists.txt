@@ -46,7 +46,8 @@ vergence_test(unit_sims_devices
   SOURCES unit/sims/devices/simulated_tracker_test.cpp unit/sims/devices/simulated_devices_test.cpp
   LIBS vergence_sims_devices)
 vergence_test(unit_sims_scenes SOURCES unit/sims/scenes/demo_scenes_test.cpp LIBS vergence_sims_scenes)
-vergence_test(unit_application SOURCES unit/application/net_devices_test.cpp LIBS vergence_application)
+vergence_test(unit_application SOURCES unit/application/net_devices_test.cpp unit/application/display_file_test.cpp
+  LIBS vergence_application)
 vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
           unit/devices/hid_descriptor_test.cpp unit/devices/formats_test.cpp unit/devices/device_clock_test.cpp

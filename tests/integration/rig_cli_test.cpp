@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <set>
 
@@ -92,6 +93,76 @@ TEST(RigCli, HmdFieldOfViewInDegrees) {
     EXPECT_NEAR(j["eyes"][0]["frustum"]["left"].get<double>(), 0.1 * tl, 1e-15);
     EXPECT_NEAR(j["eyes"][1]["position"][0].get<double>(), 0.032, 1e-15);
     EXPECT_NEAR(j["eyes"][1]["position"][1].get<double>(), 1.6, 1e-15);
+}
+
+std::string display(const std::string& name) { return source_dir() + "/examples/displays/" + name; }
+
+TEST(RigCli, DisplayPrintsEveryScreensEyesByName) {
+    const json j = rig({"--display", display("cave.json")});
+    EXPECT_EQ(keys(j), (std::set<std::string>{"screens"}));
+    ASSERT_EQ(j["screens"].size(), 4u);
+    const char* names[] = {"front", "left", "right", "floor"};
+    for (std::size_t i = 0; i < 4; ++i) {
+        const json& s = j["screens"][i];
+        EXPECT_EQ(keys(s), (std::set<std::string>{"name", "eyes"}));
+        EXPECT_EQ(s["name"], names[i]);
+        ASSERT_EQ(s["eyes"].size(), 2u);
+        EXPECT_EQ(s["eyes"][0]["name"], "left");
+        EXPECT_EQ(s["eyes"][1]["name"], "right");
+        for (const auto& e : s["eyes"])
+            EXPECT_EQ(keys(e), (std::set<std::string>{"name", "position", "view", "projection", "frustum"}));
+        // The file's head, 1.7 m up in the middle; the eyes 63 mm apart along x.
+        EXPECT_EQ(s["eyes"][0]["position"], json::array({-0.0315, 1.7, 0.0}));
+        EXPECT_EQ(s["eyes"][1]["position"], json::array({0.0315, 1.7, 0.0}));
+    }
+    // The floor from 1.7 m: its window's bottom edge (z = 1.5 towards the viewer) is 1.5 n / 1.7.
+    EXPECT_NEAR(j["screens"][3]["eyes"][0]["frustum"]["bottom"].get<double>(), -1.5 * 0.05 / 1.7, 1e-15);
+
+    const json moved = rig({"--display", display("cave.json"), "--head", "0.5,1,0.25"});
+    EXPECT_EQ(moved["screens"][2]["eyes"][1]["position"], json::array({0.5315, 1.0, 0.25}));
+}
+
+TEST(RigCli, DisplayScreensAreTheSingleScreenRigs) {
+    // The desktop file is the default rig: the same corners and head, to the last bit.
+    EXPECT_EQ(rig({"--display", display("desktop.json")})["screens"][0]["eyes"], rig({})["eyes"]);
+    EXPECT_EQ(rig({"--display", display("desktop.json"), "--ipd", "70", "--convergence", "2", "--near",
+                   "0.1"})["screens"][0]["eyes"],
+              rig({"--ipd", "70", "--convergence", "2", "--near", "0.1"})["eyes"]);
+    // The CAVE's front wall, 3 x 3 m with the head 0.2 m above its centre and 1.5 m away, is a
+    // single 3 x 3 m screen from (0, 0.2, 1.5): the same frustum (the view moves by the offset).
+    const json cave = rig({"--display", display("cave.json")})["screens"][0]["eyes"];
+    const json one = rig({"--screen", "3,3,1.5", "--head", "0,0.2,1.5"})["eyes"];
+    for (int e = 0; e < 2; ++e) {
+        for (const char* side : {"left", "right", "bottom", "top", "near", "far"})
+            EXPECT_NEAR(cave[e]["frustum"][side].get<double>(), one[e]["frustum"][side].get<double>(), 1e-15) << side;
+        for (int i = 0; i < 16; ++i)
+            EXPECT_NEAR(cave[e]["projection"][i].get<double>(), one[e]["projection"][i].get<double>(), 1e-12) << i;
+    }
+}
+
+TEST(RigCli, BadDisplayFileIsOneLineAndStatusTwo) {
+    const std::string path = scratch_dir("rig_bad_display") + "/room.json";
+    std::ofstream(path) << R"({"screens": [{"name": "front", "lower_left": [0, 0, 0], "lower_right": [1, 0, 0],)"
+                        << R"( "upper_left": [0.2, 1, 0], "size": [1920, 1080]}]})";
+    const auto r = run_process({vergence_binary(), "rig", "--json", "--display", path});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.out, "");
+    ASSERT_EQ(lines(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(lines(r.err)[0], "vergence: error: --display " + path +
+                                   ": screen \"front\": lower_left, lower_right and upper_left are not a "
+                                   "rectangle's corners: its edges meet at 78.6901 degrees, upper_left 0.2 m off the "
+                                   "perpendicular (rectangle_tolerance_m 0.001)");
+
+    const auto both = run_process({vergence_binary(), "rig", "--display", display("cave.json"), "--screen", "1,1,1"});
+    EXPECT_EQ(both.exit_code, 2);
+    EXPECT_EQ(lines(both.err), std::vector<std::string>{"vergence: error: --display and --screen: the display file "
+                                                        "gives the screens; give one or the other"});
+    const auto behind = run_process({vergence_binary(), "rig", "--display", display("cave.json"), "--head", "0,1,-2"});
+    EXPECT_EQ(behind.exit_code, 2);
+    EXPECT_EQ(lines(behind.err),
+              std::vector<std::string>{"vergence: error: --head: the head must be in front of every screen (at least "
+                                       "0.001 m); it is -0.500000 m from screen \"front\" of " +
+                                       display("cave.json")});
 }
 
 TEST(RigCli, TextOutputWithoutJson) {
