@@ -5,6 +5,8 @@
 // to the same events and transforms.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -263,22 +265,33 @@ INSTANTIATE_TEST_SUITE_P(Replay, CommittedSession, ::testing::ValuesIn(committed
 // come from the code: the wobble tracker's formula and the gamepad descriptor's quantisation.
 class ControllerFlight : public ::testing::Test {
 protected:
+    // ctest runs each test of the suite as a process of its own, two at a time: each replays
+    // into a folder of its own. A failed replay fails the test (a fatal failure here would only
+    // skip it).
     static void SetUpTestSuite() {
-        const std::string dir = scratch_dir("controller_flight_outputs");
+        const std::string dir = scratch_dir("controller_flight_outputs_" + std::to_string(getpid()));
         const auto r = vergence({"replay", session(), "--max-speed", "--no-frames", "--write-expected",
                                  dir + "/outputs.json", "--out", dir + "/out"});
-        ASSERT_EQ(r.exit_code, 0) << r.err;
+        if (r.exit_code != 0) {
+            setup_error_ = new std::string("the replay failed: " + r.err);
+            return;
+        }
         outputs_ = new json(load(dir + "/outputs.json"));
     }
+    void SetUp() override { ASSERT_EQ(setup_error_, nullptr) << *setup_error_; }
     static void TearDownTestSuite() {
         delete outputs_;
         outputs_ = nullptr;
+        delete setup_error_;
+        setup_error_ = nullptr;
     }
     static std::string session() { return source_dir() + "/tests/replay/controller-flight"; }
     static const json& frames() { return (*outputs_)["frames"]; }
     static json* outputs_;
+    static std::string* setup_error_;
 };
 json* ControllerFlight::outputs_ = nullptr;
+std::string* ControllerFlight::setup_error_ = nullptr;
 
 // sims/devices/simulated_tracker.h: the wobble sways around the base, x = A sin(wt), y = A/2 sin(2wt),
 // with yaw Y sin(wt) and pitch P sin(1.5wt), w = 2 pi f, orientation Ry(yaw) Rx(pitch); its

@@ -140,9 +140,11 @@ TEST(DisplayFile, EachCaveWallsEyesAreKooimasFromTheFilesHead) {
 
 // ---- the checks on load ----
 
+// ctest runs each test as a process of its own, two at a time: the folder names the test.
 std::string write_file(const std::string& text) {
     static int count = 0;
-    const std::string path = test::scratch_dir("display_" + std::to_string(count++)) + "/room.json";
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string path = test::scratch_dir("display_" + name + "_" + std::to_string(count++)) + "/room.json";
     std::ofstream(path) << text;
     return path;
 }
