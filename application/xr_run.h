@@ -36,7 +36,7 @@ namespace vergence::application {
 //   xr:right        role "right-controller"  its buttons and thumbstick, as a gamepad
 //   xr:left/aim, xr:left/grip, xr:left: "left", "left-grip", "left-controller"
 // The run's hand (AppContext::hand) is the right one and its controller the right's buttons
-// (xr_roles).
+// (run_devices.cpp picks those roles with --xr).
 // The controllers are HID gamepads with the simulated gamepad's report descriptor, so that the
 // generic HID driver reads them, hid-recorder streams record them and replay gives them back:
 // each is one pad: a and b are buttons 1 and 4, menu start (10), squeeze leftshoulder (5: what
@@ -44,8 +44,9 @@ namespace vergence::application {
 // past 0.5; the thumbstick (or a trackpad) the X and Y axes, y down as HID has it.
 class XrInputs {
 public:
-    // Adds the devices to `source`; `offset`: the base space's origin in tracking space.
+    // Adds the devices to `source`.
     explicit XrInputs(sims::SimulatedSource& source);
+    // The base space's origin in tracking space (xr_tracking_offset), for the poses published.
     ~XrInputs();
     void set_offset(const glm::dvec3& offset) { offset_ = offset; }
     // The input of one frame, its samples stamped with the frame's display time `t`: they reach
