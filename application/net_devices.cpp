@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <variant>
@@ -182,7 +183,8 @@ struct Entry {
     std::array<bool, kPadButtons + 1> pressed{};  // HID button numbers
     std::array<double, kPadAxes> axis{};
     std::vector<std::uint8_t> last_report;
-    bool untracked = false;
+    std::atomic<bool> untracked{false};  // set by the client's thread, read by the hub's
+    std::string status;  // as last set (the hub's thread)
 };
 
 // One server (or DTrack port) and the entries read from it.
@@ -215,7 +217,24 @@ public:
         }
     }
     std::string_view name() const override { return "net"; }
+    // Each frame: the hotplug events, and each device's status from what its client has seen
+    // (a lost body, malformed reports skipped), set here, off the clients' threads.
     std::vector<devices::HotplugEvent> poll(Time) override {
+        for (const auto& c : clients_) {
+            const bool malformed = (c->vrpn     ? c->vrpn->stats()
+                                    : c->dtrack ? c->dtrack->stats()
+                                                : devices::net::NetStats{})
+                                       .malformed > 0;
+            for (Entry* e : c->entries) {
+                const std::string status = e->untracked ? "not tracked"
+                                           : malformed  ? "skipping malformed reports (vergence devices counts them)"
+                                                        : "";
+                if (status == e->status) continue;
+                e->status = status;
+                if (e->pose) e->pose->set_status(status);
+                if (e->pad) e->pad->set_status(status);
+            }
+        }
         const std::lock_guard lock(mutex_);
         std::vector<devices::HotplugEvent> out;
         out.swap(pending_);
@@ -303,13 +322,8 @@ public:
 
 private:
     void feed_pose(Entry& e, const NetEvent& ev) {
-        if (!ev.pose.tracked) {  // no sample: the tracker has lost the body
-            if (!e.untracked) e.pose->set_status("not tracked");
-            e.untracked = true;
-            return;
-        }
-        if (e.untracked) e.pose->set_status("");
-        e.untracked = false;
+        e.untracked = !ev.pose.tracked;
+        if (!ev.pose.tracked) return;  // no sample: the tracker has lost the body
         const TrackerTransform& t = transform_;
         devices::PoseReading r;
         r.arrival = ev.arrival;

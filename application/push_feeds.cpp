@@ -41,7 +41,10 @@ struct PoseFeed::Queue : Items<devices::PoseReading> {
     mutable std::mutex status_mutex;
     std::string status;
 };
-struct HidFeed::Queue : Items<devices::HidReport> {};
+struct HidFeed::Queue : Items<devices::HidReport> {
+    mutable std::mutex status_mutex;
+    std::string status;
+};
 
 namespace {
 
@@ -72,6 +75,10 @@ public:
         return Error{info_.name + " has no feature reports"};
     }
     Status set_feature(std::span<const std::uint8_t>) override { return Error{info_.name + " has no feature reports"}; }
+    std::string status() const override {
+        const std::lock_guard lock(q_->status_mutex);
+        return q_->status;
+    }
 
 private:
     devices::HidDeviceInfo info_;
@@ -98,6 +105,10 @@ HidFeed::HidFeed(devices::HidDeviceInfo info, std::vector<std::uint8_t> descript
     : info_(std::move(info)), descriptor_(std::move(descriptor)), q_(std::make_shared<Queue>()) {}
 HidFeed::~HidFeed() = default;
 void HidFeed::push(devices::HidReport report) { q_->push(std::move(report)); }
+void HidFeed::set_status(const std::string& status) {
+    const std::lock_guard lock(q_->status_mutex);
+    q_->status = status;
+}
 devices::Transport HidFeed::transport() const {
     devices::Transport t;
     t.hid = std::make_unique<PushHid>(info_, descriptor_, q_);

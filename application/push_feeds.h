@@ -34,6 +34,8 @@ public:
     HidFeed(devices::HidDeviceInfo info, std::vector<std::uint8_t> descriptor);
     ~HidFeed();
     void push(devices::HidReport report);
+    // What the device's status says from now on ("" while all is well).
+    void set_status(const std::string& status);
     devices::Transport transport() const;
     const devices::HidDeviceInfo& info() const { return info_; }
 

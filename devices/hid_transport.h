@@ -41,6 +41,9 @@ public:
     // Feature reports, report ID in byte 0 both ways.
     virtual Result<std::vector<std::uint8_t>> get_feature(std::uint8_t report_id, std::size_t length) = 0;
     virtual Status set_feature(std::span<const std::uint8_t> report) = 0;
+    // The transport's condition as the device's status: empty while all is well (a network
+    // controller's "skipping malformed reports").
+    virtual std::string status() const { return {}; }
 };
 
 }  // namespace vergence::devices

@@ -8,6 +8,7 @@ HidDevice::HidDevice(const DeviceDescriptor& d, std::string driver, std::vector<
 
 Result<bool> HidDevice::read_input(Duration timeout) {
     auto r = transport_->read(timeout);
+    if (std::string s = transport_->status(); s != transport_status_) set_status(transport_status_ = std::move(s));
     if (!r) return r.error();
     if (!*r) return false;
     const HidReport& rep = **r;

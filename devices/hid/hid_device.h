@@ -38,6 +38,7 @@ protected:
 
 private:
     std::unique_ptr<HidTransport> transport_;
+    std::string transport_status_;  // the transport's, as last set
 };
 
 }  // namespace vergence::devices::hid

@@ -495,6 +495,20 @@ void DtrackReceiver::Impl::on_datagram(std::string_view text, Time arrival, cons
         e.pose = to_pose(b.quality, b.position_mm, b.rotation);
         emit(e);
     }
+    // DTrack leaves a calibrated body it does not see out of the 6d line (its SDK reads every
+    // body as not tracked before each 6d line): those of the 6dcal count that are missing are
+    // not tracked.
+    if (f.calibrated_bodies)
+        for (int id = 0; id < *f.calibrated_bodies && id < 4096; ++id) {
+            const bool listed =
+                std::any_of(f.bodies.begin(), f.bodies.end(), [id](const DtrackBody& b) { return b.id == id; });
+            if (listed) continue;
+            NetEvent e;
+            e.kind = NetEvent::Kind::pose;
+            e.sensor = id;
+            e.pose = to_pose(-1, glm::dvec3(0.0), glm::dmat3(1.0));
+            emit(e);
+        }
     for (const DtrackFlystick& s : f.flysticks) flystick_events(s, emit);
 }
 

@@ -80,8 +80,10 @@ public:
     // Binds the port (an error naming the address if it cannot) and reads datagrams on a
     // thread of its own: each body's pose (millimetres made metres, the rotation matrix made
     // a quaternion; an untracked body a pose event with tracked false) and each flystick's
-    // pose, button changes and controllers go to `sink`; times on `clock`, from `ts` through
-    // an OffsetEstimator where the datagram has one, else the arrival. `sensor` is the body's
+    // pose, button changes and controllers go to `sink` (a body of the 6dcal count that the 6d
+    // line leaves out, as DTrack does with one it cannot see, a pose event with tracked false);
+    // times on `clock`, from `ts` through an OffsetEstimator where the datagram has one, else
+    // the arrival. `sensor` is the body's
     // id for 6d and the flystick's for 6df2 (both count from 0), a flystick's events marked
     // `flystick` (stats' sensors lists both kinds' ids).
     // Every body and flystick is handed on; address.id is for whoever makes a device of them.

@@ -70,6 +70,7 @@ public:
         return r;
     }
     Status set_feature(std::span<const std::uint8_t> report) override { return inner_->set_feature(report); }
+    std::string status() const override { return inner_->status(); }
 };
 
 class RecordingPose final : public Recording<PoseStream, TumWriter> {
@@ -81,6 +82,7 @@ public:
         if (r && *r) w_.write([&](TumWriter& w) { return w.write((*r)->sample.time - base_, (*r)->sample.pose); });
         return r;
     }
+    std::string status() const override { return inner_->status(); }
 };
 
 class RecordingCan final : public Recording<CanTransport, CandumpWriter> {

@@ -256,6 +256,8 @@ TEST(NetTracker, GarbageAmongTheReportsIsSkippedAndTheGoodOnesArriveExactly) {
                                       "vrpn:Tracker0@127.0.0.1:" + std::to_string(server.port), "--out", dir + "/out"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(file_text(dir + "/served.log").find("\ngarbage "), std::string::npos);
+    // The device's status says so (once: a change of status is said as it happens).
+    EXPECT_NE(r.err.find("skipping malformed reports"), std::string::npos) << r.err;
     const Tum head = tum(dir + "/session/head.tum");
     ASSERT_GT(head.poses.size(), 50u);
     // No NaN pose and no cut one reached the recording: every pose is a good served one.
@@ -331,7 +333,9 @@ TEST(NetTracker, DtrackBodiesInMillimetresAndAFlystickDriveTheDemo) {
         // The quaternion of 90 degrees about z, to the matrix's six decimals.
         EXPECT_NEAR(std::abs(glm::dot(glm::dquat(p.v[6], p.v[3], p.v[4], p.v[5]), glm::dquat(h, 0, 0, h))), 1.0, 1e-6);
     }
-    // While body 1 was lost no pose came: a gap of about half a second in its stream.
+    // While body 1 was lost no pose came (its device said so): a gap of about half a second in
+    // its stream.
+    EXPECT_NE(r.err.find("(hand): not tracked"), std::string::npos) << r.err;
     const Tum hand = tum(dir + "/session/hand.tum");
     ASSERT_GT(hand.t.size(), 30u);
     double gap = 0;
