@@ -310,7 +310,6 @@ public:
         }
     }
 
-    std::vector<std::unique_ptr<Client>>& clients() { return clients_; }
     std::vector<NetClientStats> stats() const {
         std::vector<NetClientStats> out;
         for (const auto& c : clients_)
@@ -383,12 +382,13 @@ Result<std::unique_ptr<devices::DeviceSource>> make_net_source(const NetDeviceSp
     auto source = std::make_unique<NetSource>(specs.transform);
     bool any = false;
     std::vector<std::pair<Client*, std::variant<devices::net::VrpnAddress, devices::net::DtrackAddress>>> to_start;
+    // Where a controller's buttons and axes go on its pad (the map's, or numbered).
+    auto placement = place_controls(specs.controller_map.value_or(ControllerMap{}), kPadButtons, kPadAxes);
+    if (!placement) return placement.error();
     for (const Wanted& w : wanted) {
         const std::string& spec = *w.spec;
         if (!net_spec(spec)) continue;
         any = true;
-        auto placement = place_controls(specs.controller_map.value_or(ControllerMap{}), kPadButtons, kPadAxes);
-        if (!placement) return placement.error();
         if (starts(spec, "vrpn:")) {
             auto a = devices::net::parse_vrpn_address(spec.substr(5));
             if (!a) return Error{std::string(w.flag) + " " + spec + ": " + a.error().message};

@@ -12,15 +12,10 @@ namespace vergence::runtime {
 Result<std::unique_ptr<XrDisplay>> XrDisplay::create(const XrDisplayOptions& options) {
     std::unique_ptr<XrDisplay> d(new XrDisplay());
     d->options_ = options;
-    Result<std::unique_ptr<GlContext>> context = Error{""};
-    if (options.mirror) {
-        WindowOptions wo;
-        wo.title = "Vergence: " + options.application_name + " (OpenXR mirror)";
-        wo.on_key = options.on_key;
-        context = create_window_context(wo);
-    } else {
-        context = create_headless_context();
-    }
+    WindowOptions wo;
+    wo.title = "Vergence: " + options.application_name + " (OpenXR mirror)";
+    wo.on_key = options.on_key;
+    auto context = options.mirror ? create_window_context(wo) : create_headless_context();
     if (!context) return context.error();
     d->context_ = std::move(*context);
     auto compositor = Compositor::create();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <epoxy/egl.h>
@@ -220,10 +221,11 @@ Result<std::unique_ptr<Session>> Session::create(const std::string& application_
     // XR_MNDX_egl_enable: the headless context, current on this thread; or the window's.
     auto egl = typed<XrGraphicsBindingEGLMNDX>(XR_TYPE_GRAPHICS_BINDING_EGL_MNDX);
     auto create = typed<XrSessionCreateInfo>(XR_TYPE_SESSION_CREATE_INFO);
-    Result<XrGraphicsBindingOpenGLXlibKHR> xlib = Error{""};
+    std::optional<XrGraphicsBindingOpenGLXlibKHR> xlib;  // lives until the session is made
     if (window) {
-        xlib = xlib_binding(glx);
-        if (!xlib) return xlib.error();
+        auto binding = xlib_binding(glx);
+        if (!binding) return binding.error();
+        xlib = *binding;
         create.next = &*xlib;
     } else {
         egl.getProcAddress = eglGetProcAddress;
