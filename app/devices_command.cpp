@@ -106,7 +106,7 @@ int run_devices(const RunOptions& o, bool json, bool hid, bool usb, double wait_
     const bool network = net_spec(o.tracker) || net_spec(o.hand) || net_spec(o.controller);
     Clock& clock = network ? static_cast<Clock&>(steady) : virtual_clock;
     const Time start = clock.now();
-    auto devices = make_run_devices(o, clock, !network, start, kDefaultScreen[2]);
+    auto devices = make_run_devices(o, clock, !network, start, ViewerRest{});
     if (!devices) return fail(devices.error().message);
     devices->hub->update(start);
     const std::size_t wanted =

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "application/display_file.h"
 #include "application/options.h"
 #include "application/signal_block.h"
 #include "devices/pose.h"
@@ -34,10 +35,16 @@ void ProgressBar::stopped(std::int64_t done) {
 AppClient::AppClient(ClientSetup setup)
     : o_(setup.options), epoch_(setup.epoch), app_(setup.app), ctx_(setup.context), devices_(setup.devices),
       rig_(ctx_.rig()), display_(setup.display), renderer_(std::move(setup.renderer)), out_(std::move(setup.out)),
-      stopwatch_(setup.stopwatch), auto_parallax_(o_.auto_parallax), rest_distance_m_(setup.screen_distance_m),
-      keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
+      stopwatch_(setup.stopwatch), auto_parallax_(o_.auto_parallax), rest_head_(setup.rest_head),
+      screen_widths_px_(std::move(setup.screen_widths_px)), screens_(std::move(setup.screens)),
+      screen_out_(std::move(setup.screen_out)), keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
       summary_(out_ ? FrameSummary::kUnbounded : FrameSummary::kDefaultCapacity), audio_(std::move(setup.audio)),
-      xr_(setup.xr), progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {}
+      xr_(setup.xr), progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {
+    if (screen_widths_px_.empty()) screen_widths_px_.push_back(o_.size.width);
+    if (screens_.empty()) screens_.push_back(0);
+    room_eyes_.resize(rig_.screen_count());
+    records_.resize(screens_.size());
+}
 
 // The slot has opened: drain the devices, then act on the controller's bindings.
 void AppClient::begin_frame(const runtime::FrameTiming&) {
@@ -85,38 +92,54 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
     app_.frame(ctx_, {timing.index, timing.display_time - epoch_});
     const devices::PoseSample head = latch_head(timing.display_time);
     device_outputs_.feed(devices_, head.pose);
-    // A headset's eyes are the runtime's views of this frame; a screen's, the rig's.
-    stereo::EyeViews eyes = xr_ ? runtime::xr_eyes(xr_->frame().views, xr_->offset(), rig_.near_clip(), rig_.far_clip())
-                                : rig_.eyes(head.pose.position, head.pose.orientation);
-    update_viewer(eyes);
+    // A headset's eyes are the runtime's views of this frame; a screen's, the rig's: every
+    // screen's of the room, from the one head pose.
+    if (xr_) room_eyes_[0] = runtime::xr_eyes(xr_->frame().views, xr_->offset(), rig_.near_clip(), rig_.far_clip());
+    else
+        for (std::size_t i = 0; i < room_eyes_.size(); ++i)
+            room_eyes_[i] = rig_.eyes(head.pose.position, head.pose.orientation, i);
+    // The view-dependent scene (billboards, levels of detail, particles) follows the first
+    // screen's centre eye, one state for the whole room.
+    update_viewer(room_eyes_[0]);
     ctx_.scene().collect(items_);
-    const stereo::ParallaxViewing viewing = check_parallax(head, eyes, rec);
+    frame_recs_.assign(screens_.size(), rec);
+    check_parallax(head, frame_recs_);
 
     clock.finished = stopwatch_.now();
     clock.cpu_submitted = thread_cpu_time();
     // A frame the runtime says not to render is submitted empty (and a replay of it draws
     // nothing either).
-    if (display_ && (!xr_ || xr_->frame().should_render)) render(head, eyes, timing.index, rec, clock);
+    if (display_ && (!xr_ || xr_->frame().should_render)) render(head, timing.index, frame_recs_, clock);
     else if (display_) display_->present();
     const Time end = stopwatch_.now();
 
     // CPU: this thread's own time (llvmpipe's threads and waits for them excluded);
     // GPU: the rest of the time until glFinish returned.
-    rec.render_cpu_ms = to_millis(clock.cpu_submitted - clock.cpu_start);
-    rec.gpu_ms = std::max(0.0, to_millis(clock.finished - clock.start) - rec.render_cpu_ms);
-    rec.output_ms = to_millis(end - clock.finished);
-    rec.frame_ms = to_millis(end - clock.start) + rec.update_ms;
-    rec.mode = std::string(stereo::mode_name(ctx_.output_mode()));
-    rec.fog = std::string(runtime::fog_mode_name(ctx_.scene().fog.mode));
-    rec.ipd_mm = rig_.ipd() * 1000.0;
-    rec.eye_separation_mm = eyes.eye_separation_m * 1000.0;
-    rec.convergence_m = viewing.convergence_m;
+    for (std::size_t d = 0; d < frame_recs_.size(); ++d) {
+        runtime::FrameRecord& r = frame_recs_[d];
+        r.render_cpu_ms = to_millis(clock.cpu_submitted - clock.cpu_start);
+        r.gpu_ms = std::max(0.0, to_millis(clock.finished - clock.start) - r.render_cpu_ms);
+        r.output_ms = to_millis(end - clock.finished);
+        r.frame_ms = to_millis(end - clock.start) + r.update_ms;
+        r.mode = std::string(stereo::mode_name(o_.room ? o_.room->screens.at(screens_[d]).mode : ctx_.output_mode()));
+        r.fog = std::string(runtime::fog_mode_name(ctx_.scene().fog.mode));
+        r.ipd_mm = rig_.ipd() * 1000.0;
+    }
     // A frame's record and outputs stay only where something writes them (stats.json in the
     // output folder; --write-expected, --check): a window run without those, which may
-    // run for hours, keeps only the summary's bounded share.
-    summary_.add(rec);
-    if (out_) records_.push_back(rec);
-    if (keep_outputs_) outputs_.push_back(frame_output(timing, head, rec.hash));
+    // run for hours, keeps only the summary's bounded share. The summary is the first screen's
+    // frame with every screen's draws; the frame's hash, every screen's combined.
+    runtime::FrameRecord all = frame_recs_[0];
+    for (std::size_t i = 1; i < frame_recs_.size(); ++i) {
+        all.drawn += frame_recs_[i].drawn;
+        all.culled += frame_recs_[i].culled;
+        all.triangles += frame_recs_[i].triangles;
+        all.hash = (all.hash ^ frame_recs_[i].hash) * 0x100000001b3ULL;
+    }
+    summary_.add(all);
+    if (out_ || !screen_out_.empty())
+        for (std::size_t i = 0; i < frame_recs_.size(); ++i) records_[i].push_back(frame_recs_[i]);
+    if (keep_outputs_) outputs_.push_back(frame_output(timing, head, all.hash));
     if (audio_) write(audio_->mix(timing.index, ctx_.scene()));
     progress_.update(timing.index + 1);
 }
@@ -128,7 +151,7 @@ devices::PoseSample AppClient::latch_head(Time display_time) const {
     if (const devices::PoseHistory* h = devices_.head->poses()) head = h->at(display_time);
     // A 3-DOF tracker (an IMU) gives orientation only: its head rests there and turns.
     if (head.origin == devices::PoseOrigin::invalid || !(head.pose.validity & devices::kPositionValid))
-        head.pose.position = {0, 0, rest_distance_m_};
+        head.pose.position = rest_head_;
     if (head.origin == devices::PoseOrigin::invalid || !(head.pose.validity & devices::kOrientationValid))
         head.pose.orientation = glm::dquat(1, 0, 0, 0);
     return head;
@@ -145,38 +168,45 @@ void AppClient::update_viewer(const stereo::EyeViews& eyes) {
     viewer.right = glm::normalize(ctx_.platform().orientation * axes[0]);
     viewer.up = glm::normalize(ctx_.platform().orientation * axes[1]);
     viewer.pixels_per_radian =
-        o_.size.width * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) / rig_.screen().width_m();
+        screen_widths_px_[0] * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) / rig_.screen().width_m();
     pixels_per_radian_ = viewer.pixels_per_radian;
     ctx_.scene().update_view(viewer);
     if (audio_) audio_->listen(viewer.eye, -glm::normalize(ctx_.platform().orientation * axes[2]), viewer.up);
 }
 
-// Parallax of what the centre eye sees; in automatic mode the eye separation shrinks until
-// the scene fits the budget (and the eyes are made again).
-stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
-                                                  runtime::FrameRecord& rec) {
+// Parallax of what each screen's centre eye sees; in automatic mode the eye separation
+// shrinks until the scene fits the budget on every screen (one separation for the room, so
+// the walls agree at their seams), and the eyes are made again.
+void AppClient::check_parallax(const devices::PoseSample& head, std::vector<runtime::FrameRecord>& recs) {
     const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
-    stereo::ParallaxViewing viewing;
-    if (xr_) {
-        viewing = hmd_viewing(eyes);
-    } else {
-        viewing.ipd_m = rig_.ipd();
-        viewing.screen_distance_m = std::max(rig_.screen().distance(eyes.centre.position), 1e-3);
-        viewing.convergence_m = rig_.convergence().value_or(viewing.screen_distance_m);
-        screen_distance_m_ = viewing.screen_distance_m;
-        viewing.screen_width_m = rig_.screen().width_m();
-        viewing.screen_width_px = o_.size.width;
+    const std::size_t n = room_eyes_.size();
+    std::vector<stereo::ParallaxViewing> viewing(n);
+    std::vector<std::optional<runtime::DepthRange>> ranges(n);
+    std::optional<double> fitted;
+    for (std::size_t i = 0; i < n; ++i) {
+        const stereo::EyeViews& eyes = room_eyes_[i];
+        viewing[i] = xr_ ? hmd_viewing(eyes) : screen_viewing(i);
+        ranges[i] = runtime::visible_depth_range(items_, eyes.centre.view * tracking_from_world, eyes.centre.frustum);
+        if (auto_parallax_ && ranges[i]) {
+            const double e = stereo::fit_eye_separation(viewing[i], ranges[i]->near_m, ranges[i]->far_m, budget_);
+            fitted = std::min(fitted.value_or(e), e);
+        }
     }
-    const auto range =
-        runtime::visible_depth_range(items_, eyes.centre.view * tracking_from_world, eyes.centre.frustum);
-    if (auto_parallax_ && range) {
-        const double e = stereo::fit_eye_separation(viewing, range->near_m, range->far_m, budget_);
-        rig_.set_separation_scale(rig_.ipd() > 0 ? std::clamp(e / rig_.ipd(), 1e-3, 1.0) : 1.0);
-        eyes = rig_.eyes(head.pose.position, head.pose.orientation);
+    if (!xr_) screen_distance_m_ = viewing[0].screen_distance_m;
+    if (fitted) {
+        rig_.set_separation_scale(rig_.ipd() > 0 ? std::clamp(*fitted / rig_.ipd(), 1e-3, 1.0) : 1.0);
+        for (std::size_t i = 0; i < n; ++i) room_eyes_[i] = rig_.eyes(head.pose.position, head.pose.orientation, i);
     }
-    viewing.eye_separation_m = eyes.eye_separation_m;
-    if (range) {
-        const auto report = stereo::parallax_report(viewing, range->near_m, range->far_m, budget_);
+    drawn_eyes_.resize(screens_.size());
+    for (std::size_t d = 0; d < screens_.size(); ++d) {
+        const std::size_t i = screens_[d];
+        runtime::FrameRecord& rec = recs[d];
+        drawn_eyes_[d] = room_eyes_[i];
+        viewing[i].eye_separation_m = room_eyes_[i].eye_separation_m;
+        rec.eye_separation_mm = room_eyes_[i].eye_separation_m * 1000.0;
+        rec.convergence_m = viewing[i].convergence_m;
+        if (!ranges[i]) continue;
+        const auto report = stereo::parallax_report(viewing[i], ranges[i]->near_m, ranges[i]->far_m, budget_);
         rec.parallax_near_mm = report.nearest.mm;
         rec.parallax_far_mm = report.farthest.mm;
         rec.parallax_near_deg = report.nearest.degrees;
@@ -185,7 +215,18 @@ stereo::ParallaxViewing AppClient::check_parallax(const devices::PoseSample& hea
         // Its remedies (--auto-parallax, --convergence, --ipd) are the runtime's on a headset.
         if (!xr_) warn_budget(report);
     }
-    return viewing;
+}
+
+// A screen seen from the centre eye: its distance (to its plane), width in metres and pixels.
+stereo::ParallaxViewing AppClient::screen_viewing(std::size_t rig_screen) const {
+    stereo::ParallaxViewing v;
+    const stereo::Screen& screen = rig_.screen(rig_screen);
+    v.ipd_m = rig_.ipd();
+    v.screen_distance_m = std::max(screen.distance(room_eyes_[rig_screen].centre.position), 1e-3);
+    v.convergence_m = rig_.convergence().value_or(v.screen_distance_m);
+    v.screen_width_m = screen.width_m();
+    v.screen_width_px = screen_widths_px_.at(rig_screen);
+    return v;
 }
 
 // A headset's optics show each eye's image as a virtual screen at their focal distance, where
@@ -212,19 +253,22 @@ std::string numbered(const char* stem, std::int64_t i) {
 
 }  // namespace
 
-// The display's views rendered, composed and finished; then what the user asked for is read
-// back and written, and the frame is presented.
-void AppClient::render(const devices::PoseSample& head, const stereo::EyeViews& eyes, std::int64_t index,
-                       runtime::FrameRecord& rec, FrameClock& clock) {
+// The display's views rendered (each screen's into its record), composed and finished; then
+// what the user asked for is read back and written, each screen's into its folder, and the
+// frame is presented.
+void AppClient::render(const devices::PoseSample& head, std::int64_t index, std::vector<runtime::FrameRecord>& recs,
+                       FrameClock& clock) {
     display_->set_output_mode(ctx_.output_mode());
     const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
-    const std::span<const runtime::View> views = display_->views({head.pose.position, head.pose.orientation, eyes});
+    const std::span<const runtime::View> views =
+        display_->views({head.pose.position, head.pose.orientation, drawn_eyes_[0], drawn_eyes_});
     for (const runtime::View& v : views) {
         runtime::EyeCamera cam;
         cam.view_from_world = v.eye.view * tracking_from_world;
         cam.projection = v.eye.projection;
         cam.eye_world = glm::dvec3(ctx_.platform().world_from_tracking() * glm::dvec4(v.eye.position, 1.0));
         const auto counts = renderer_->render(ctx_.scene(), items_, cam, *v.target);
+        runtime::FrameRecord& rec = recs.at(v.screen);
         rec.drawn += counts.drawn;
         rec.culled += counts.culled;
         rec.triangles += counts.triangles;
@@ -234,16 +278,20 @@ void AppClient::render(const devices::PoseSample& head, const stereo::EyeViews& 
     display_->finish();
     clock.finished = stopwatch_.now();
 
-    if (const runtime::Image* image = display_->frame_image(0)) {
-        rec.hash = runtime::image_hash(*image);
-        if (out_ && o_.write_frames) {
-            write(runtime::write_png(out_->file(numbered("frame", index)), *image));
-            ++frames_written_;
+    for (std::size_t s = 0; s < recs.size(); ++s) {
+        const runtime::Image* image = display_->frame_image(s);
+        if (!image) continue;
+        recs[s].hash = runtime::image_hash(*image);
+        OutputDir* dir = screen_dir(s);
+        if (dir && o_.write_frames) {
+            write(runtime::write_png(dir->file(numbered("frame", index)), *image));
+            if (s == 0) ++frames_written_;
         }
         // Each eye image as left_N.png and right_N.png (a mono frame's centre eye is its left).
-        for (std::size_t i = 0; out_ && o_.save_eyes && i < views.size(); ++i) {
+        for (std::size_t i = 0; dir && o_.save_eyes && i < views.size(); ++i) {
+            if (views[i].screen != s) continue;
             const char* stem = views[i].eye.name == stereo::EyeName::right ? "right" : "left";
-            write(runtime::write_png(out_->file(numbered(stem, index)), display_->view_image(i)));
+            write(runtime::write_png(dir->file(numbered(stem, index)), display_->view_image(i)));
         }
     }
     display_->present();

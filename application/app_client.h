@@ -61,9 +61,15 @@ struct ClientSetup {
     Clock& stopwatch;  // the frame's wall-clock times
     std::int64_t frame_count = 0;  // for the progress bar
     Time epoch = 0;  // the run's start: scene time 0
-    double screen_distance_m = 0;  // where the head rests before a tracker speaks
+    glm::dvec3 rest_head{0.0};  // where the head rests before a tracker speaks
     std::unique_ptr<RunAudio> audio;  // --audio
     XrPacer* xr = nullptr;  // an OpenXR run or its replay: it paces the frames and gives the views
+    // A display file's run: each of the rig's screens' output width in pixels (every screen's
+    // parallax is measured, so that the eye separation is the room's), which of them the
+    // display draws (its screen i is the rig's screens[i]), and their output folders.
+    std::vector<int> screen_widths_px;
+    std::vector<std::size_t> screens;
+    std::vector<OutputDir> screen_out;
 };
 
 class AppClient final : public runtime::FrameClient {
@@ -83,8 +89,10 @@ public:
     // A key typed in the window.
     void on_key(runtime::Key k);
 
-    // Every frame's record when there is an output folder (for stats.json), else none.
-    const std::vector<runtime::FrameRecord>& records() const { return records_; }
+    // Every frame's record when there is an output folder (for stats.json), else none; with a
+    // display file, one list per screen the display draws.
+    const std::vector<runtime::FrameRecord>& records(std::size_t screen = 0) const { return records_.at(screen); }
+    std::size_t screens() const { return records_.size(); }
     const FrameSummary& summary() const { return summary_; }
     const std::vector<PickEventRecord>& pick_events() const { return ctx_.pointers().pick_events(); }
     std::vector<MovedNode> moved() const { return ctx_.pointers().moved(); }
@@ -105,11 +113,16 @@ private:
     bool window() const { return display_ && display_->has_window(); }
     devices::PoseSample latch_head(Time display_time) const;
     void update_viewer(const stereo::EyeViews& eyes);
-    stereo::ParallaxViewing check_parallax(const devices::PoseSample& head, stereo::EyeViews& eyes,
-                                           runtime::FrameRecord& rec);
+    // Every rig screen's parallax (room_eyes_), the separation fitted over all of them in
+    // automatic mode; each drawn screen's record gets its own screen's report.
+    void check_parallax(const devices::PoseSample& head, std::vector<runtime::FrameRecord>& recs);
+    stereo::ParallaxViewing screen_viewing(std::size_t rig_screen) const;
     stereo::ParallaxViewing hmd_viewing(const stereo::EyeViews& eyes) const;
-    void render(const devices::PoseSample& head, const stereo::EyeViews& eyes, std::int64_t index,
-                runtime::FrameRecord& rec, FrameClock& clock);
+    void render(const devices::PoseSample& head, std::int64_t index, std::vector<runtime::FrameRecord>& recs,
+                FrameClock& clock);
+    OutputDir* screen_dir(std::size_t screen) {
+        return screen_out_.empty() ? (out_ ? &*out_ : nullptr) : &screen_out_[screen];
+    }
     FrameOutput frame_output(const runtime::FrameTiming& timing, const devices::PoseSample& head, std::uint64_t hash);
     void write(const Status& s) {
         if (!s && !error_) error_ = s.error();
@@ -127,7 +140,13 @@ private:
     std::optional<OutputDir> out_;
     Clock& stopwatch_;
     bool auto_parallax_;
-    double rest_distance_m_;
+    glm::dvec3 rest_head_;
+    std::vector<int> screen_widths_px_;  // per rig screen
+    std::vector<std::size_t> screens_;  // the display's screen i is the rig's screens_[i]
+    std::vector<OutputDir> screen_out_;  // per display screen (a display file's); else out_
+    std::vector<stereo::EyeViews> room_eyes_;  // this frame's, per rig screen
+    std::vector<stereo::EyeViews> drawn_eyes_;  // this frame's, per display screen
+    std::vector<runtime::FrameRecord> frame_recs_;  // this frame's, per display screen
     bool keep_outputs_;
     FrameSummary summary_;
     DeviceOutputs device_outputs_;
@@ -138,7 +157,7 @@ private:
     std::vector<FrameOutput> outputs_;
     stereo::ParallaxBudget budget_;
     std::vector<runtime::DrawItem> items_;
-    std::vector<runtime::FrameRecord> records_;
+    std::vector<std::vector<runtime::FrameRecord>> records_;  // per display screen
     std::optional<Time> last_start_;
     Duration update_ns_ = 0;
     double screen_distance_m_ = kDefaultScreen[2];

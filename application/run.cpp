@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "application/app_client.h"
+#include "application/display_file.h"
 #include "application/expected.h"
 #include "application/options.h"
 #include "application/output_dir.h"
@@ -26,6 +27,7 @@
 #include "base/clock.h"
 #include "base/stop_request.h"
 #include "runtime/display/headless_display.h"
+#include "runtime/display/multi_screen_display.h"
 #include "runtime/display/window_display.h"
 #include "runtime/display/xr_display.h"
 #include "runtime/frame_loop.h"
@@ -53,12 +55,35 @@ std::array<double, 3> run_screen(const RunOptions& o) {
     return screen;
 }
 
+// The rig: a display file's screens, or the one screen of --screen.
 stereo::StereoRig run_rig(const RunOptions& o, const std::array<double, 3>& screen) {
-    auto rig = stereo::StereoRig::for_screen(stereo::centred_screen(screen[0], screen[1]));
+    auto rig =
+        o.room ? display_rig(*o.room) : stereo::StereoRig::for_screen(stereo::centred_screen(screen[0], screen[1]));
     rig.set_ipd(o.ipd_mm / 1000.0);
     rig.set_convergence(o.convergence_m);
     rig.set_clip(0.02, 200.0);
     return rig;
+}
+
+// Where the head rests and the simulated trackers move: before the screen at its distance, or
+// a display file's head (by default a screen distance before its first screen's centre).
+ViewerRest viewer_rest(const RunOptions& o, const std::array<double, 3>& screen) {
+    ViewerRest r;
+    r.head = {0.0, 0.0, screen[2]};
+    if (!o.room) return r;
+    const stereo::Screen& first = o.room->screens.front().corners;
+    r.look_at = first.centre();
+    r.axis = first.normal();
+    r.head = o.room->head.value_or(first.centre() + kDefaultScreen[2] * first.normal());
+    return r;
+}
+
+// The display file's screens a node draws (all of them on one machine, node -1), by index.
+std::vector<std::size_t> node_screens(const RunOptions& o, int node) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; o.room && i < o.room->screens.size(); ++i)
+        if (node < 0 || o.room->screens[i].node == node) out.push_back(i);
+    return out;
 }
 
 // Every file and folder the run reads or writes, checked before anything runs, so a bad one
@@ -70,10 +95,16 @@ struct RunFiles {
     std::optional<SessionFolder> session;
     std::vector<SessionFolder::File> session_files;
     std::optional<OutputDir> out;
+    std::vector<OutputDir> screen_out;  // a display file's: OUT/<screen>/ for each screen drawn here
+    std::vector<std::size_t> screens;  // which of the file's screens those are
 
+    void abandon_out() const {
+        for (const OutputDir& d : screen_out) d.abandon();
+        if (out) out->abandon();
+    }
     // The error, once the folders are taken back; the exit status.
     int fail_before_run(const std::string& message) const {
-        if (out) out->abandon();
+        abandon_out();
         if (session) session->abandon();
         return fail(message);
     }
@@ -123,11 +154,11 @@ struct RunClocks {
 
 // The run's devices (the hub, its sources, the proxies the application reads); a replay's warnings
 // said, and its frame count made the session's length at this rate (`frames`).
-Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epoch, double screen_distance_m,
-                                bool window, std::int64_t& frames) {
+Result<RunDevices> open_devices(const RunOptions& o, RunClocks& clocks, Time epoch, const ViewerRest& rest, bool window,
+                                std::int64_t& frames) {
     auto devices = [&] {
         const StopSignalsBlocked blocked;  // sources may start threads (libusb's events)
-        return make_run_devices(o, clocks.timeline, clocks.virtual_time, epoch, screen_distance_m);
+        return make_run_devices(o, clocks.timeline, clocks.virtual_time, epoch, rest);
     }();
     if (!devices || !devices->replay) return devices;
     for (const std::string& w : devices->replay->warnings())
@@ -160,10 +191,23 @@ struct Drawing {
     std::unique_ptr<runtime::Renderer> renderer;
 };
 Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool window, bool capture,
-                             runtime::Scene& scene, std::function<void(runtime::Key)> on_key,
-                             const XrPacer* xr_replay) {
+                             runtime::Scene& scene, std::function<void(runtime::Key)> on_key, const XrPacer* xr_replay,
+                             const std::vector<std::size_t>& screens) {
     Drawing d;
-    if (o.xr && !xr_replay) {
+    if (o.room) {
+        runtime::MultiScreenDisplayOptions mo;
+        for (std::size_t i : screens) {
+            const DisplayScreen& s = o.room->screens[i];
+            mo.screens.push_back({s.name, s.size, s.mode, s.position, s.monitor, s.fullscreen});
+        }
+        mo.windows = window;
+        mo.capture = capture;
+        mo.title = "Vergence: " + name;
+        mo.on_key = std::move(on_key);
+        auto m = runtime::MultiScreenDisplay::create(mo);
+        if (!m) return m.error();
+        d.display = std::move(*m);
+    } else if (o.xr && !xr_replay) {
         runtime::XrDisplayOptions xo;
         xo.application_name = name;
         xo.capture = capture;
@@ -211,7 +255,8 @@ Result<bool> choose_window(const RunOptions& o) {
     if (!o.render && o.display == DisplayKind::window) return Error{"--no-render and --window exclude each other"};
     if (!o.render) window = false;
     if (o.xr && !o.replay_dir.empty()) window = false;  // a headset run's replay renders headless
-    if (o.mode == OutputMode::quad_buffer && !window)
+    // A display file's quad-buffer screen headless keeps its left eye as its frame.
+    if (o.mode == OutputMode::quad_buffer && !window && !o.room)
         return Error{
             "quad-buffer stereo needs a window with a stereo OpenGL visual, and headless EGL "
             "has none; use one of: " +
@@ -239,6 +284,7 @@ Status start_outputs(const RunOptions& o, RunFiles& files, RunDevices& devices, 
         devices.hub->set_tap(devices.recorder.get());
     }
     if (files.out) files.out->start();
+    for (OutputDir& d : files.screen_out) d.start();
     return {};
 }
 
@@ -258,10 +304,12 @@ Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
 // After the loop: what the run writes and prints, and a replay's check; the exit status. From
 // here on a failure takes back the output folder; a recording is complete and stays.
 int finish_run(const RunOptions& o, const std::string& name, const runtime::FrameLoop& loop, AppClient& client,
-               const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr,
-               const std::optional<OutputDir>& out, std::vector<FrameOutput> expected, int stop_signal) {
+               const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr, RunFiles& files,
+               int stop_signal) {
+    const std::optional<OutputDir>& out = files.out;
+    std::vector<FrameOutput>& expected = files.expected;
     auto fail_after_run = [&](const std::string& message) {
-        if (out) out->abandon();
+        files.abandon_out();
         return fail(message);
     };
     if (client.error()) return fail_after_run(client.error()->message);
@@ -293,9 +341,28 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
     ri.moved = client.moved();
     if (stop_signal) ri.stopped_by = stop_signal_name(stop_signal);
     if (xr) ri.xr = xr->stats_json();
-    if (out)
+    if (out && files.screen_out.empty())
         if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s)
             return fail_after_run(s.error().message);
+    // A display file's screens: each its own stats.json in its folder, with its mode and size.
+    for (const OutputDir& d : files.screen_out) ri.screen_dirs.push_back(d.path());
+    for (std::size_t i = 0; i < files.screen_out.size(); ++i) {
+        RunInfo si = ri;
+        si.screen_dirs.clear();
+        const std::size_t index = files.screens.at(i);
+        const DisplayScreen& screen = o.room->screens[index];
+        si.output_dir = files.screen_out[i].path();
+        si.mode = std::string(stereo::mode_name(screen.mode));
+        si.eye_width = screen.size.width;
+        si.eye_height = screen.size.height;
+        const stereo::Extent f = display && display->has_window() ? display->output_extent(i)
+                                                                  : stereo::composed_extent(screen.mode, screen.size);
+        si.frame_width = f.width;
+        si.frame_height = f.height;
+        si.screen = screen.name;
+        if (auto s = write_stats_json(files.screen_out[i].file("stats.json"), si, client.records(i)); !s)
+            return fail_after_run(s.error().message);
+    }
     if (!o.audio.empty())
         if (auto s = client.finish_audio(); !s) return fail_after_run(s.error().message);
     if (!o.write_expected.empty())
@@ -336,6 +403,7 @@ int run_application(Application& app, const RunOptions& o) {
     const bool window = *in_window;
     const std::array<double, 3> screen = run_screen(o);
     stereo::StereoRig rig = run_rig(o, screen);
+    const ViewerRest rest = viewer_rest(o, screen);
     // A headset runs until its session ends (the runtime's exit, SIGINT), or its replay until
     // its recorded frames do.
     std::int64_t frames = o.frames >= 0 ? o.frames : (window || o.xr ? 0 : kDefaultHeadlessFrames);
@@ -354,7 +422,7 @@ int run_application(Application& app, const RunOptions& o) {
                                                (o.clock == ClockKind::automatic && !window && !real_devices))));
     Clock& timeline = clocks.timeline;
     const Time epoch = timeline.now();  // the run's start: the loop's origin, time 0 of the streams
-    auto devices = open_devices(o, clocks, epoch, screen[2], window, frames);
+    auto devices = open_devices(o, clocks, epoch, rest, window, frames);
     if (!devices) return files.fail_before_run(devices.error().message);
     runtime::FrameLoopConfig cfg;
     cfg.display_rate_hz = o.rate_hz;
@@ -367,11 +435,18 @@ int run_application(Application& app, const RunOptions& o) {
         auto dir = OutputDir::prepare(o.out_dir.empty() ? "vergence-out/" + name : o.out_dir);
         if (!dir) return files.fail_before_run(dir.error().message);
         files.out = std::move(*dir);
+        // A display file's screens: each in its own folder, OUT/<screen>/.
+        files.screens = node_screens(o, -1);
+        for (std::size_t i : files.screens) {
+            auto sub = OutputDir::prepare(files.out->file(o.room->screens[i].name));
+            if (!sub) return files.fail_before_run(sub.error().message);
+            files.screen_out.push_back(std::move(*sub));
+        }
     }
 
     // The application builds its scene and binds its inputs; then the renderer prepares it.
     RunContext context(*devices, std::move(rig), o.mode, o.collide);
-    if (o.xr) context.fix_output_mode();
+    if (o.xr || o.room) context.fix_output_mode();  // a headset's, each screen's own
     Status built;
     try {
         built = app.build(context);
@@ -397,7 +472,7 @@ int run_application(Application& app, const RunOptions& o) {
             [&client_ptr](runtime::Key k) {
                 if (client_ptr) client_ptr->on_key(k);
             },
-            xr.get());
+            xr.get(), node_screens(o, -1));
         if (!d) return files.fail_before_run(d.error().message);
         drawing = std::move(*d);
     }
@@ -420,8 +495,28 @@ int run_application(Application& app, const RunOptions& o) {
         if (!a) return files.fail_before_run(a.error().message);
         audio = std::move(*a);
     }
-    AppClient client({o, app, context, *devices, drawing.display.get(), std::move(drawing.renderer), files.out,
-                      clocks.stopwatch, frames, loop.origin(), screen[2], std::move(audio), xr.get()});
+    ClientSetup setup{o,
+                      app,
+                      context,
+                      *devices,
+                      drawing.display.get(),
+                      std::move(drawing.renderer),
+                      files.out,
+                      clocks.stopwatch,
+                      frames,
+                      loop.origin(),
+                      rest.head,
+                      std::move(audio),
+                      xr.get(),
+                      {},
+                      {},
+                      {}};
+    if (o.room) {
+        for (const DisplayScreen& s : o.room->screens) setup.screen_widths_px.push_back(s.size.width);
+        setup.screens = node_screens(o, -1);
+        setup.screen_out = files.screen_out;
+    }
+    AppClient client(std::move(setup));
     client_ptr = &client;
 
     // Everything before the first frame has passed: the run starts.
@@ -445,7 +540,7 @@ int run_application(Application& app, const RunOptions& o) {
     const Status xr_closed = xr ? xr->close() : Status{};
     if (thrown) {
         const Status closed = close_devices(*devices, loop);
-        if (files.out) files.out->abandon();
+        files.abandon_out();
         return fail(name + ": an exception at frame " + std::to_string(loop.frames()) + ": " + *thrown +
                     (closed ? "" : "; " + closed.error().message));
     }
@@ -460,15 +555,14 @@ int run_application(Application& app, const RunOptions& o) {
             static_cast<long long>(loop.frames()));
     }
     if (Status s = close_devices(*devices, loop); !s) {
-        if (files.out) files.out->abandon();
+        files.abandon_out();
         return fail(s.error().message);
     }
     if (!xr_closed) {
-        if (files.out) files.out->abandon();
+        files.abandon_out();
         return fail(xr_closed.error().message);
     }
-    return finish_run(o, name, loop, client, clocks, drawing.display.get(), xr.get(), files.out,
-                      std::move(files.expected), stop_signal);
+    return finish_run(o, name, loop, client, clocks, drawing.display.get(), xr.get(), files, stop_signal);
 }
 
 }  // namespace vergence::application

@@ -26,24 +26,24 @@
 namespace vergence::application {
 namespace {
 
-Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, double d) {
+Result<sims::SimulatedTracker> simulated_tracker(const std::string& spec, const ViewerRest& rest) {
     using sims::SimulatedTracker;
-    if (spec == "sim:still") return SimulatedTracker::still({0, 0, d});
+    if (spec == "sim:still") return SimulatedTracker::still(rest.head);
     if (spec == "sim:orbit") {
         // The head circles 15 cm around its place in front of the screen, parallel to it, once
         // every 12 s, always looking at the screen's centre: motion parallax through the
         // screen as a window.
         sims::OrbitMotion m;
-        m.centre = {0, 0, d};
-        m.axis = {0, 0, 1};
+        m.centre = rest.head;
+        m.axis = rest.axis;
         m.radius_m = 0.15;
         m.period_s = 12.0;
-        m.look_at = glm::dvec3(0.0);
+        m.look_at = rest.look_at;
         return SimulatedTracker::orbit(m);
     }
     if (spec == "sim:wobble") {
         sims::WobbleMotion m;
-        m.base = {0, 0, d};
+        m.base = rest.head;
         return SimulatedTracker::wobble(m);
     }
     return Error{"unknown tracker '" + spec +
@@ -76,7 +76,7 @@ bool uses_real_devices(const RunOptions& o) {
 }
 
 Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
-                                    double screen_distance_m) {
+                                    const ViewerRest& rest) {
     RunDevices dd;
     // A headset's devices are fed by the frame loop itself (XrInputs), so they are read there
     // too, unless real devices need reader threads.
@@ -172,7 +172,7 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
     dd.sims = sim.get();
     if (xr_live) dd.xr_inputs = std::make_unique<XrInputs>(*sim);
     if (o.replay_dir.empty() && !tracker_replay && !hid_tracker && !o.xr && !net_spec(o.tracker)) {
-        auto tracker = simulated_tracker(o.tracker, screen_distance_m);
+        auto tracker = simulated_tracker(o.tracker, rest);
         if (!tracker) return tracker.error();
         devices::DeviceDescriptor d;
         d.path = "sim:" + o.tracker.substr(4);

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <glm/vec3.hpp>
+
 #include "application/output_dir.h"
 #include "application/run_options.h"
 #include "application/xr_run.h"
@@ -36,9 +38,18 @@ struct RunDevices {
 
 inline constexpr double kTrackerRateHz = 1000.0;
 
+// Where the head rests before a tracker speaks, and where the simulated trackers move: in front
+// of the screen's centre, (0, 0, D), or at a display file's head; looking at the (first)
+// screen's centre, the orbit's axis its normal.
+struct ViewerRest {
+    glm::dvec3 head{0.0, 0.0, 0.65};
+    glm::dvec3 look_at{0.0};
+    glm::dvec3 axis{0.0, 0.0, 1.0};
+};
+
 // The hub reads devices on the caller's thread with a virtual clock and on reader threads
-// with a real one. `epoch` is the run's start on the timeline; `screen_distance_m` places
-// the simulated trackers.
+// with a real one. `epoch` is the run's start on the timeline; `rest` places the simulated
+// trackers.
 // --controller hid, hid:/dev/hidrawN; --tracker the same: real HID devices through hidraw.
 bool uses_real_devices(const RunOptions& o);
 
@@ -50,7 +61,7 @@ Status check_session_folder(const std::string& spec, const std::string& dir);
 // that is not plugged in is a notice on stderr that the run waits for it.
 // The recorder is not among them: it is made when the recording starts (SessionFolder).
 Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
-                                    double screen_distance_m);
+                                    const ViewerRest& rest);
 
 // The files a recording keeps of a CAN description: its DBC, and the description as
 // kSessionCanDevice with "dbc" naming the copy, so the session replays wherever it goes.

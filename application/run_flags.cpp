@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "application/display_file.h"
 #include "application/net_devices.h"
 #include "application/run_options.h"
 #include "runtime/frame_loop.h"
@@ -17,6 +18,32 @@ constexpr NumberRange kRateRange{1, 1000, "Hz"};
 constexpr NumberRange kUpdateRateRange{1, 10000, "Hz"};
 constexpr int kMaxStepsPerFrame = runtime::FrameLoopConfig{}.max_steps_per_frame;
 
+// --display: the file loaded and checked, and what it sets where no flag was typed: the IPD,
+// the tracker transform, and the head (a still tracker at the file's head).
+Status apply_display_file(RunOptions& o, const RunFlags& f) {
+    if (o.cluster && o.display_path.empty())
+        return Error{"--cluster needs --display FILE.json: its screens say which node (rank) draws which"};
+    if (o.display_path.empty()) return {};
+    if (o.xr) return Error{"--display does not go with --xr: a headset is its own display"};
+    for (const CLI::Option* opt : f.not_with_display)
+        if (opt->count() > 0)
+            return Error{opt->get_name() + " does not go with --display: the display file gives each screen's"};
+    auto file = load_display_file(o.display_path);
+    if (!file) return file.error();
+    if (f.ipd->count() == 0) o.ipd_mm = file->ipd_mm;
+    if (f.tracker->count() == 0) o.tracker = "sim:still";
+    const TrackerTransform& t = file->tracker_transform;
+    if (f.tracker_transform->count() == 0 &&
+        (t.translation != glm::dvec3(0.0) || t.rotation != glm::dquat(1, 0, 0, 0))) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", t.translation.x, t.translation.y,
+                      t.translation.z, t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
+        o.tracker_transform = buf;
+    }
+    o.room = std::make_shared<const DisplayFile>(std::move(*file));
+    return {};
+}
+
 }  // namespace
 
 void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string& name) {
@@ -27,23 +54,34 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
     // What a headset decides itself, so that the flag has no meaning with --xr.
     auto not_xr = [&f](CLI::Option* opt, const char* why) { f.not_with_xr.emplace_back(opt, why); };
     constexpr const char* kRuntimeEyes = "the headset's eyes, their separation and optics are the runtime's";
-    not_xr(last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str()),
-           "a headset shows each eye its own image");
-    not_xr(f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange, "Interpupillary distance, mm"), kRuntimeEyes);
+    auto* stereo_mode =
+        last(d.add_option("--stereo", f.mode, "Output mode: " + stereo::output_mode_list())->capture_default_str());
+    not_xr(stereo_mode, "a headset shows each eye its own image");
+    f.ipd = f.numbers.number(d, "--ipd", o.ipd_mm, kIpdRange,
+                             "Interpupillary distance, mm (default 63, or the --display file's)");
+    not_xr(f.ipd, kRuntimeEyes);
     not_xr(f.numbers.number(d, "--convergence", o.convergence_m, kConvergenceRange,
                             "Zero-parallax distance from the eyes, m (default: the screen)"),
            kRuntimeEyes);
-    not_xr(last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D")),
-           "a headset's views are the runtime's, not a screen's");
+    auto* screen = last(d.add_option("--screen", f.screen, "Screen W,H,D: W x H metres, viewer at distance D"));
+    not_xr(screen, "a headset's views are the runtime's, not a screen's");
+    last(d.add_option("--display", o.display_path,
+                      "FILE.json: the screens of a CAVE, a powerwall or a desk (docs/FORMATS.md \"Display files\"), "
+                      "each rendered from the one head, into OUT/<screen>/ or a window per screen"));
+    d.add_flag("--cluster", o.cluster,
+               "With --display, under mpirun: this process is one rank of the cluster; rank 0 owns the devices, "
+               "recordings and clock and sends each frame's inputs, every rank renders its node's screens");
     d.add_flag("--xr", o.xr,
                "Render to a headset through the active OpenXR runtime (its views, timing and controllers; "
                "`vergence xr-info` says which runtime that is); in a window, the window mirrors it");
-    not_xr(last(d.add_option("--tracker", o.tracker,
-                             "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), "
-                             "hid:/dev/hidrawN, vrpn:NAME@HOST[:PORT][#SENSOR], vrpn:NAME@tcp://HOST:PORT[#SENSOR] "
-                             "(VRPN), dtrack:[ADDR:]PORT[#BODY] (ART DTrack)")
-                    ->capture_default_str()),
-           "the head is the headset's");
+    f.tracker =
+        last(d.add_option("--tracker", o.tracker,
+                          "Head tracker: sim:still, sim:orbit, sim:wobble, replay:DIR, hid (a HID head tracker), "
+                          "hid:/dev/hidrawN, vrpn:NAME@HOST[:PORT][#SENSOR], vrpn:NAME@tcp://HOST:PORT[#SENSOR] "
+                          "(VRPN), dtrack:[ADDR:]PORT[#BODY] (ART DTrack); with --display the default is "
+                          "sim:still at the file's head")
+                 ->capture_default_str());
+    not_xr(f.tracker, "the head is the headset's");
     not_xr(last(d.add_option("--controller", o.controller,
                              "A controller: sim:SCRIPT (simulated, driven by a script), hid (any HID game controller), "
                              "hid:/dev/hidrawN, usb (a USB pad: the wired Xbox 360 protocol), vrpn:NAME@HOST[:PORT] "
@@ -59,15 +97,17 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
                       "A CAN device described in JSON (docs/DEVICES.md): its interface, DBC and mapping"));
     last(d.add_option("--can-log", o.can_log,
                       "With --can: play this candump log on the device's interface instead of the live bus"));
-    not_xr(last(d.add_option("--tracker-transform", o.tracker_transform,
-                             "TX,TY,TZ,QX,QY,QZ,QW: where a network tracker's (VRPN, DTrack) space sits in "
-                             "tracking space (metres, then a unit quaternion): its poses p become R p + t")),
-           "the head and hands are the headset's");
+    f.tracker_transform = last(d.add_option("--tracker-transform", o.tracker_transform,
+                                            "TX,TY,TZ,QX,QY,QZ,QW: where a network tracker's (VRPN, DTrack) space "
+                                            "sits in tracking space (metres, then a unit quaternion): its poses p "
+                                            "become R p + t (default: the --display file's)"));
+    not_xr(f.tracker_transform, "the head and hands are the headset's");
     last(d.add_option("--controller-map", o.controller_map,
                       "FILE.json: which gamepad control each of a network controller's buttons and analog "
                       "channels is (docs/FORMATS.md); without it they are numbered"));
-    not_xr(last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)")),
-           "each eye renders at the runtime's recommended size");
+    auto* size = last(d.add_option("--size", f.size, "Each eye's image, WxH pixels (default 960x540)"));
+    not_xr(size, "each eye renders at the runtime's recommended size");
+    f.not_with_display = {stereo_mode, size, screen};
     f.numbers.whole(d, "--frames", o.frames, 0, kMaxFrames,
                     "Frames to run (headless default 180; window: until closed)");
     not_xr(f.numbers.number(d, "--rate", o.rate_hz, kRateRange, "Display rate, Hz"),
@@ -100,6 +140,7 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
     if (o.xr)
         for (const auto& [option, why] : f.not_with_xr)
             if (option->count() > 0) return Error{option->get_name() + " does not go with --xr: " + why};
+    if (auto s = apply_display_file(o, f); !s) return s;
     auto m = parse_mode(f.mode);
     if (!m) return m.error();
     o.mode = *m;
@@ -130,6 +171,10 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
         return Error{"--controller-map is for a network controller (--controller vrpn:... or dtrack:...)"};
     o.write_frames = !f.no_frames && !f.no_render;
     if (o.xr) o.mode = stereo::OutputMode::side_by_side;  // how a headset run's frames are kept
+    if (o.room) {  // the first screen's, for what names one mode and size (stats.json's run)
+        o.mode = o.room->screens.front().mode;
+        o.size = o.room->screens.front().size;
+    }
     o.render = !f.no_render;
     o.display = f.headless ? DisplayKind::headless : (f.window ? DisplayKind::window : DisplayKind::automatic);
     if (f.clock == "virtual") o.clock = ClockKind::virtual_clock;

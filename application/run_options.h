@@ -29,6 +29,8 @@ class ReplaySource;
 
 namespace vergence::application {
 
+struct DisplayFile;
+
 enum class DisplayKind { automatic, headless, window };
 enum class ClockKind { automatic, virtual_clock, steady };
 
@@ -56,6 +58,9 @@ struct RunOptions {
     std::string can_device;  // a CAN device description (JSON, docs/DEVICES.md)
     std::string can_log;  // play this candump log on the CAN device's interface instead of the bus
     bool xr = false;  // the active OpenXR runtime's headset is the display, head and hands
+    std::string display_path;  // --display FILE.json: the room's screens (display_file.h)
+    std::shared_ptr<const DisplayFile> room;  // the file, loaded and checked with the flags
+    bool cluster = false;  // one rank of an MPI job (--cluster): rank 0 owns devices and clock
     bool collide = false;  // the viewer collides with the scene and slides along it
     std::string fog;  // none, linear, exp, exp2: the scene's fog mode (empty: the scene's own)
     std::string audio;  // render the scene's sounds into this WAV file
@@ -79,6 +84,10 @@ struct RunFlags {
     CLI::Option* update_rate = nullptr;
     // The flags a headset makes meaningless, each with the reason --xr refuses it.
     std::vector<std::pair<CLI::Option*, const char*>> not_with_xr;
+    // What a display file gives each screen instead (--stereo, --size, --screen), and the
+    // flags whose default the file sets when they are not typed.
+    std::vector<CLI::Option*> not_with_display;
+    CLI::Option *tracker = nullptr, *ipd = nullptr, *tracker_transform = nullptr;
 };
 
 // Registers the run's flags on a command (a program's own line, `vergence demo`, and the

@@ -46,6 +46,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
     json j;
     j["version"] = kVersion;
     j["scene"] = info.scene;
+    if (!info.screen.empty()) j["screen"] = info.screen;
     j["mode"] = info.mode;
     j["tracker"] = info.tracker;
     j["clock"] = info.clock;
@@ -216,7 +217,13 @@ void print_summary(const RunInfo& info, const FrameSummary& frames) {
         "eye separation %.1f mm%s; over budget in %lld frames\n",
         frames.near_mm, frames.near_deg, frames.far_mm, frames.far_deg, frames.eye_separation_mm,
         info.auto_parallax ? " (auto)" : "", static_cast<long long>(frames.over_budget));
-    if (!info.output_dir.empty()) {
+    for (const std::string& dir : info.screen_dirs) {
+        if (info.frames_written > 0)
+            std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png\n", dir.c_str(), 0,
+                        static_cast<long long>(info.frames_written - 1));
+        std::printf("  stats:  %s/stats.json\n", dir.c_str());
+    }
+    if (!info.output_dir.empty() && info.screen_dirs.empty()) {
         if (info.frames_written > 0)
             std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png\n", info.output_dir.c_str(), 0,
                         static_cast<long long>(info.frames_written - 1));

@@ -36,6 +36,8 @@ struct RunInfo {
     std::vector<PickEventRecord> pick_events;  // what the pick behaviours did
     std::vector<MovedNode> moved;  // and where they left what they moved
     std::optional<std::string> xr;  // a headset's run: stats.json's "xr" object, as JSON text
+    std::string screen;  // a display file's screen: the one this stats.json is for
+    std::vector<std::string> screen_dirs;  // a display file's run: each drawn screen's folder
 };
 
 // What the printed summary needs of a run's frames, in bounded memory, so that a run kept

@@ -9,6 +9,7 @@ vergence_module(runtime
     render/egl_context.cpp render/glfw_window.cpp render/gl_program.cpp
     render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
     display/stereo_output.cpp display/headless_display.cpp display/window_display.cpp display/xr_display.cpp
+    display/multi_screen_display.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
     audio/spatial_sound.cpp
     xr/xr_common.cpp xr/xr_system.cpp xr/xr_session.cpp xr/xr_actions.cpp

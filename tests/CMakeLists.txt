@@ -67,6 +67,9 @@ vergence_test(integration_render
 # Demo frames checked for what they show (the pick scene's colours at projected positions).
 vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp integration/demo_hashes_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS render)
+# Multi-screen displays on one machine (--display): folders per screen, the seam of two walls.
+vergence_test(integration_display SOURCES integration/display_test.cpp
+  LIBS vergence_application nlohmann_json::nlohmann_json LABELS render)
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
           integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp

@@ -5,11 +5,9 @@
 // headless (an EGL surfaceless context, frames read back to images; headless_display.h), a
 // window (GLFW; window_display.h), and OpenXR (xr_display.h), which paces the loop:
 // xrWaitFrame's predicted display time is the frame's (runtime/frame_loop.h), the views are
-// the runtime's, present is xrEndFrame. The coming path fits as a new file beside them:
-// - Multi-screen (issue 18): views() makes each screen's eyes from the one head pose with a
-//   rig per screen (Kooima's frustum from its corners), each with its targets; compose and
-//   present do each screen's output mode into its window or image folder; each view says its
-//   screen, and the read-back and output size are per screen (screen_count, screen_name).
+// the runtime's, present is xrEndFrame; and multi-screen (multi_screen_display.h), several
+// screens (a CAVE's walls) each with its own eyes from the one head pose (ViewRequest::screens),
+// output mode and image folder or window; each view says its screen.
 // A view carries a pose, never a device: runtime/ knows no devices/.
 #pragma once
 
@@ -44,6 +42,8 @@ struct ViewRequest {
     glm::dvec3 head_position{0.0};
     glm::dquat head_orientation{1, 0, 0, 0};
     const stereo::EyeViews& eyes;
+    // A multi-screen display's: each of its screens' eyes, in its order (empty elsewhere).
+    std::span<const stereo::EyeViews> screens{};
 };
 
 class Display {

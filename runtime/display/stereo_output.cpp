@@ -39,6 +39,11 @@ void StereoOutput::compose(GLuint framebuffer, stereo::Extent out, bool window) 
     compositor_->compose(mode_, first, second, framebuffer, out);
 }
 
+void StereoOutput::compose_eyes(GLuint left_framebuffer, GLuint right_framebuffer, stereo::Extent out) {
+    compositor_->compose(OutputMode::left, left_.get(), nullptr, left_framebuffer, out);
+    compositor_->compose(OutputMode::left, right_.get(), nullptr, right_framebuffer, out);
+}
+
 const Image& StereoOutput::view_image(std::size_t i) {
     // An eye image holds linear colour: encode it through the compositor's one-eye layout.
     if (!eye_output_) eye_output_ = std::make_unique<RenderTarget>(eye_size_, RenderTarget::Format::rgba8);

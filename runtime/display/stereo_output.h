@@ -29,6 +29,9 @@ public:
     // Composes this frame's views into `framebuffer` (0: a window's) of size `out`; a window's
     // quad-buffer mode writes each eye into its own back buffer.
     void compose(GLuint framebuffer, stereo::Extent out, bool window);
+    // Each eye on its own (the one-eye layout) into its own framebuffer of size `out`: a
+    // quad-buffer screen's two images where they are not a window's back buffers.
+    void compose_eyes(GLuint left_framebuffer, GLuint right_framebuffer, stereo::Extent out);
     // View i (as views() returned) encoded to sRGB through the compositor's one-eye layout.
     const Image& view_image(std::size_t i);
 

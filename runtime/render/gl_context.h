@@ -2,8 +2,10 @@
 // server) or a GLFW window. The renderer is the same for both.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "base/result.h"
@@ -30,6 +32,9 @@ public:
     virtual MouseState mouse() const { return {}; }
     virtual bool close_requested() const { return false; }
     virtual void swap_buffers() {}
+    // Makes this context current on the calling thread (a multi-window display renders in its
+    // first window's context and presents in each window's own).
+    virtual void make_current() {}
     // "EGL surfaceless: llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6"
     virtual std::string description() const = 0;
     // A GLX window's X display (Display*), its GLX drawable and context (GLXContext), for
@@ -53,6 +58,10 @@ struct WindowOptions {
     std::string title = "Vergence";
     bool quad_buffer = false;  // ask for a stereo (GL_BACK_LEFT/RIGHT) visual
     std::function<void(Key)> on_key;
+    std::optional<std::array<int, 2>> position;  // the window's top-left corner, screen pixels
+    std::optional<int> monitor;  // the monitor it opens on (GLFW's order; 0 the primary)
+    bool fullscreen = false;  // fullscreen on that monitor (the primary when none is named)
+    const GlContext* share = nullptr;  // a window context whose objects (textures) it shares
 };
 
 // True when a display server is reachable ($DISPLAY set).

@@ -56,6 +56,8 @@ public:
     }
     bool close_requested() const override { return glfwWindowShouldClose(window_); }
     void swap_buffers() override { glfwSwapBuffers(window_); }
+    void make_current() override { glfwMakeContextCurrent(window_); }
+    GLFWwindow* window() const { return window_; }
     std::string description() const override { return "GLFW window: " + current_gl_description(); }
     Glx glx() const override { return {glfwGetX11Display(), glfwGetGLXWindow(window_), glfwGetGLXContext(window_)}; }
 
@@ -100,16 +102,38 @@ Result<std::unique_ptr<GlContext>> create_window_context(const WindowOptions& op
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
     glfwWindowHint(GLFW_STEREO, options.quad_buffer ? GLFW_TRUE : GLFW_FALSE);
-    GLFWwindow* w = glfwCreateWindow(options.size.width, options.size.height, options.title.c_str(), nullptr, nullptr);
+    // A monitor named that is not there is an error; fullscreen takes the monitor's own mode.
+    GLFWmonitor* monitor = nullptr;
+    if (options.monitor || options.fullscreen) {
+        int count = 0;
+        GLFWmonitor** monitors = glfwGetMonitors(&count);
+        const int index = options.monitor.value_or(0);
+        if (index < 0 || index >= count)
+            return Error{"cannot open a window on monitor " + std::to_string(index) + ": the display has " +
+                         std::to_string(count) + " monitor" + (count == 1 ? "" : "s")};
+        monitor = monitors[index];
+    }
+    GLFWwindow* shared = options.share ? static_cast<const GlfwContext*>(options.share)->window() : nullptr;
+    GLFWwindow* w = glfwCreateWindow(options.size.width, options.size.height, options.title.c_str(),
+                                     options.fullscreen ? monitor : nullptr, shared);
     if (!w) {
         const std::string why = glfw_error();
-        glfwTerminate();
+        if (!shared) glfwTerminate();
         if (options.quad_buffer)
             return Error{
                 "quad-buffer stereo is not available: this display offers no stereo "
                 "OpenGL visual (" +
                 why + "); use one of: " + stereo::output_mode_list(false)};
         return Error{"cannot open a window: " + why};
+    }
+    if (!options.fullscreen && (options.position || monitor)) {
+        int x = 0, y = 0;
+        if (monitor) glfwGetMonitorPos(monitor, &x, &y);
+        if (options.position) {
+            x += (*options.position)[0];
+            y += (*options.position)[1];
+        }
+        glfwSetWindowPos(w, x, y);
     }
     glfwMakeContextCurrent(w);
     glfwSwapInterval(0);  // the frame loop paces frames itself
