@@ -97,6 +97,8 @@ protected:
     int channel_index(std::string_view name) const;  // -1 when absent
     // Publishes the driver's gamepad table (devices/gamepad.h), resolved against channels().
     void set_gamepad(std::span<const GamepadBinding> table) { gamepad_ = GamepadLayout(table, channels_); }
+    // Publishes a layout resolved elsewhere (a mirrored device takes its master's).
+    void set_gamepad(const GamepadLayout& layout) { gamepad_ = layout; }
 
 private:
     DeviceDescriptor descriptor_;

@@ -75,6 +75,7 @@ public:
     struct Source {
         int channel = -1;  // index into the device's channels; -1: the pad has no such control
         int sign = 0;  // 0: the whole channel; -1 or +1: that half of an axis
+        bool operator==(const Source&) const = default;
     };
 
     GamepadLayout() = default;
@@ -82,6 +83,11 @@ public:
     // dpad); a control named twice keeps its first channel that exists (a DualShock's "share"
     // and a DualSense's "create" are both back).
     GamepadLayout(std::span<const GamepadBinding> table, const std::vector<ChannelInfo>& channels);
+    // A layout already resolved (by another process's driver: devices/mirror/hub_mirror.h),
+    // one Source per control in the order of GamepadButton and GamepadAxis.
+    GamepadLayout(const std::array<Source, kGamepadButtons>& buttons, const std::array<Source, kGamepadAxes>& axes)
+        : buttons_(buttons), axes_(axes) {}
+    bool operator==(const GamepadLayout&) const = default;
 
     const Source& button(GamepadButton b) const { return buttons_[static_cast<std::size_t>(b)]; }
     const Source& axis(GamepadAxis a) const { return axes_[static_cast<std::size_t>(a)]; }

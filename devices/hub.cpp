@@ -250,7 +250,7 @@ std::vector<DeviceSummary> DeviceHub::devices() const {
         if (!slot.device) continue;
         out.push_back({DeviceHandle{i, slot.generation}, slot.device->descriptor(), slot.device->driver(),
                        slot.device->channels(), slot.device->emitted(), slot.device->ring().overflows(),
-                       slot.device->status()});
+                       slot.device->status(), slot.device->gamepad()});
     }
     return out;
 }

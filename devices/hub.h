@@ -98,6 +98,7 @@ struct DeviceSummary {
     std::vector<ChannelInfo> channels;
     std::uint64_t samples = 0, overflows = 0;
     std::string status;  // Device::status(): empty while all is well
+    GamepadLayout gamepad;  // Device::gamepad(): empty for a device that is no gamepad
 };
 
 class DeviceHub {
