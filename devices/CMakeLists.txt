@@ -7,6 +7,7 @@ vergence_module(devices
           net/clock_offset.cpp net/dtrack.cpp net/vrpn_wire.cpp net/vrpn_client.cpp
           record/hid_recorder.cpp record/tum.cpp record/candump.cpp
           record/usb_log.cpp record/json_fields.cpp record/session.cpp record/recorder.cpp replay/replay_source.cpp
+          mirror/hub_delta.cpp mirror/hub_recorder.cpp mirror/mirror_source.cpp
   MODULES base
   LIBS glm::glm Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json PkgConfig::HIDAPI PkgConfig::UDEV PkgConfig::LIBUSB
