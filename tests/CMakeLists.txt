@@ -55,6 +55,7 @@ vergence_test(unit_devices
           unit/devices/udev_rules_test.cpp unit/devices/xbox360_test.cpp unit/devices/dbc_test.cpp
           unit/devices/can_device_test.cpp unit/devices/hid_recorder_test.cpp unit/devices/hidraw_node_test.cpp
           unit/devices/clock_offset_test.cpp unit/devices/dtrack_test.cpp unit/devices/vrpn_wire_test.cpp
+          unit/devices/hub_mirror_test.cpp
   LIBS vergence_sims_devices)
 vergence_test(unit_interaction SOURCES unit/interaction/pick_test.cpp unit/interaction/collision_test.cpp
   unit/interaction/pick_behaviors_test.cpp
