@@ -121,3 +121,7 @@ vergence_fuzz(fuzz_vrpn
           ${PROJECT_SOURCE_DIR}/devices/net/clock_offset.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_vrpn
   MAX_LEN 8192)
+vergence_fuzz(fuzz_hub_delta
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_hub_delta.cpp ${PROJECT_SOURCE_DIR}/devices/mirror/hub_delta.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_hub_delta
+  MAX_LEN 16384)
