@@ -27,6 +27,8 @@ packages=(
   # headsets: the Khronos OpenXR loader (a runtime such as Monado or SteamVR is the user's),
   # its validation layer for the tests, and hello_xr / openxr_runtime_list
   libopenxr-dev openxr-layer-corevalidation libopenxr-utils
+  # clusters (--cluster): Open MPI, its mpirun and its headers
+  openmpi-bin libopenmpi-dev
   # tests: the window path under a virtual X server, typed keys; can-utils as the peer tool
   # for the candump format (log2long); umockdev for the hidraw path; clang's libFuzzer
   xvfb xauth xdotool can-utils umockdev libumockdev-dev clang libclang-rt-14-dev

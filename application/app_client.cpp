@@ -61,8 +61,8 @@ void AppClient::begin_frame(const runtime::FrameTiming&) {
 void AppClient::fixed_update(std::int64_t step, Time t, double dt) {
     const Duration t0 = thread_cpu_time();
     // Pick behaviours move objects first,
-    if (window()) {
-        const MousePointer mouse{display_->mouse(), rig_.screen(), centre_eye_, ctx_.output_mode(), pixels_per_radian_};
+    if (const std::optional<runtime::MouseState> m = shared_inputs_ ? shared_mouse_ : window_mouse()) {
+        const MousePointer mouse{*m, rig_.screen(), centre_eye_, ctx_.output_mode(), pixels_per_radian_};
         ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, &mouse);
     } else {
         ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, nullptr);
@@ -294,6 +294,7 @@ void AppClient::render(const devices::PoseSample& head, std::int64_t index, std:
             write(runtime::write_png(dir->file(numbered(stem, index)), display_->view_image(i)));
         }
     }
+    if (swap_barrier_) swap_barrier_();
     display_->present();
 }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -88,6 +89,20 @@ public:
 
     // A key typed in the window.
     void on_key(runtime::Key k);
+    // A cluster's rank: the mouse the pointers follow is the master window's, as set here each
+    // frame (none: no mouse pointer), whatever this rank's own window says; and the swap
+    // barrier runs before each present.
+    void share_inputs(std::function<void()> swap_barrier) {
+        shared_inputs_ = true;
+        swap_barrier_ = std::move(swap_barrier);
+    }
+    void set_mouse(std::optional<runtime::MouseState> m) { shared_mouse_ = m; }
+    // A worker's: the run's start on the master's timeline (scene time 0), as the master sends it.
+    void set_epoch(Time epoch) { epoch_ = epoch; }
+    // This rank's window's mouse, as of its last poll; none without a window.
+    std::optional<runtime::MouseState> window_mouse() const {
+        return window() ? std::optional(display_->mouse()) : std::nullopt;
+    }
 
     // Every frame's record when there is an output folder (for stats.json), else none; with a
     // display file, one list per screen the display draws.
@@ -164,6 +179,9 @@ private:
     std::int64_t frames_written_ = 0;
     bool quit_ = false;
     bool warned_ = false;
+    bool shared_inputs_ = false;
+    std::optional<runtime::MouseState> shared_mouse_;
+    std::function<void()> swap_barrier_;
     ProgressBar progress_;
     std::optional<Error> error_;
 };

@@ -51,6 +51,9 @@ int run_record(RecordFlags& f, const ParseRun& parse) {
             else if (command[i].rfind("--can=", 0) == 0) command[i] = std::string("--can=") + kSessionCanDevice;
         }
     }
+    // A cluster's session replays on one machine (the frames are the same): the recorded
+    // command leaves --cluster out, and `mpirun ... replay DIR --cluster` gives it back.
+    std::erase(command, std::string("--cluster"));
     o.command = command;
     return run_application(*parsed->app, o);
 }

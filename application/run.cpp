@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "application/app_client.h"
+#include "application/cluster_run.h"
 #include "application/display_file.h"
 #include "application/expected.h"
 #include "application/options.h"
@@ -26,6 +27,7 @@
 #include "application/stats_report.h"
 #include "base/clock.h"
 #include "base/stop_request.h"
+#include "runtime/cluster/cluster.h"
 #include "runtime/display/headless_display.h"
 #include "runtime/display/multi_screen_display.h"
 #include "runtime/display/window_display.h"
@@ -97,14 +99,25 @@ struct RunFiles {
     std::optional<OutputDir> out;
     std::vector<OutputDir> screen_out;  // a display file's: OUT/<screen>/ for each screen drawn here
     std::vector<std::size_t> screens;  // which of the file's screens those are
+    runtime::cluster::Cluster* cluster = nullptr;  // a cluster's rank
+    bool cluster_started = false;  // every rank has said it is ready
 
     void abandon_out() const {
         for (const OutputDir& d : screen_out) d.abandon();
         if (out) out->abandon();
     }
     // The error, once the folders are taken back; the exit status.
+    // A cluster's rank says who it is; until the ranks have agreed to start, the others learn
+    // of the failure at that agreement (every rank then ends as this one does), after it the
+    // job ends.
     int fail_before_run(const std::string& message) const {
         abandon_out();
+        if (cluster && cluster->size() > 1) {
+            if (cluster_started) cluster->abort(message);
+            const int status = fail(cluster->where() + ": " + message);
+            cluster->all(false);
+            return status;
+        }
         if (session) session->abandon();
         return fail(message);
     }
@@ -303,9 +316,9 @@ Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
 
 // After the loop: what the run writes and prints, and a replay's check; the exit status. From
 // here on a failure takes back the output folder; a recording is complete and stays.
-int finish_run(const RunOptions& o, const std::string& name, const runtime::FrameLoop& loop, AppClient& client,
+int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& loop, AppClient& client,
                const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr, RunFiles& files,
-               int stop_signal) {
+               int stop_signal, const ClusterMaster* master) {
     const std::optional<OutputDir>& out = files.out;
     std::vector<FrameOutput>& expected = files.expected;
     auto fail_after_run = [&](const std::string& message) {
@@ -332,10 +345,10 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
     ri.update_rate_hz = o.update_rate_hz;
     ri.ipd_mm = o.ipd_mm;
     ri.auto_parallax = o.auto_parallax;
-    ri.fixed_steps = loop.fixed_steps();
-    ri.dropped_steps = loop.dropped_steps();
-    ri.late_frames = loop.late_frames();
-    ri.dropped_slots = loop.dropped_slots();
+    ri.fixed_steps = loop.fixed_steps;
+    ri.dropped_steps = loop.dropped_steps;
+    ri.late_frames = loop.late_frames;
+    ri.dropped_slots = loop.dropped_slots;
     ri.frames_written = client.frames_written();
     ri.pick_events = client.pick_events();
     ri.moved = client.moved();
@@ -367,7 +380,12 @@ int finish_run(const RunOptions& o, const std::string& name, const runtime::Fram
         if (auto s = client.finish_audio(); !s) return fail_after_run(s.error().message);
     if (!o.write_expected.empty())
         if (auto s = write_expected(o.write_expected, client.outputs()); !s) return fail_after_run(s.error().message);
+    // A cluster's workers write their screens' stats.json; the master prints the summary.
+    if (files.cluster && !files.cluster->master()) return 0;
     print_summary(ri, client.summary());
+    if (master)
+        std::printf("  cluster: %d ranks, each drawing its node's screens; a frame's inputs took at most %zu bytes\n",
+                    files.cluster->size(), master->max_bytes());
     if (!o.audio.empty())
         std::printf("  audio:  %s (%llu sample frames at 48000 Hz, stereo)\n", o.audio.c_str(),
                     static_cast<unsigned long long>(client.audio_frames()));
@@ -410,8 +428,30 @@ int run_application(Application& app, const RunOptions& o) {
     if (!window && !o.xr && frames == 0 && o.replay_dir.empty())
         return fail("--frames 0 (until closed) needs a window");
 
+    // A cluster's rank: the file's nodes must be the job's ranks; rank 0 is the master, the
+    // others mirror its devices and draw their screens. Refused alike on every rank.
+    std::unique_ptr<runtime::cluster::Cluster> cluster;
+    if (o.cluster) {
+        if (!o.check_expected.empty() || !o.write_expected.empty() || !o.audio.empty())
+            return fail(
+                "--check, --write-expected and --audio do not go with --cluster: replay the session on one "
+                "machine, which draws the same frames");
+        auto c = runtime::cluster::Cluster::join();
+        if (!c) return fail(c.error().message);
+        cluster = std::move(*c);
+        if (cluster->size() != o.room->nodes)
+            return fail(o.display_path + ": its screens are for " + std::to_string(o.room->nodes) +
+                        " node(s), ranks 0 to " + std::to_string(o.room->nodes - 1) + ", but the job has " +
+                        std::to_string(cluster->size()) + " rank(s): run it with mpirun -n " +
+                        std::to_string(o.room->nodes));
+    }
+    const bool worker = cluster && !cluster->master();
+    const int node = cluster ? cluster->rank() : -1;
+
     RunFiles files;
-    if (Status s = check_run_files(o, files); !s) return files.fail_before_run(s.error().message);
+    files.cluster = cluster.get();
+    if (!worker)
+        if (Status s = check_run_files(o, files); !s) return files.fail_before_run(s.error().message);
     const bool real_devices = uses_real_devices(o);
     if (real_devices && o.clock == ClockKind::virtual_clock)
         return files.fail_before_run(
@@ -422,7 +462,9 @@ int run_application(Application& app, const RunOptions& o) {
                                                (o.clock == ClockKind::automatic && !window && !real_devices))));
     Clock& timeline = clocks.timeline;
     const Time epoch = timeline.now();  // the run's start: the loop's origin, time 0 of the streams
-    auto devices = open_devices(o, clocks, epoch, rest, window, frames);
+    // A worker's devices are the master's, mirrored each frame.
+    auto devices =
+        worker ? make_mirror_devices(clocks.virtual_clock) : open_devices(o, clocks, epoch, rest, window, frames);
     if (!devices) return files.fail_before_run(devices.error().message);
     runtime::FrameLoopConfig cfg;
     cfg.display_rate_hz = o.rate_hz;
@@ -431,14 +473,18 @@ int run_application(Application& app, const RunOptions& o) {
     runtime::FrameLoop loop(timeline, cfg, epoch);
 
     // Output folder: always headless, only with --out in a window.
+    // A display file's screens: each in its own folder, OUT/<screen>/, a cluster's ranks each
+    // making their own screens' (the master the room's folder too).
     if (!window || !o.out_dir.empty()) {
-        auto dir = OutputDir::prepare(o.out_dir.empty() ? "vergence-out/" + name : o.out_dir);
-        if (!dir) return files.fail_before_run(dir.error().message);
-        files.out = std::move(*dir);
-        // A display file's screens: each in its own folder, OUT/<screen>/.
-        files.screens = node_screens(o, -1);
+        const std::string path = o.out_dir.empty() ? "vergence-out/" + name : o.out_dir;
+        if (!worker) {
+            auto dir = OutputDir::prepare(path);
+            if (!dir) return files.fail_before_run(dir.error().message);
+            files.out = std::move(*dir);
+        }
+        files.screens = node_screens(o, node);
         for (std::size_t i : files.screens) {
-            auto sub = OutputDir::prepare(files.out->file(o.room->screens[i].name));
+            auto sub = OutputDir::prepare(path + "/" + o.room->screens[i].name);
             if (!sub) return files.fail_before_run(sub.error().message);
             files.screen_out.push_back(std::move(*sub));
         }
@@ -462,17 +508,20 @@ int run_application(Application& app, const RunOptions& o) {
         xr = std::move(*p);
     }
     AppClient* client_ptr = nullptr;
+    ClusterMaster* master_ptr = nullptr;
     Drawing drawing;
     if (o.render) {
         // A headset's frames are read back only where something keeps them.
-        const bool capture =
-            o.xr ? o.save_eyes || !o.check_expected.empty() || !o.write_expected.empty() : files.out.has_value();
+        const bool capture = o.xr ? o.save_eyes || !o.check_expected.empty() || !o.write_expected.empty()
+                                  : files.out.has_value() || !files.screen_out.empty();
         auto d = open_display(
             o, name, window, capture, context.scene(),
-            [&client_ptr](runtime::Key k) {
-                if (client_ptr) client_ptr->on_key(k);
+            // A cluster's keys are the master's, acting on every rank at the next frame.
+            [&client_ptr, &master_ptr, worker](runtime::Key k) {
+                if (master_ptr) master_ptr->key(k);
+                else if (client_ptr && !worker) client_ptr->on_key(k);
             },
-            xr.get(), node_screens(o, -1));
+            xr.get(), node_screens(o, node));
         if (!d) return files.fail_before_run(d.error().message);
         drawing = std::move(*d);
     }
@@ -513,12 +562,26 @@ int run_application(Application& app, const RunOptions& o) {
                       {}};
     if (o.room) {
         for (const DisplayScreen& s : o.room->screens) setup.screen_widths_px.push_back(s.size.width);
-        setup.screens = node_screens(o, -1);
+        setup.screens = node_screens(o, node);
         setup.screen_out = files.screen_out;
     }
     AppClient client(std::move(setup));
     client_ptr = &client;
+    std::unique_ptr<ClusterMaster> master;
+    if (cluster) {
+        client.share_inputs([c = cluster.get()] { c->barrier(); });
+        if (!worker) master = std::make_unique<ClusterMaster>(client, *cluster, *devices->hub, loop.origin());
+        master_ptr = master.get();
+    }
 
+    // Every rank is ready, or none starts.
+    if (cluster && cluster->size() > 1) {
+        if (!cluster->all(true)) {
+            files.abandon_out();
+            return fail(cluster->where() + ": another rank could not start (its reason is above); ending");
+        }
+        files.cluster_started = true;
+    }
     // Everything before the first frame has passed: the run starts.
     if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s)
         return files.fail_before_run(s.error().message);
@@ -530,12 +593,28 @@ int run_application(Application& app, const RunOptions& o) {
     // close (a recording is complete as far as it went), the output folder is taken back.
     runtime::LoopEnd end = runtime::LoopEnd::client;
     std::optional<std::string> thrown;
+    LoopCounts counts;
     try {
-        end = loop.run(client, [] { return stop_requested() != 0; });
+        if (worker) counts = run_worker(client, *cluster, *devices->mirror);
+        else
+            end = loop.run(master ? static_cast<runtime::FrameClient&>(*master) : client,
+                           [] { return stop_requested() != 0; });
     } catch (const std::exception& e) {
         thrown = e.what();
     }
     client_ptr = nullptr;
+    master_ptr = nullptr;
+    if (!worker)
+        counts = {loop.frames(),
+                  loop.fixed_steps(),
+                  loop.dropped_steps(),
+                  loop.late_frames(),
+                  loop.dropped_slots(),
+                  loop.last_display_time(),
+                  end == runtime::LoopEnd::stopped ? stop_requested() : 0};
+    if (thrown && cluster && cluster->size() > 1)
+        cluster->abort(name + ": an exception at frame " + std::to_string(counts.frames) + ": " + *thrown);
+    if (master) master->end(counts);
     // A headset's session ends as the specification orders, whatever ended the run.
     const Status xr_closed = xr ? xr->close() : Status{};
     if (thrown) {
@@ -544,8 +623,8 @@ int run_application(Application& app, const RunOptions& o) {
         return fail(name + ": an exception at frame " + std::to_string(loop.frames()) + ": " + *thrown +
                     (closed ? "" : "; " + closed.error().message));
     }
-    const int stop_signal = end == runtime::LoopEnd::stopped ? stop_requested() : 0;
-    if (stop_signal) {
+    const int stop_signal = counts.stop_signal;
+    if (stop_signal && !worker) {
         client.stopped(loop.frames());
         const std::string of = frames > 0 ? " of " + std::to_string(frames) : "";
         std::fprintf(
@@ -562,7 +641,8 @@ int run_application(Application& app, const RunOptions& o) {
         files.abandon_out();
         return fail(xr_closed.error().message);
     }
-    return finish_run(o, name, loop, client, clocks, drawing.display.get(), xr.get(), files, stop_signal);
+    return finish_run(o, name, counts, client, clocks, drawing.display.get(), xr.get(), files, stop_signal,
+                      master.get());
 }
 
 }  // namespace vergence::application

@@ -58,6 +58,14 @@ std::optional<std::string> hid_spec(const std::string& s) {
     return std::nullopt;
 }
 
+// The proxies the application reads by role. A headset's right controller is the hand that
+// points and the controller that binds.
+void add_role_proxies(RunDevices& dd, bool xr) {
+    dd.head = &dd.hub->proxy({"", "", "head"});
+    dd.controller = &dd.hub->proxy({"", "", xr ? "right-controller" : "controller"});
+    dd.hand = &dd.hub->proxy({"", "", xr ? "right" : "hand"});
+}
+
 }  // namespace
 
 Status check_session_folder(const std::string& spec, const std::string& dir) {
@@ -284,10 +292,15 @@ Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virt
         }
     }
     dd.hub->add_source(std::move(sim));
-    dd.head = &dd.hub->proxy({"", "", "head"});
-    // A headset's right controller is the hand that points and the controller that binds.
-    dd.controller = &dd.hub->proxy({"", "", o.xr ? "right-controller" : "controller"});
-    dd.hand = &dd.hub->proxy({"", "", o.xr ? "right" : "hand"});
+    add_role_proxies(dd, o.xr);
+    return dd;
+}
+
+Result<RunDevices> make_mirror_devices(Clock& clock) {
+    RunDevices dd;
+    dd.hub = std::make_unique<devices::DeviceHub>(clock, devices::DeviceHub::Mode::pumped);
+    dd.mirror = &devices::mirror::add_mirror(*dd.hub);
+    add_role_proxies(dd, false);
     return dd;
 }
 

@@ -15,6 +15,7 @@
 #include "base/clock.h"
 #include "devices/can/can_device.h"
 #include "devices/hub.h"
+#include "devices/mirror/hub_mirror.h"
 #include "devices/record/recorder.h"
 #include "devices/replay/replay_source.h"
 #include "sims/devices/simulated_source.h"
@@ -34,6 +35,7 @@ struct RunDevices {
     std::vector<devices::can::OutputMapping> can_outputs;
     std::string can_role;
     std::unique_ptr<XrInputs> xr_inputs;  // --xr: the headset's head, hands and controllers
+    devices::mirror::MirrorSource* mirror = nullptr;  // a cluster worker's: the master's devices, owned by the hub
 };
 
 inline constexpr double kTrackerRateHz = 1000.0;
@@ -62,6 +64,10 @@ Status check_session_folder(const std::string& spec, const std::string& dir);
 // The recorder is not among them: it is made when the recording starts (SessionFolder).
 Result<RunDevices> make_run_devices(const RunOptions& o, Clock& clock, bool virtual_clock, Time epoch,
                                     const ViewerRest& rest);
+
+// A cluster worker's devices: a pumped hub that mirrors the master's (devices/mirror), with
+// the proxies make_run_devices makes.
+Result<RunDevices> make_mirror_devices(Clock& clock);
 
 // The files a recording keeps of a CAN description: its DBC, and the description as
 // kSessionCanDevice with "dbc" naming the copy, so the session replays wherever it goes.

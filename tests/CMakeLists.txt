@@ -47,6 +47,7 @@ vergence_test(unit_sims_devices
   LIBS vergence_sims_devices)
 vergence_test(unit_sims_scenes SOURCES unit/sims/scenes/demo_scenes_test.cpp LIBS vergence_sims_scenes)
 vergence_test(unit_application SOURCES unit/application/net_devices_test.cpp unit/application/display_file_test.cpp
+  unit/application/cluster_frame_test.cpp
   LIBS vergence_application)
 vergence_test(unit_devices
   SOURCES unit/devices/spsc_ring_test.cpp unit/devices/pose_history_test.cpp unit/devices/hub_test.cpp
@@ -71,6 +72,12 @@ vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp i
 # Multi-screen displays on one machine (--display): folders per screen, the seam of two walls.
 vergence_test(integration_display SOURCES integration/display_test.cpp
   LIBS vergence_application nlohmann_json::nlohmann_json LABELS render)
+# Clusters under Open MPI's mpirun on this machine (--oversubscribe): frames against the one-machine
+# path for 1, 2 and 4 ranks, failures, a cluster's recording.
+find_program(VERGENCE_MPIRUN mpirun REQUIRED)
+vergence_test(integration_cluster SOURCES integration/cluster_test.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS cluster)
+target_compile_definitions(integration_cluster PRIVATE VERGENCE_MPIRUN="${VERGENCE_MPIRUN}")
 vergence_test(integration_cli
   SOURCES integration/cli_test.cpp integration/rig_cli_test.cpp integration/demo_cli_test.cpp
           integration/hid_decode_cli_test.cpp integration/can_decode_cli_test.cpp

@@ -125,3 +125,8 @@ vergence_fuzz(fuzz_hub_delta
   SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_hub_delta.cpp ${PROJECT_SOURCE_DIR}/devices/mirror/hub_delta.cpp
   CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_hub_delta
   MAX_LEN 16384)
+vergence_fuzz(fuzz_cluster_frame
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_cluster_frame.cpp ${PROJECT_SOURCE_DIR}/application/cluster_frame.cpp
+          ${PROJECT_SOURCE_DIR}/devices/mirror/hub_delta.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/tests/fuzz/seeds_cluster_frame
+  MAX_LEN 16384)

@@ -1,0 +1,63 @@
+// A cluster run (--cluster under mpirun; docs/ARCHITECTURE.md "Clusters"): rank 0, the master,
+// alone opens devices, reads recordings and owns the clock; each frame it sends every rank the
+// frame's inputs (ClusterFrame: the frame's timing, the fixed steps to run, the keys and mouse
+// of its window, and what its device hub did, devices/mirror/hub_mirror.h), and every rank runs
+// the same update from them: its hub mirrors the master's, its application steps the same
+// steps, so the scene is the same on every node without being sent. Each rank draws its own
+// screens; a barrier before presenting keeps the walls on one frame.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "application/cluster_frame.h"
+
+namespace vergence::runtime::cluster {
+class Cluster;
+}  // namespace vergence::runtime::cluster
+namespace vergence::devices {
+class DeviceHub;
+}  // namespace vergence::devices
+
+namespace vergence::application {
+
+class AppClient;
+
+// The master's side of each frame, around the run's own client: when the slot opens it applies
+// the keys typed since the last frame and drains the devices; each fixed step is noted; before
+// the frame is drawn its inputs go to every rank. The master's mouse and keys reach its own
+// client the way they reach the others', so every rank updates alike.
+class ClusterMaster final : public runtime::FrameClient {
+public:
+    ClusterMaster(AppClient& client, runtime::cluster::Cluster& cluster, devices::DeviceHub& hub, Time epoch);
+    ~ClusterMaster() override;
+
+    void begin_frame(const runtime::FrameTiming& timing) override;
+    void fixed_update(std::int64_t step, Time t, double dt_s) override;
+    void frame(const runtime::FrameTiming& timing) override;
+    bool running() const override;
+
+    // A key typed in the master's window: it acts at the next frame, on every rank.
+    void key(runtime::Key k) { typed_.push_back(k); }
+    // The run is over: every rank is told, with the loop's counts (the hub may close after).
+    void end(const LoopCounts& counts);
+    // The last frame message's size, and the largest (bytes).
+    std::size_t last_bytes() const { return last_bytes_; }
+    std::size_t max_bytes() const { return max_bytes_; }
+
+private:
+    AppClient& client_;
+    runtime::cluster::Cluster& cluster_;
+    std::unique_ptr<devices::mirror::HubRecorder> recorder_;
+    ClusterFrame next_;
+    std::vector<runtime::Key> typed_;
+    std::vector<std::uint8_t> bytes_;
+    std::size_t last_bytes_ = 0, max_bytes_ = 0;
+};
+
+// A worker's run: the master's frames as they come, each updated and drawn as the master's
+// was, until the end; the counts the master sent. A malformed frame ends the job.
+LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror);
+
+}  // namespace vergence::application
