@@ -97,12 +97,18 @@ void MultiScreenDisplay::compose() {
     }
 }
 
-void MultiScreenDisplay::finish() { glFinish(); }
-
+// Headless, the composed frame; in a window, its back buffer (a quad-buffer window's left).
 const Image* MultiScreenDisplay::frame_image(std::size_t screen) {
     if (!capture_) return nullptr;
     Screen& s = *screens_.at(screen);
-    read_pixels(s.frame->framebuffer(), s.frame->size(), s.image, GL_COLOR_ATTACHMENT0);
+    if (!windows_) {
+        read_pixels(s.frame->framebuffer(), s.frame->size(), s.image, GL_COLOR_ATTACHMENT0);
+        return &s.image;
+    }
+    contexts_[screen]->make_current();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    read_pixels(0, contexts_[screen]->framebuffer_extent(), s.image, s.right ? GL_BACK_LEFT : GL_BACK);
+    contexts_.front()->make_current();
     return &s.image;
 }
 
@@ -111,9 +117,11 @@ const Image& MultiScreenDisplay::view_image(std::size_t i) {
     return screens_[screen]->output.view_image(view);
 }
 
-// Each window copies its screen's finished frame (a texture of the first context, shared)
-// into its back buffer, scaled to the window's framebuffer; then every window swaps.
-void MultiScreenDisplay::present() {
+// Once the frame has finished in the first context, each window copies its screen's frame (a
+// texture of that context, shared) into its back buffer, scaled to the window's framebuffer,
+// and finishes too: what a window shows is then what frame_image reads back from it.
+void MultiScreenDisplay::finish() {
+    glFinish();
     if (!windows_) return;
     auto copy = [](GLuint& fbo, const RenderTarget& from, GLenum draw_buffer, stereo::Extent to) {
         if (!fbo) {
@@ -138,9 +146,15 @@ void MultiScreenDisplay::present() {
         } else {
             copy(s.window_fbo, *s.frame, GL_BACK, to);
         }
+        glFinish();
     }
-    for (auto& c : contexts_) c->swap_buffers();
     contexts_.front()->make_current();
+}
+
+// Every window swaps, one after the other.
+void MultiScreenDisplay::present() {
+    if (!windows_) return;
+    for (auto& c : contexts_) c->swap_buffers();
 }
 
 stereo::Extent MultiScreenDisplay::output_extent(std::size_t screen) const {

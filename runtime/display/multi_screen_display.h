@@ -4,8 +4,8 @@
 // (ViewRequest::screens). Headless, each screen's frame is composed into its own offscreen
 // image; in windows, each screen has a window of its own (its position, monitor, fullscreen),
 // sharing the first window's objects: the frame is composed offscreen in the first window's
-// context and copied into each window's back buffer (both back buffers for quad-buffer), and
-// present swaps every window, one after the other, after the frame has finished.
+// context and, once finished, copied into each window's back buffer (both back buffers for
+// quad-buffer), where a capture reads it back; present swaps every window, one after another.
 #pragma once
 
 #include <array>

@@ -54,7 +54,8 @@ set_tests_properties(hello_replay PROPERTIES FIXTURES_REQUIRED hello_built LABEL
 add_executable(integration_hello ${PROJECT_SOURCE_DIR}/tests/integration/hello_app_test.cpp)
 target_link_libraries(integration_hello PRIVATE vergence_runtime nlohmann_json::nlohmann_json vergence_test_support
                       GTest::gtest_main vergence_warnings)
-target_compile_definitions(integration_hello PRIVATE HELLO_BIN="${hello_build}/hello")
+target_compile_definitions(integration_hello PRIVATE HELLO_BIN="${hello_build}/hello"
+                           VERGENCE_MPIRUN="${VERGENCE_MPIRUN}")
 add_dependencies(integration_hello vergence)
 gtest_discover_tests(integration_hello DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS install FIXTURES_REQUIRED hello_built)

@@ -178,5 +178,40 @@ TEST(HelloApp, ItsOwnFlagIsCheckedRecordedAndReplayed) {
     EXPECT_NE(plain[44], recorded[44]);
 }
 
+// The same program on a wall of two screens (the desk's screen cut in halves, one per node),
+// on one machine and as a cluster of two ranks under mpirun: each half's frames are the same
+// both ways, and both ranks' scripted drag turned the cube alike.
+TEST(HelloApp, RunsOnAWallOfTwoScreensOnOneMachineAndOnACluster) {
+    const std::string dir = scratch_dir("hello_wall");
+    const std::string wall = dir + "/wall.json";
+    std::ofstream(wall) << R"({"screens": [
+        {"name": "left", "lower_left": [-0.3, -0.17, 0], "lower_right": [0, -0.17, 0], "upper_left": [-0.3, 0.17, 0],
+         "size": [60, 68], "mode": "anaglyph", "node": 0},
+        {"name": "right", "lower_left": [0, -0.17, 0], "lower_right": [0.3, -0.17, 0], "upper_left": [0, 0.17, 0],
+         "size": [60, 68], "mode": "anaglyph", "node": 1}], "head": [0, 0, 0.65]})";
+    const std::vector<std::string> args = {"--display",    wall,
+                                           "--hand",       "sim:" + example("tests/hand.tum"),
+                                           "--controller", "sim:" + example("tests/buttons.txt"),
+                                           "--frames",     "120",
+                                           "--headless"};
+    std::vector<std::string> one = {kHello, "--out", dir + "/one"};
+    one.insert(one.end(), args.begin(), args.end());
+    const auto a = run_process(one);
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    std::vector<std::string> cluster = {VERGENCE_MPIRUN, "--oversubscribe", "-n",    "2",
+                                        kHello,          "--cluster",       "--out", dir + "/cluster"};
+    cluster.insert(cluster.end(), args.begin(), args.end());
+    const auto b = run_process(cluster, {{"OMPI_ALLOW_RUN_AS_ROOT", "1"},
+                                         {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"},
+                                         {"OMPI_MCA_btl_vader_single_copy_mechanism", "none"}});
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    for (const char* screen : {"left", "right"}) {
+        const json x = stats(dir + "/one/" + screen), y = stats(dir + "/cluster/" + screen);
+        EXPECT_EQ(x["frame_hashes"], y["frame_hashes"]) << screen;
+        ASSERT_TRUE(y["interaction"]["moved"].contains("cube place")) << screen << y["interaction"].dump();
+        EXPECT_EQ(x["interaction"], y["interaction"]) << screen;
+    }
+}
+
 }  // namespace
 }  // namespace vergence::test

@@ -22,6 +22,30 @@ using nlohmann::json;
 
 bool have(const char* tool) { return run_process({"sh", "-c", std::string("command -v ") + tool}).exit_code == 0; }
 
+// Frames 0..n-1 of two folders: at most 2 levels in any channel on at most 0.5 % of the
+// pixels (the same llvmpipe rasterizes both, through GLX in a window and EGL headless).
+void expect_same_frames(const std::string& a_dir, const std::string& b_dir, int n) {
+    for (int i = 0; i < n; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame_%05d.png", i);
+        auto a = runtime::read_png(a_dir + name);
+        auto b = runtime::read_png(b_dir + name);
+        ASSERT_TRUE(a && b) << a_dir << name << " or " << b_dir << name;
+        ASSERT_EQ(a->width, b->width);
+        ASSERT_EQ(a->height, b->height);
+        long differing = 0;
+        int worst = 0;
+        for (std::size_t k = 0; k < a->rgba.size(); k += 4)
+            for (int c = 0; c < 3; ++c) {
+                const int d = std::abs(a->rgba[k + c] - b->rgba[k + c]);
+                worst = std::max(worst, d);
+                differing += d > 0 && c == 0;
+            }
+        EXPECT_LE(worst, 2) << b_dir << name;
+        EXPECT_LE(differing, static_cast<long>(a->rgba.size() / 4 / 200)) << b_dir << name;
+    }
+}
+
 class Window : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -69,27 +93,7 @@ TEST_F(Window, ContentsEqualTheHeadlessFramesOfTheSameVirtualTime) {
     const auto w = under_xvfb("\"$VERGENCE\"" + common + " --window --out " + dir + "/window");
     ASSERT_EQ(w.exit_code, 0) << w.out << w.err;
     EXPECT_NE(w.out.find("GLFW window"), std::string::npos) << w.out;
-    // Tolerance: at most 2 levels in any channel on at most 0.5 % of the pixels (the same
-    // llvmpipe rasterizes both, through GLX in the window and EGL headless).
-    for (int i = 0; i < 6; ++i) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/frame_%05d.png", i);
-        auto a = runtime::read_png(dir + "/headless" + name);
-        auto b = runtime::read_png(dir + "/window" + name);
-        ASSERT_TRUE(a && b);
-        ASSERT_EQ(a->width, b->width);
-        ASSERT_EQ(a->height, b->height);
-        long differing = 0;
-        int worst = 0;
-        for (std::size_t k = 0; k < a->rgba.size(); k += 4)
-            for (int c = 0; c < 3; ++c) {
-                const int d = std::abs(a->rgba[k + c] - b->rgba[k + c]);
-                worst = std::max(worst, d);
-                differing += d > 0 && c == 0;
-            }
-        EXPECT_LE(worst, 2) << "frame " << i;
-        EXPECT_LE(differing, static_cast<long>(a->rgba.size() / 4 / 200)) << "frame " << i;
-    }
+    expect_same_frames(dir + "/headless", dir + "/window", 6);
 }
 
 TEST_F(Window, KeysChangeIpdConvergenceAndMode) {
@@ -226,6 +230,45 @@ TEST_F(Window, QuadBufferNeedsAStereoVisual) {
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
     EXPECT_NE(r.err.find("quad-buffer stereo is not available"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("side-by-side"), std::string::npos) << r.err;
+}
+
+// A display file in windows: a window per screen, at the place the file gives it, titled by
+// its screen, each showing (read back from its own back buffer) what the headless path draws
+// of that screen at the same virtual time.
+TEST_F(Window, ADisplayFileOpensAWindowPerScreenAtItsPlace) {
+    const std::string dir = scratch_dir("window_display");
+    const std::string room = dir + "/room.json";
+    std::ofstream(room) << R"({"screens": [
+        {"name": "front", "lower_left": [-1.5, 0, -1.5], "lower_right": [1.5, 0, -1.5], "upper_left": [-1.5, 3, -1.5],
+         "size": [160, 160], "mode": "anaglyph", "position": [10, 20]},
+        {"name": "floor", "lower_left": [-1.5, 0, 1.5], "lower_right": [1.5, 0, 1.5], "upper_left": [-1.5, 0, -1.5],
+         "size": [120, 120], "mode": "side-by-side", "position": [400, 300]}], "head": [0.3, 1.6, 0.2]})";
+    const std::string common = " demo helicopter --display " + room + " --frames 6 --clock virtual";
+    const auto h = run_process({"sh", "-c", "\"$VERGENCE\"" + common + " --headless --out " + dir + "/headless"},
+                               {{"VERGENCE", vergence_binary()}});
+    ASSERT_EQ(h.exit_code, 0) << h.err;
+    // In real time long enough for xdotool to find both windows; then the virtual-time frames.
+    const auto w = under_xvfb(
+        "\"$VERGENCE\" demo helicopter --display " + room + " --window --frames 100 --rate 30 --no-frames --out " +
+        dir +
+        "/live & pid=$!\n"
+        "for s in front floor; do\n"
+        "  wid=$(timeout 30 xdotool search --sync --onlyvisible --name \"Vergence: helicopter: $s\" | head -n 1)\n"
+        "  echo \"$s $(xdotool getwindowgeometry \"$wid\" | tr '\\n' ' ')\"\n"
+        "done\n"
+        "wait $pid || exit 4\n"
+        "\"$VERGENCE\"" +
+        common + " --window --out " + dir + "/window");
+    ASSERT_EQ(w.exit_code, 0) << w.out << w.err;
+    EXPECT_NE(w.out.find("front Window"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("Position: 10,20"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("Geometry: 160x160"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("floor Window"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("Position: 400,300"), std::string::npos) << w.out;
+    EXPECT_NE(w.out.find("Geometry: 240x120"), std::string::npos) << w.out;  // side by side: two eyes wide
+    EXPECT_NE(w.out.find("GLFW window"), std::string::npos) << w.out;
+    for (const char* screen : {"front", "floor"})
+        expect_same_frames(dir + "/headless/" + screen, dir + "/window/" + screen, 6);
 }
 
 }  // namespace
