@@ -105,32 +105,45 @@ Kooima kooima(const glm::dvec3& pa, const glm::dvec3& pb, const glm::dvec3& pc, 
     return k;
 }
 
-TEST(DisplayFile, EachCaveWallsEyesAreKooimasFromTheFilesHead) {
+// Every screen of every example (the desktop monitor, the CAVE's walls, the powerwall's tiles)
+// from the file's head: the rig's eyes are Kooima's, computed here from the corners.
+TEST(DisplayFile, EveryExampleScreensEyesAreKooimasFromTheFilesHead) {
+    for (const char* file : {"desktop.json", "cave.json", "powerwall.json"}) {
+        auto d = load_display_file(example(file));
+        ASSERT_TRUE(d) << d.error().message;
+        const stereo::StereoRig rig = display_rig(*d);
+        ASSERT_EQ(rig.screen_count(), d->screens.size());
+        ASSERT_TRUE(d->head) << file;
+        const glm::dvec3 head = *d->head;
+        // Eyes 63 mm apart along the head's x axis (identity orientation).
+        const glm::dvec3 eyes_at[2] = {head - glm::dvec3(0.0315, 0, 0), head + glm::dvec3(0.0315, 0, 0)};
+        for (std::size_t i = 0; i < d->screens.size(); ++i) {
+            const stereo::Screen& s = d->screens[i].corners;
+            const stereo::EyeViews eyes = rig.eyes(head, glm::dquat(1, 0, 0, 0), i);
+            const stereo::Eye* got[2] = {&eyes.left, &eyes.right};
+            for (int e = 0; e < 2; ++e) {
+                const Kooima k =
+                    kooima(s.lower_left, s.lower_right, s.upper_left, eyes_at[e], rig.near_clip(), rig.far_clip());
+                EXPECT_NEAR(glm::distance(got[e]->position, eyes_at[e]), 0, 1e-15);
+                EXPECT_TRUE(got[e]->valid);
+                for (int c = 0; c < 4; ++c)
+                    for (int r = 0; r < 4; ++r) {
+                        EXPECT_NEAR(got[e]->projection[c][r], k.projection[c][r], 1e-12)
+                            << file << " " << d->screens[i].name << " eye " << e << " projection [" << c << "][" << r
+                            << "]";
+                        EXPECT_NEAR(got[e]->view[c][r], k.view[c][r], 1e-12)
+                            << file << " " << d->screens[i].name << " eye " << e << " view [" << c << "][" << r << "]";
+                    }
+            }
+        }
+    }
+}
+
+TEST(DisplayFile, TheCaveFrontWallByHand) {
     auto d = load_display_file(example("cave.json"));
     ASSERT_TRUE(d) << d.error().message;
     const stereo::StereoRig rig = display_rig(*d);
-    ASSERT_EQ(rig.screen_count(), 4u);
     const glm::dvec3 head = *d->head;
-    // Eyes 63 mm apart along the head's x axis (identity orientation).
-    const glm::dvec3 eyes_at[2] = {head - glm::dvec3(0.0315, 0, 0), head + glm::dvec3(0.0315, 0, 0)};
-    for (std::size_t i = 0; i < 4; ++i) {
-        const stereo::Screen& s = d->screens[i].corners;
-        const stereo::EyeViews eyes = rig.eyes(head, glm::dquat(1, 0, 0, 0), i);
-        const stereo::Eye* got[2] = {&eyes.left, &eyes.right};
-        for (int e = 0; e < 2; ++e) {
-            const Kooima k =
-                kooima(s.lower_left, s.lower_right, s.upper_left, eyes_at[e], rig.near_clip(), rig.far_clip());
-            EXPECT_NEAR(glm::distance(got[e]->position, eyes_at[e]), 0, 1e-15);
-            EXPECT_TRUE(got[e]->valid);
-            for (int c = 0; c < 4; ++c)
-                for (int r = 0; r < 4; ++r) {
-                    EXPECT_NEAR(got[e]->projection[c][r], k.projection[c][r], 1e-12)
-                        << d->screens[i].name << " eye " << e << " projection [" << c << "][" << r << "]";
-                    EXPECT_NEAR(got[e]->view[c][r], k.view[c][r], 1e-12)
-                        << d->screens[i].name << " eye " << e << " view [" << c << "][" << r << "]";
-                }
-        }
-    }
     // One number by hand: the front wall from the left eye, 1.5 m away, near 0.05 m: the
     // window's left edge is (-1.5 + 0.0315) 0.05 / 1.5.
     const stereo::EyeViews front = rig.eyes(head, glm::dquat(1, 0, 0, 0), 0);
