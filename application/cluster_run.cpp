@@ -1,6 +1,9 @@
 #include "application/cluster_run.h"
 
 #include <algorithm>
+#include <chrono>
+
+#include <nlohmann/json.hpp>
 
 #include "application/app_client.h"
 #include "devices/hub.h"
@@ -8,8 +11,35 @@
 
 namespace vergence::application {
 
-ClusterMaster::ClusterMaster(AppClient& client, runtime::cluster::Cluster& cluster, devices::DeviceHub& hub, Time epoch)
-    : client_(client), cluster_(cluster), recorder_(std::make_unique<devices::mirror::HubRecorder>(hub)) {
+namespace {
+
+// The broadcast, timed on the steady clock, its cost a new frame's.
+void timed_broadcast(runtime::cluster::Cluster& cluster, std::vector<std::uint8_t>& bytes, ClusterCosts& costs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    cluster.broadcast(bytes);
+    ClusterFrameCost c;
+    c.broadcast_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    c.bytes = bytes.size();
+    costs.frames.push_back(c);
+}
+
+}  // namespace
+
+std::string ClusterCosts::json(int rank, int ranks) const {
+    nlohmann::json j;
+    j["rank"] = rank;
+    j["ranks"] = ranks;
+    nlohmann::json per = nlohmann::json::array();
+    for (const ClusterFrameCost& c : frames)
+        per.push_back({{"broadcast_ms", c.broadcast_ms}, {"barrier_ms", c.barrier_ms}, {"bytes", c.bytes}});
+    j["per_frame"] = std::move(per);
+    return j.dump();
+}
+
+ClusterMaster::ClusterMaster(AppClient& client, runtime::cluster::Cluster& cluster, devices::DeviceHub& hub, Time epoch,
+                             ClusterCosts& costs)
+    : client_(client), cluster_(cluster), recorder_(std::make_unique<devices::mirror::HubRecorder>(hub)),
+      costs_(costs) {
     next_.epoch = epoch;
 }
 
@@ -37,7 +67,7 @@ void ClusterMaster::frame(const runtime::FrameTiming& timing) {
     bytes_ = encode_cluster_frame(next_);
     last_bytes_ = bytes_.size();
     max_bytes_ = std::max(max_bytes_, last_bytes_);
-    cluster_.broadcast(bytes_);
+    timed_broadcast(cluster_, bytes_, costs_);
     client_.frame(timing);
 }
 
@@ -52,13 +82,17 @@ void ClusterMaster::end(const LoopCounts& counts) {
     cluster_.broadcast(bytes_);
 }
 
-LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror) {
+LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
+                      ClusterCosts& costs) {
     std::vector<std::uint8_t> bytes;
     for (;;) {
-        cluster.broadcast(bytes);
+        timed_broadcast(cluster, bytes, costs);
         auto f = decode_cluster_frame(bytes);
         if (!f) cluster.abort(f.error().message);
-        if (f->end) return f->counts;
+        if (f->end) {
+            costs.frames.pop_back();  // the end is no frame
+            return f->counts;
+        }
         client.set_epoch(f->epoch);
         for (runtime::Key k : f->keys) client.on_key(k);
         client.set_mouse(f->mouse);

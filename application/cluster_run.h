@@ -24,13 +24,26 @@ namespace vergence::application {
 
 class AppClient;
 
+// What each frame of a cluster run cost this rank: the frame's broadcast (the master sending,
+// a worker waiting for it and receiving), the swap barrier, and the message's bytes.
+struct ClusterFrameCost {
+    double broadcast_ms = 0, barrier_ms = 0;
+    std::size_t bytes = 0;
+};
+struct ClusterCosts {
+    std::vector<ClusterFrameCost> frames;
+    // stats.json's "cluster" object, as JSON text: this rank, the job's size, each frame's costs.
+    std::string json(int rank, int ranks) const;
+};
+
 // The master's side of each frame, around the run's own client: when the slot opens it applies
 // the keys typed since the last frame and drains the devices; each fixed step is noted; before
 // the frame is drawn its inputs go to every rank. The master's mouse and keys reach its own
 // client the way they reach the others', so every rank updates alike.
 class ClusterMaster final : public runtime::FrameClient {
 public:
-    ClusterMaster(AppClient& client, runtime::cluster::Cluster& cluster, devices::DeviceHub& hub, Time epoch);
+    ClusterMaster(AppClient& client, runtime::cluster::Cluster& cluster, devices::DeviceHub& hub, Time epoch,
+                  ClusterCosts& costs);
     ~ClusterMaster() override;
 
     void begin_frame(const runtime::FrameTiming& timing) override;
@@ -52,12 +65,14 @@ private:
     std::unique_ptr<devices::mirror::HubRecorder> recorder_;
     ClusterFrame next_;
     std::vector<runtime::Key> typed_;
+    ClusterCosts& costs_;
     std::vector<std::uint8_t> bytes_;
     std::size_t last_bytes_ = 0, max_bytes_ = 0;
 };
 
 // A worker's run: the master's frames as they come, each updated and drawn as the master's
 // was, until the end; the counts the master sent. A malformed frame ends the job.
-LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror);
+LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
+                      ClusterCosts& costs);
 
 }  // namespace vergence::application

@@ -5,6 +5,7 @@
 // the audio, the expected outputs, the summary, a replay's check).
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -318,7 +319,7 @@ Status close_devices(RunDevices& devices, const runtime::FrameLoop& loop) {
 // here on a failure takes back the output folder; a recording is complete and stays.
 int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& loop, AppClient& client,
                const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr, RunFiles& files,
-               int stop_signal, const ClusterMaster* master) {
+               int stop_signal, const ClusterMaster* master, std::optional<std::string> cluster_costs) {
     const std::optional<OutputDir>& out = files.out;
     std::vector<FrameOutput>& expected = files.expected;
     auto fail_after_run = [&](const std::string& message) {
@@ -354,6 +355,7 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
     ri.moved = client.moved();
     if (stop_signal) ri.stopped_by = stop_signal_name(stop_signal);
     if (xr) ri.xr = xr->stats_json();
+    ri.cluster = std::move(cluster_costs);
     if (out && files.screen_out.empty())
         if (auto s = write_stats_json(out->file("stats.json"), ri, client.records()); !s)
             return fail_after_run(s.error().message);
@@ -568,9 +570,18 @@ int run_application(Application& app, const RunOptions& o) {
     AppClient client(std::move(setup));
     client_ptr = &client;
     std::unique_ptr<ClusterMaster> master;
+    ClusterCosts cluster_costs;
     if (cluster) {
-        client.share_inputs([c = cluster.get()] { c->barrier(); });
-        if (!worker) master = std::make_unique<ClusterMaster>(client, *cluster, *devices->hub, loop.origin());
+        // The swap barrier, timed: its cost is the frame's whose broadcast came last.
+        client.share_inputs([c = cluster.get(), &cluster_costs] {
+            const auto t0 = std::chrono::steady_clock::now();
+            c->barrier();
+            if (!cluster_costs.frames.empty())
+                cluster_costs.frames.back().barrier_ms =
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        });
+        if (!worker)
+            master = std::make_unique<ClusterMaster>(client, *cluster, *devices->hub, loop.origin(), cluster_costs);
         master_ptr = master.get();
     }
 
@@ -595,7 +606,7 @@ int run_application(Application& app, const RunOptions& o) {
     std::optional<std::string> thrown;
     LoopCounts counts;
     try {
-        if (worker) counts = run_worker(client, *cluster, *devices->mirror);
+        if (worker) counts = run_worker(client, *cluster, *devices->mirror, cluster_costs);
         else
             end = loop.run(master ? static_cast<runtime::FrameClient&>(*master) : client,
                            [] { return stop_requested() != 0; });
@@ -642,7 +653,7 @@ int run_application(Application& app, const RunOptions& o) {
         return fail(xr_closed.error().message);
     }
     return finish_run(o, name, counts, client, clocks, drawing.display.get(), xr.get(), files, stop_signal,
-                      master.get());
+                      master.get(), cluster ? std::optional(cluster_costs.json(cluster->rank(), cluster->size())) : std::nullopt);
 }
 
 }  // namespace vergence::application

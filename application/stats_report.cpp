@@ -131,6 +131,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
         j["interaction"] = {{"events", events}, {"moved", moved}};
     }
     if (info.xr) j["xr"] = json::parse(*info.xr);
+    if (info.cluster) j["cluster"] = json::parse(*info.cluster);
 
     const std::string text = j.dump(1);
     const std::size_t at = text.find(json(marker).dump());

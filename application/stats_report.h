@@ -36,6 +36,7 @@ struct RunInfo {
     std::vector<PickEventRecord> pick_events;  // what the pick behaviours did
     std::vector<MovedNode> moved;  // and where they left what they moved
     std::optional<std::string> xr;  // a headset's run: stats.json's "xr" object, as JSON text
+    std::optional<std::string> cluster;  // a cluster's rank: stats.json's "cluster" object, as JSON text
     std::string screen;  // a display file's screen: the one this stats.json is for
     std::vector<std::string> screen_dirs;  // a display file's run: each drawn screen's folder
 };

@@ -28,3 +28,8 @@ add_dependencies(xr_bench vergence vergence_xr_test_runtime)
 # After the net peers library (tests/CMakeLists.txt adds this folder last).
 add_executable(net_bench net_bench.cpp)
 target_link_libraries(net_bench PRIVATE vergence_application vergence_devices vergence_net_peers vergence_warnings)
+add_executable(cluster_bench cluster_bench.cpp)
+target_link_libraries(cluster_bench PRIVATE vergence_application vergence_test_support nlohmann_json::nlohmann_json
+                      vergence_warnings)
+target_compile_definitions(cluster_bench PRIVATE VERGENCE_MPIRUN="${VERGENCE_MPIRUN}")
+add_dependencies(cluster_bench vergence)

@@ -31,12 +31,6 @@ json read_json(const std::string& path) {
     return json::parse(in);
 }
 
-// Open MPI refuses root unless told; CI runs as root. Shared memory without the single-copy
-// mechanism, which containers often forbid (ptrace).
-const std::map<std::string, std::string> kMpiEnv = {{"OMPI_ALLOW_RUN_AS_ROOT", "1"},
-                                                    {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"},
-                                                    {"OMPI_MCA_btl_vader_single_copy_mechanism", "none"}};
-
 std::vector<std::string> mpirun(int ranks, std::vector<std::string> args) {
     std::vector<std::string> argv = {VERGENCE_MPIRUN, "--oversubscribe", "-n", std::to_string(ranks),
                                      vergence_binary()};
@@ -137,7 +131,7 @@ TEST_P(ClusterRanks, EveryScreenDrawsTheOneMachineFramesWithTheSameUpdate) {
                                           a.push_back("--cluster");
                                           return a;
                                       }()),
-                               kMpiEnv);
+                               mpirun_env());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("cluster: " + std::to_string(n) + " ranks"), std::string::npos) << r.out;
     for (const char* screen : kTiles) {
@@ -178,7 +172,7 @@ TEST(Cluster, ARankKilledMidRunEndsTheWholeJobNamingTheRank) {
     const std::string dir = scratch_dir("cluster_kill");
     BackgroundProcess job(mpirun(2, {"demo", "helicopter", "--display", tiled_wall(dir, 2), "--cluster", "--frames",
                                      "1000000", "--headless", "--out", dir + "/out"}),
-                          kMpiEnv);
+                          mpirun_env());
     ASSERT_TRUE(job.started());
     // Once rank 1 has drawn, it is killed.
     ASSERT_TRUE(wait_until([&] { return std::filesystem::exists(dir + "/out/upper-right/frame_00002.png"); }, 60));
@@ -200,7 +194,7 @@ TEST(Cluster, ARankThatCannotOpenItsOutputEndsTheJobCleanly) {
     std::ofstream(dir + "/out/upper-left") << "a file where rank 1's folder goes\n";
     const auto r = run_process(mpirun(2, {"demo", "helicopter", "--display", tiled_wall(dir, 2), "--cluster",
                                           "--frames", "3", "--headless", "--out", dir + "/out"}),
-                               kMpiEnv);
+                               mpirun_env());
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.err.find("rank 1 of 2"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("upper-left is a file"), std::string::npos) << r.err;
@@ -214,7 +208,7 @@ TEST(Cluster, AFileWhoseNodesAreNotTheJobsRanksIsRefusedOnEveryRank) {
     const std::string dir = scratch_dir("cluster_nodes");
     const auto r = run_process(mpirun(2, {"demo", "helicopter", "--display", tiled_wall(dir, 4), "--cluster",
                                           "--frames", "3", "--headless", "--out", dir + "/out"}),
-                               kMpiEnv);
+                               mpirun_env());
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.err.find("its screens are for 4 node(s)"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("mpirun -n 4"), std::string::npos) << r.err;
@@ -227,7 +221,7 @@ TEST(Cluster, RecordsOnTheMasterAndTheSessionReplaysOnOneMachine) {
     std::vector<std::string> args = {"record", "--out", dir + "/session", "--"};
     for (const std::string& a : pick_run(wall, dir + "/live")) args.push_back(a);
     args.push_back("--cluster");
-    const auto rec = run_process(mpirun(2, args), kMpiEnv);
+    const auto rec = run_process(mpirun(2, args), mpirun_env());
     ASSERT_EQ(rec.exit_code, 0) << rec.err;
     const json session = read_json(dir + "/session/session.json");
     EXPECT_EQ(session["command"].dump().find("--cluster"), std::string::npos) << session["command"];

@@ -201,9 +201,7 @@ TEST(HelloApp, RunsOnAWallOfTwoScreensOnOneMachineAndOnACluster) {
     std::vector<std::string> cluster = {VERGENCE_MPIRUN, "--oversubscribe", "-n",    "2",
                                         kHello,          "--cluster",       "--out", dir + "/cluster"};
     cluster.insert(cluster.end(), args.begin(), args.end());
-    const auto b = run_process(cluster, {{"OMPI_ALLOW_RUN_AS_ROOT", "1"},
-                                         {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"},
-                                         {"OMPI_MCA_btl_vader_single_copy_mechanism", "none"}});
+    const auto b = run_process(cluster, mpirun_env());
     ASSERT_EQ(b.exit_code, 0) << b.err;
     for (const char* screen : {"left", "right"}) {
         const json x = stats(dir + "/one/" + screen), y = stats(dir + "/cluster/" + screen);

@@ -202,6 +202,12 @@ std::vector<std::string> lines(const std::string& s) {
     return out;
 }
 
+std::map<std::string, std::string> mpirun_env() {
+    return {{"OMPI_ALLOW_RUN_AS_ROOT", "1"},
+            {"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1"},
+            {"OMPI_MCA_btl_vader_single_copy_mechanism", "none"}};
+}
+
 std::string file_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream s;

@@ -54,6 +54,11 @@ std::string scratch_dir(const std::string& name);
 // Lines of a string, without empty trailing ones.
 std::vector<std::string> lines(const std::string& s);
 
+// The environment Open MPI's mpirun needs for the tests: root allowed (CI runs as root; these
+// variables are set for the test's mpirun only), shared memory without the single-copy
+// mechanism, which containers often forbid (ptrace).
+std::map<std::string, std::string> mpirun_env();
+
 // A file's bytes (empty when it cannot be read).
 std::string file_text(const std::string& path);
 
