@@ -232,5 +232,30 @@ TEST(Cluster, RecordsOnTheMasterAndTheSessionReplaysOnOneMachine) {
         EXPECT_EQ(screen_run(dir + "/replay", screen).hashes, screen_run(dir + "/live", screen).hashes) << screen;
 }
 
+// Ctrl-C at mpirun (which sends every rank SIGTERM): the master ends as at a normal end and
+// tells the others, so every screen's folder holds the same frames and a stats.json that says
+// what stopped it.
+TEST(Cluster, ASignalEndsEveryRankAsANormalEndWould) {
+    const std::string dir = scratch_dir("cluster_signal");
+    BackgroundProcess job(mpirun(2, {"demo", "helicopter", "--display", tiled_wall(dir, 2), "--cluster", "--frames",
+                                     "1000000", "--headless", "--out", dir + "/out"}),
+                          mpirun_env());
+    ASSERT_TRUE(job.started());
+    ASSERT_TRUE(wait_until([&] { return std::filesystem::exists(dir + "/out/upper-right/frame_00002.png"); }, 60));
+    job.signal(SIGINT);
+    const ProcessResult r = job.wait();
+    json frames;
+    for (const char* screen : kTiles) {
+        const std::string path = dir + "/out/" + screen + "/stats.json";
+        ASSERT_TRUE(std::filesystem::exists(path)) << screen << ": " << r.err;
+        const json s = read_json(path);
+        EXPECT_EQ(s["stopped_by"], "SIGTERM") << screen;
+        if (frames.is_null()) frames = s["frames"];
+        EXPECT_EQ(s["frames"], frames) << screen;
+        EXPECT_EQ(s["frame_hashes"].size(), frames.get<std::size_t>()) << screen;
+    }
+    EXPECT_GE(frames.get<int>(), 3);
+}
+
 }  // namespace
 }  // namespace vergence::test

@@ -13,6 +13,8 @@
 #include <glm/geometric.hpp>
 
 #include "application/display_file.h"
+#include "application/net_devices.h"
+#include "application/run_options.h"
 #include "tests/support/process.h"
 
 namespace vergence::application {
@@ -354,6 +356,34 @@ TEST(DisplayFile, UnreadableFile) {
     auto unreadable = load_display_file(locked);
     ASSERT_FALSE(unreadable);
     EXPECT_EQ(unreadable.error().message, "--display: cannot read " + locked + ": Permission denied");
+}
+
+// What a run takes from the file where no flag says otherwise: the IPD, the tracker transform
+// (for network trackers), a still head at the file's head; the first screen's mode and size
+// for what names one. A typed flag wins.
+TEST(DisplayFile, TheRunTakesTheFilesIpdTrackerTransformAndHead) {
+    auto o = parse_run_words({"--display", example("cave.json")}, "demo", {});
+    ASSERT_TRUE(o) << o.error().message;
+    ASSERT_TRUE(o->room);
+    EXPECT_EQ(o->room->screens.size(), 4u);
+    EXPECT_EQ(o->ipd_mm, 63.0);
+    EXPECT_EQ(o->tracker, "sim:still");
+    EXPECT_EQ(o->mode, stereo::OutputMode::side_by_side);
+    EXPECT_EQ(o->size.width, 1920);
+    // cave.json's tracker room is z-up: -90 degrees about x takes it onto the CAVE's y-up.
+    auto t = parse_tracker_transform(o->tracker_transform);
+    ASSERT_TRUE(t) << o->tracker_transform;
+    EXPECT_NEAR(t->rotation.x, -std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(t->rotation.w, std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(glm::length(t->translation), 0.0, 1e-15);
+
+    auto typed = parse_run_words({"--display", example("cave.json"), "--ipd", "70", "--tracker", "sim:orbit",
+                                  "--tracker-transform", "1,2,3,0,0,0,1"},
+                                 "demo", {});
+    ASSERT_TRUE(typed) << typed.error().message;
+    EXPECT_EQ(typed->ipd_mm, 70.0);
+    EXPECT_EQ(typed->tracker, "sim:orbit");
+    EXPECT_EQ(typed->tracker_transform, "1,2,3,0,0,0,1");
 }
 
 }  // namespace
