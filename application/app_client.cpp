@@ -37,7 +37,8 @@ AppClient::AppClient(ClientSetup setup)
       rig_(ctx_.rig()), display_(setup.display), renderer_(std::move(setup.renderer)), out_(std::move(setup.out)),
       stopwatch_(setup.stopwatch), auto_parallax_(o_.auto_parallax), rest_head_(setup.rest_head),
       screen_widths_px_(std::move(setup.screen_widths_px)), screens_(std::move(setup.screens)),
-      screen_out_(std::move(setup.screen_out)), keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
+      screen_out_(std::move(setup.screen_out)), mouse_screen_(setup.mouse_screen),
+      keep_outputs_(!o_.check_expected.empty() || !o_.write_expected.empty()),
       summary_(out_ ? FrameSummary::kUnbounded : FrameSummary::kDefaultCapacity), audio_(std::move(setup.audio)),
       xr_(setup.xr), progress_(setup.frame_count, !window() && setup.frame_count >= 300 && isatty(STDERR_FILENO)) {
     if (screen_widths_px_.empty()) screen_widths_px_.push_back(o_.size.width);
@@ -62,7 +63,8 @@ void AppClient::fixed_update(std::int64_t step, Time t, double dt) {
     const Duration t0 = thread_cpu_time();
     // Pick behaviours move objects first,
     if (const std::optional<runtime::MouseState> m = shared_inputs_ ? shared_mouse_ : window_mouse()) {
-        const MousePointer mouse{*m, rig_.screen(), centre_eye_, ctx_.output_mode(), pixels_per_radian_};
+        const stereo::OutputMode mode = o_.room ? o_.room->screens.at(mouse_screen_).mode : ctx_.output_mode();
+        const MousePointer mouse{*m, rig_.screen(mouse_screen_), centre_eye_, mode, mouse_pixels_per_radian_};
         ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, &mouse);
     } else {
         ctx_.pointers().update(step, t, ctx_.scene(), ctx_.platform(), *devices_.hand, nullptr);
@@ -170,6 +172,9 @@ void AppClient::update_viewer(const stereo::EyeViews& eyes) {
     viewer.pixels_per_radian =
         screen_widths_px_[0] * std::max(rig_.screen().distance(eyes.centre.position), 1e-3) / rig_.screen().width_m();
     pixels_per_radian_ = viewer.pixels_per_radian;
+    const stereo::Screen& mouse_screen = rig_.screen(mouse_screen_);
+    mouse_pixels_per_radian_ = screen_widths_px_.at(mouse_screen_) *
+                               std::max(mouse_screen.distance(eyes.centre.position), 1e-3) / mouse_screen.width_m();
     ctx_.scene().update_view(viewer);
     if (audio_) audio_->listen(viewer.eye, -glm::normalize(ctx_.platform().orientation * axes[2]), viewer.up);
 }

@@ -71,6 +71,7 @@ struct ClientSetup {
     std::vector<int> screen_widths_px;
     std::vector<std::size_t> screens;
     std::vector<OutputDir> screen_out;
+    std::size_t mouse_screen = 0;  // the rig's screen whose window the mouse is in (a cluster's: the master's first)
 };
 
 class AppClient final : public runtime::FrameClient {
@@ -159,6 +160,8 @@ private:
     std::vector<int> screen_widths_px_;  // per rig screen
     std::vector<std::size_t> screens_;  // the display's screen i is the rig's screens_[i]
     std::vector<OutputDir> screen_out_;  // per display screen (a display file's); else out_
+    std::size_t mouse_screen_;
+    double mouse_pixels_per_radian_ = 1000;  // of the mouse's screen at the centre eye, at the last frame
     std::vector<stereo::EyeViews> room_eyes_;  // this frame's, per rig screen
     std::vector<stereo::EyeViews> drawn_eyes_;  // this frame's, per display screen
     std::vector<runtime::FrameRecord> frame_recs_;  // this frame's, per display screen

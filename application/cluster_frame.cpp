@@ -57,7 +57,7 @@ std::vector<std::uint8_t> encode_cluster_frame(const ClusterFrame& f) {
     std::vector<std::uint8_t> out;
     Writer w(out);
     w.put(kMagic);
-    w.put(static_cast<std::uint8_t>(f.end));
+    w.put(static_cast<std::uint8_t>(f.end ? (f.counts.master_failed ? 2 : 1) : 0));
     if (f.end) {
         for (std::int64_t v : {f.counts.frames, f.counts.fixed_steps, f.counts.dropped_steps, f.counts.late_frames,
                                f.counts.dropped_slots, f.counts.last_display_time, std::int64_t{f.counts.stop_signal}})
@@ -96,8 +96,9 @@ Result<ClusterFrame> decode_cluster_frame(std::span<const std::uint8_t> bytes) {
     if (magic != kMagic) return r.bad("not a Vergence cluster frame (magic)");
     std::uint8_t end = 0;
     if (auto s = r.get(end, "end"); !s) return s.error();
-    if (end > 1) return r.bad("end flag " + std::to_string(end));
-    f.end = end == 1;
+    if (end > 2) return r.bad("end flag " + std::to_string(end));
+    f.end = end != 0;
+    f.counts.master_failed = end == 2;
     if (f.end) {
         std::int64_t signal = 0;
         for (std::int64_t* v : {&f.counts.frames, &f.counts.fixed_steps, &f.counts.dropped_steps, &f.counts.late_frames,

@@ -22,6 +22,7 @@ struct LoopCounts {
     std::int64_t frames = 0, fixed_steps = 0, dropped_steps = 0, late_frames = 0, dropped_slots = 0;
     Time last_display_time = 0;
     int stop_signal = 0;  // the signal that ended the run early (SIGINT, SIGTERM), or 0
+    bool master_failed = false;  // the master's run ended in an error: every rank takes its screens back
 };
 
 // One frame's inputs, as rank 0 sends them; `end` instead: the run is over, with its counts.

@@ -73,25 +73,27 @@ void ClusterMaster::frame(const runtime::FrameTiming& timing) {
 
 bool ClusterMaster::running() const { return client_.running(); }
 
-void ClusterMaster::end(const LoopCounts& counts) {
-    recorder_.reset();  // the hub closes next; the recorder lets go of it first
+void ClusterMaster::end(LoopCounts counts, bool failed) {
+    recorder_.reset();
     ClusterFrame f;
     f.end = true;
+    counts.master_failed = failed;
     f.counts = counts;
     bytes_ = encode_cluster_frame(f);
     cluster_.broadcast(bytes_);
 }
 
-LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
-                      ClusterCosts& costs) {
+void run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
+                ClusterCosts& costs, LoopCounts& counts, const std::function<void(const std::string&)>& fail) {
     std::vector<std::uint8_t> bytes;
     for (;;) {
         timed_broadcast(cluster, bytes, costs);
         auto f = decode_cluster_frame(bytes);
-        if (!f) cluster.abort(f.error().message);
+        if (!f) fail(f.error().message);
         if (f->end) {
             costs.frames.pop_back();  // the end is no frame
-            return f->counts;
+            counts = f->counts;
+            return;
         }
         client.set_epoch(f->epoch);
         for (runtime::Key k : f->keys) client.on_key(k);
@@ -100,7 +102,12 @@ LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, dev
         client.begin_frame(f->timing);
         for (const auto& [step, t] : f->steps) client.fixed_update(step, t, f->step_dt_s);
         client.frame(f->timing);
-        if (client.error()) cluster.abort(client.error()->message);
+        counts.frames = f->timing.index + 1;
+        if (client.error()) fail(client.error()->message);
+        if (mirror.dropped() > 0)
+            fail("frame " + std::to_string(f->timing.index) + ": " + std::to_string(mirror.dropped()) +
+                 " of the master's samples or statuses were for devices this rank's mirror does not know; its "
+                 "frames would not be the master's");
     }
 }
 

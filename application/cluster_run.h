@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "application/cluster_frame.h"
@@ -53,8 +55,10 @@ public:
 
     // A key typed in the master's window: it acts at the next frame, on every rank.
     void key(runtime::Key k) { typed_.push_back(k); }
-    // The run is over: every rank is told, with the loop's counts (the hub may close after).
-    void end(const LoopCounts& counts);
+    // The loop is over: the recorder lets go of the hub, which may close now.
+    void release_hub() { recorder_.reset(); }
+    // The run is over: every rank is told, with the loop's counts, and whether it failed.
+    void end(LoopCounts counts, bool failed);
     // The last frame message's size, and the largest (bytes).
     std::size_t last_bytes() const { return last_bytes_; }
     std::size_t max_bytes() const { return max_bytes_; }
@@ -71,8 +75,10 @@ private:
 };
 
 // A worker's run: the master's frames as they come, each updated and drawn as the master's
-// was, until the end; the counts the master sent. A malformed frame ends the job.
-LoopCounts run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
-                      ClusterCosts& costs);
+// was, until the end; `counts` are the frames run so far, then the master's. A malformed frame,
+// a sample for a device the mirror does not know (this rank would draw other frames) or an
+// error of this rank's ends the job through `fail` (which does not return).
+void run_worker(AppClient& client, runtime::cluster::Cluster& cluster, devices::mirror::MirrorSource& mirror,
+                ClusterCosts& costs, LoopCounts& counts, const std::function<void(const std::string&)>& fail);
 
 }  // namespace vergence::application

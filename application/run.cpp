@@ -107,20 +107,37 @@ struct RunFiles {
         for (const OutputDir& d : screen_out) d.abandon();
         if (out) out->abandon();
     }
-    // The error, once the folders are taken back; the exit status.
-    // A cluster's rank says who it is; until the ranks have agreed to start, the others learn
-    // of the failure at that agreement (every rank then ends as this one does), after it the
-    // job ends.
+    bool in_cluster() const { return cluster && cluster->size() > 1; }
+    // The error, once the folders are taken back; the exit status. A cluster's rank says who
+    // it is. Until the ranks have agreed to start, a failing rank says so at the next agreement
+    // (agree()), where every other rank learns of it and ends too (ended_start()); after that
+    // a failure ends the job (fail_after_start()).
     int fail_before_run(const std::string& message) const {
-        abandon_out();
-        if (cluster && cluster->size() > 1) {
-            if (cluster_started) cluster->abort(message);
+        if (in_cluster()) {
+            if (cluster_started) fail_after_start(message);
             const int status = fail(cluster->where() + ": " + message);
             cluster->all(false);
+            ended_start();
             return status;
         }
+        abandon_out();
         if (session) session->abandon();
         return fail(message);
+    }
+    // Every rank is ready to go on (a cluster's agreement; always, on one machine).
+    bool agree() const { return !in_cluster() || cluster->all(true); }
+    // Another rank could not start: this one takes back what it made, the room's folder last,
+    // once every rank has taken back its own.
+    int ended_start() const {
+        for (const OutputDir& d : screen_out) d.abandon();
+        if (session) session->abandon();
+        cluster->barrier();
+        if (out) out->abandon();
+        return 1;
+    }
+    [[noreturn]] void fail_after_start(const std::string& message) const {
+        abandon_out();
+        cluster->abort(message);
     }
 };
 
@@ -477,13 +494,20 @@ int run_application(Application& app, const RunOptions& o) {
     // Output folder: always headless, only with --out in a window.
     // A display file's screens: each in its own folder, OUT/<screen>/, a cluster's ranks each
     // making their own screens' (the master the room's folder too).
-    if (!window || !o.out_dir.empty()) {
-        const std::string path = o.out_dir.empty() ? "vergence-out/" + name : o.out_dir;
-        if (!worker) {
-            auto dir = OutputDir::prepare(path);
-            if (!dir) return files.fail_before_run(dir.error().message);
-            files.out = std::move(*dir);
-        }
+    // On a cluster the master makes the room's folder before the others make theirs in it.
+    const bool out_folder = !window || !o.out_dir.empty();
+    const std::string out_path = o.out_dir.empty() ? "vergence-out/" + name : o.out_dir;
+    if (out_folder && !worker) {
+        auto dir = OutputDir::prepare(out_path);
+        if (!dir) return files.fail_before_run(dir.error().message);
+        files.out = std::move(*dir);
+    }
+    if (!files.agree()) {
+        files.ended_start();
+        return fail(cluster->where() + ": another rank could not start (its reason is above); ending");
+    }
+    if (out_folder) {
+        const std::string& path = out_path;
         files.screens = node_screens(o, node);
         for (std::size_t i : files.screens) {
             auto sub = OutputDir::prepare(path + "/" + o.room->screens[i].name);
@@ -566,6 +590,8 @@ int run_application(Application& app, const RunOptions& o) {
         for (const DisplayScreen& s : o.room->screens) setup.screen_widths_px.push_back(s.size.width);
         setup.screens = node_screens(o, node);
         setup.screen_out = files.screen_out;
+        // The mouse is in the first window of the master's (on one machine, the first screen's).
+        if (cluster) setup.mouse_screen = node_screens(o, 0).front();
     }
     AppClient client(std::move(setup));
     client_ptr = &client;
@@ -586,13 +612,11 @@ int run_application(Application& app, const RunOptions& o) {
     }
 
     // Every rank is ready, or none starts.
-    if (cluster && cluster->size() > 1) {
-        if (!cluster->all(true)) {
-            files.abandon_out();
-            return fail(cluster->where() + ": another rank could not start (its reason is above); ending");
-        }
-        files.cluster_started = true;
+    if (!files.agree()) {
+        files.ended_start();
+        return fail(cluster->where() + ": another rank could not start (its reason is above); ending");
     }
+    files.cluster_started = files.in_cluster();
     // Everything before the first frame has passed: the run starts.
     if (Status s = start_outputs(o, files, *devices, timeline, epoch); !s)
         return files.fail_before_run(s.error().message);
@@ -606,7 +630,9 @@ int run_application(Application& app, const RunOptions& o) {
     std::optional<std::string> thrown;
     LoopCounts counts;
     try {
-        if (worker) counts = run_worker(client, *cluster, *devices->mirror, cluster_costs);
+        if (worker)
+            run_worker(client, *cluster, *devices->mirror, cluster_costs, counts,
+                       [&files](const std::string& m) { files.fail_after_start(m); });
         else
             end = loop.run(master ? static_cast<runtime::FrameClient&>(*master) : client,
                            [] { return stop_requested() != 0; });
@@ -623,19 +649,13 @@ int run_application(Application& app, const RunOptions& o) {
                   loop.dropped_slots(),
                   loop.last_display_time(),
                   end == runtime::LoopEnd::stopped ? stop_requested() : 0};
-    if (thrown && cluster && cluster->size() > 1)
-        cluster->abort(name + ": an exception at frame " + std::to_string(counts.frames) + ": " + *thrown);
-    if (master) master->end(counts);
+    if (thrown && worker)
+        files.fail_after_start(name + ": an exception at frame " + std::to_string(counts.frames) + ": " + *thrown);
+    if (master) master->release_hub();
     // A headset's session ends as the specification orders, whatever ended the run.
     const Status xr_closed = xr ? xr->close() : Status{};
-    if (thrown) {
-        const Status closed = close_devices(*devices, loop);
-        files.abandon_out();
-        return fail(name + ": an exception at frame " + std::to_string(loop.frames()) + ": " + *thrown +
-                    (closed ? "" : "; " + closed.error().message));
-    }
     const int stop_signal = counts.stop_signal;
-    if (stop_signal && !worker) {
+    if (stop_signal && !worker && !thrown) {
         client.stopped(loop.frames());
         const std::string of = frames > 0 ? " of " + std::to_string(frames) : "";
         std::fprintf(
@@ -644,16 +664,31 @@ int run_application(Application& app, const RunOptions& o) {
             program_name(), stop_signal_name(stop_signal), static_cast<long long>(loop.frames()), of.c_str(),
             static_cast<long long>(loop.frames()));
     }
-    if (Status s = close_devices(*devices, loop); !s) {
+    const Status closed = close_devices(*devices, loop);
+    // The master tells every rank how the run ended: a failure here takes back their screens too.
+    if (master) master->end(counts, thrown || client.error() || !closed || !xr_closed);
+    if (worker && counts.master_failed) {
         files.abandon_out();
-        return fail(s.error().message);
+        return fail(cluster->where() +
+                    ": the master's run failed (its reason is above); this rank's screens are "
+                    "taken back");
+    }
+    if (thrown) {
+        files.abandon_out();
+        return fail(name + ": an exception at frame " + std::to_string(loop.frames()) + ": " + *thrown +
+                    (closed ? "" : "; " + closed.error().message));
+    }
+    if (!closed) {
+        files.abandon_out();
+        return fail(closed.error().message);
     }
     if (!xr_closed) {
         files.abandon_out();
         return fail(xr_closed.error().message);
     }
     return finish_run(o, name, counts, client, clocks, drawing.display.get(), xr.get(), files, stop_signal,
-                      master.get(), cluster ? std::optional(cluster_costs.json(cluster->rank(), cluster->size())) : std::nullopt);
+                      master.get(),
+                      cluster ? std::optional(cluster_costs.json(cluster->rank(), cluster->size())) : std::nullopt);
 }
 
 }  // namespace vergence::application

@@ -6,6 +6,7 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <climits>
 #include <cstdio>
 
 namespace vergence::runtime::cluster {
@@ -33,6 +34,7 @@ std::string Cluster::where() const {
 void Cluster::broadcast(std::vector<std::uint8_t>& bytes) {
     std::uint64_t n = bytes.size();
     if (MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD) != MPI_SUCCESS) abort("the frame's broadcast failed");
+    if (n > static_cast<std::uint64_t>(INT_MAX)) abort("a frame's inputs of " + std::to_string(n) + " bytes");
     if (rank_ != 0) bytes.resize(n);
     if (n > 0 && MPI_Bcast(bytes.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD) != MPI_SUCCESS)
         abort("the frame's broadcast failed");

@@ -202,6 +202,17 @@ TEST(Cluster, ARankThatCannotOpenItsOutputEndsTheJobCleanly) {
     // Nothing started: no rank left frames or folders of its own.
     EXPECT_FALSE(std::filesystem::exists(dir + "/out/lower-left"));
     EXPECT_FALSE(std::filesystem::exists(dir + "/out/upper-right"));
+
+    // The same as a recording: the master's new session folder goes too.
+    std::vector<std::string> args = {
+        "record",           "--out",     dir + "/session", "--", "demo",       "helicopter", "--display",
+        tiled_wall(dir, 2), "--cluster", "--frames",       "3",  "--headless", "--out",      dir + "/out"};
+    const auto rec = run_process(mpirun(2, args), mpirun_env());
+    EXPECT_NE(rec.exit_code, 0);
+    EXPECT_NE(rec.err.find("upper-left is a file"), std::string::npos) << rec.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/session"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out/lower-left"));
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/out/upper-left"));  // the user's file stays
 }
 
 TEST(Cluster, AFileWhoseNodesAreNotTheJobsRanksIsRefusedOnEveryRank) {

@@ -60,6 +60,15 @@ TEST(ClusterFrame, AnEndIsTheMagicTheFlagAndSevenLittleEndianCounts) {
     EXPECT_EQ(back->counts.frames, 3);
     EXPECT_EQ(back->counts.last_display_time, 0x0102030405060708);
     EXPECT_EQ(back->counts.stop_signal, 15);
+    EXPECT_FALSE(back->counts.master_failed);
+    // The master's run failed: the flag says so (2), the rest is the same.
+    f.counts.master_failed = true;
+    const std::vector<std::uint8_t> failed = encode_cluster_frame(f);
+    EXPECT_EQ(failed[4], 2);
+    const auto back_failed = decode_cluster_frame(failed);
+    ASSERT_TRUE(back_failed);
+    EXPECT_TRUE(back_failed->counts.master_failed);
+    EXPECT_EQ(back_failed->counts.frames, 3);
 }
 
 TEST(ClusterFrame, EveryFieldComesBack) {
@@ -105,7 +114,7 @@ TEST(ClusterFrame, MalformedMessagesAreRefusedWithTheirOffset) {
         return decode_cluster_frame(b);
     };
     EXPECT_FALSE(with(0, 'X'));  // magic
-    EXPECT_FALSE(with(4, 2));  // end flag
+    EXPECT_FALSE(with(4, 3));  // end flag
     // The fixed step count (the sixth timing field) must be the steps listed.
     const std::size_t steps_field = 5 + 5 * 8;
     const auto r = with(steps_field, 3);
