@@ -7,7 +7,7 @@ vergence_module(runtime
     dynamic/skinning.cpp dynamic/morph.cpp gltf/gltf_model.cpp gltf/gltf_json_check.cpp gltf/gltf_pose.cpp
     gltf/gltf_scene.cpp
     render/egl_context.cpp render/glfw_window.cpp render/gl_program.cpp
-    render/render_target.cpp render/renderer.cpp render/compositor.cpp render/image.cpp
+    render/render_target.cpp render/renderer.cpp render/scene_shader.cpp render/compositor.cpp render/image.cpp
     display/stereo_output.cpp display/headless_display.cpp display/window_display.cpp display/xr_display.cpp
     display/multi_screen_display.cpp cluster/cluster.cpp
     effects/particles.cpp effects/particle_effect.cpp effects/lod.cpp effects/billboard.cpp effects/text.cpp
