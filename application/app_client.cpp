@@ -136,6 +136,7 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
         all.drawn += frame_recs_[i].drawn;
         all.culled += frame_recs_[i].culled;
         all.triangles += frame_recs_[i].triangles;
+        all.draw_calls += frame_recs_[i].draw_calls;
         all.hash = (all.hash ^ frame_recs_[i].hash) * 0x100000001b3ULL;
     }
     summary_.add(all);
@@ -267,16 +268,29 @@ void AppClient::render(const devices::PoseSample& head, std::int64_t index, std:
     const glm::dmat4 tracking_from_world = ctx_.platform().tracking_from_world();
     const std::span<const runtime::View> views =
         display_->views({head.pose.position, head.pose.orientation, drawn_eyes_[0], drawn_eyes_});
-    for (const runtime::View& v : views) {
+    auto camera = [&](const runtime::View& v) {
         runtime::EyeCamera cam;
         cam.view_from_world = v.eye.view * tracking_from_world;
         cam.projection = v.eye.projection;
         cam.eye_world = glm::dvec3(ctx_.platform().world_from_tracking() * glm::dvec4(v.eye.position, 1.0));
-        const auto counts = renderer_->render(ctx_.scene(), items_, cam, *v.target);
+        return cam;
+    };
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        const runtime::View& v = views[i];
+        runtime::DrawCounts counts;
+        // A pair of views in the two layers of one target: both eyes in one pass.
+        if (v.layer == 0 && i + 1 < views.size() && views[i + 1].layer == 1 && views[i + 1].target == v.target) {
+            const runtime::EyeCamera both[2] = {camera(v), camera(views[i + 1])};
+            counts = renderer_->render_stereo(ctx_.scene(), items_, both, *v.target);
+            ++i;
+        } else {
+            counts = renderer_->render(ctx_.scene(), items_, camera(v), *v.target);
+        }
         runtime::FrameRecord& rec = recs.at(v.screen);
         rec.drawn += counts.drawn;
         rec.culled += counts.culled;
         rec.triangles += counts.triangles;
+        rec.draw_calls += counts.draw_calls;
     }
     display_->compose();
     clock.cpu_submitted = thread_cpu_time();

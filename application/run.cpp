@@ -235,6 +235,7 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
         mo.capture = capture;
         mo.title = "Vergence: " + name;
         mo.on_key = std::move(on_key);
+        mo.single_pass = o.single_pass;
         auto m = runtime::MultiScreenDisplay::create(mo);
         if (!m) return m.error();
         d.display = std::move(*m);
@@ -260,11 +261,12 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
         wo.eye_size = o.size;
         wo.mode = o.mode;
         wo.capture = capture;
+        wo.single_pass = o.single_pass;
         auto w = runtime::WindowDisplay::create(wo);
         if (!w) return w.error();
         d.display = std::move(*w);
     } else {
-        auto h = runtime::HeadlessDisplay::create(o.size, o.mode);
+        auto h = runtime::HeadlessDisplay::create(o.size, o.mode, o.single_pass);
         if (!h) return h.error();
         d.display = std::move(*h);
     }
@@ -272,7 +274,7 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
     if (!r) return r.error();
     std::vector<runtime::DrawItem> items;
     scene.collect(items);
-    if (Status prepared = (*r)->prepare(scene, items); !prepared) return prepared.error();
+    if (Status prepared = (*r)->prepare(scene, items, d.display->single_pass()); !prepared) return prepared.error();
     d.renderer = std::move(*r);
     return d;
 }
@@ -350,6 +352,7 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
     ri.tracker = o.tracker;
     ri.clock = clocks.virtual_time ? "virtual" : "steady";
     ri.context = display ? display->description() : "none (--no-render)";
+    ri.stereo_pass = display && display->single_pass() ? "single" : "two";
     ri.output_dir = out ? out->path() : "";
     const stereo::Extent eye = xr ? stereo::Extent{xr->width(), xr->height()} : o.size;
     ri.eye_width = eye.width;

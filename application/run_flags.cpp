@@ -127,6 +127,9 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
     not_xr(d.add_flag("--auto-parallax", o.auto_parallax, "Scale the eye separation to fit the parallax budget"),
            kRuntimeEyes);
     d.add_flag("--save-eyes", o.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
+    d.add_flag("--two-pass", f.two_pass,
+               "Draw each eye in a pass of its own (by default both eyes are drawn in one pass, each object "
+               "instanced twice into a two-layer target, where the OpenGL context can: the same pixels)");
     d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
     not_xr(d.add_flag("--no-render", f.no_render,
                       "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)"),
@@ -176,6 +179,7 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
         o.size = o.room->screens.front().size;
     }
     o.render = !f.no_render;
+    o.single_pass = !f.two_pass;
     o.display = f.headless ? DisplayKind::headless : (f.window ? DisplayKind::window : DisplayKind::automatic);
     if (f.clock == "virtual") o.clock = ClockKind::virtual_clock;
     else if (f.clock == "steady") o.clock = ClockKind::steady;

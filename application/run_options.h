@@ -51,6 +51,7 @@ struct RunOptions {
     bool save_eyes = false;
     bool write_frames = true;
     bool render = true;  // false: no OpenGL; the loop, devices and rig still run
+    bool single_pass = true;  // both eyes in one pass where the GL can (--two-pass: each its own)
     std::string controller;  // sim:SCRIPT, hid, hid:/dev/hidrawN
     std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres); vrpn:, dtrack:
     std::string tracker_transform;  // TX,TY,TZ,QX,QY,QZ,QW: network trackers' space in tracking space
@@ -79,7 +80,7 @@ inline constexpr const char* kSessionCanDevice = "can-device.json";
 // The run's flags as typed, before they are checked.
 struct RunFlags {
     std::string mode = "anaglyph", size, screen, clock;
-    bool headless = false, window = false, no_frames = false, no_render = false;
+    bool headless = false, window = false, no_frames = false, no_render = false, two_pass = false;
     NumericFlags numbers;
     CLI::Option* update_rate = nullptr;
     // The flags a headset makes meaningless, each with the reason --xr refuses it.

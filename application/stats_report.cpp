@@ -51,6 +51,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
     j["tracker"] = info.tracker;
     j["clock"] = info.clock;
     j["context"] = info.context;
+    j["stereo_pass"] = info.stereo_pass;
     j["eye_size"] = {info.eye_width, info.eye_height};
     j["frame_size"] = {info.frame_width, info.frame_height};
     j["display_rate_hz"] = info.display_rate_hz;
@@ -102,7 +103,8 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
                     {"over_budget", f.over_budget},
                     {"drawn", f.drawn},
                     {"culled", f.culled},
-                    {"triangles", f.triangles}};
+                    {"triangles", f.triangles},
+                    {"draw_calls", f.draw_calls}};
     };
     j["over_budget_frames"] = over_budget;
     j["frame_hashes"] = hashes;

@@ -26,6 +26,7 @@ struct MovedNode {
 
 struct RunInfo {
     std::string scene, mode, tracker, clock, context, output_dir;
+    std::string stereo_pass = "two";  // "single": both eyes in one pass, "two": each its own
     int eye_width = 0, eye_height = 0, frame_width = 0, frame_height = 0;
     double display_rate_hz = 0, update_rate_hz = 0;
     double ipd_mm = 0;

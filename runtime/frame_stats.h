@@ -37,6 +37,7 @@ struct FrameRecord {
     bool over_budget = false;
     int drawn = 0, culled = 0;  // shapes drawn and culled, summed over the eyes
     std::int64_t triangles = 0;  // triangles submitted, summed over the eyes
+    int draw_calls = 0;  // draw calls made (single-pass stereo: one for both eyes)
 };
 
 struct Percentiles {

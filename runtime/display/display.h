@@ -34,6 +34,9 @@ struct View {
     stereo::Eye eye;  // position (tracking metres), view, projection, frustum
     RenderTarget* target = nullptr;  // owned by the display, valid until the next views()
     std::size_t screen = 0;  // which of the display's screens (outputs) the view is for
+    // Single-pass stereo: this eye's layer of a layered target (RenderTarget::layered) that the
+    // view after it (layer 1) shares, both drawn in one pass; -1: a target of its own.
+    int layer = -1;
 };
 
 // What a frame's views are made from: the head pose latched at the frame's display time
@@ -52,6 +55,8 @@ public:
 
     // What draws: "EGL surfaceless: llvmpipe ..." or "GLFW window: ..." (stats.json's context).
     virtual std::string description() const = 0;
+    // Whether a frame's two eyes are drawn in one pass (views with layers 0 and 1).
+    virtual bool single_pass() const { return false; }
     // A display that paces the frames itself (OpenXR's xrWaitFrame; paced() true) waits for
     // the next one and gives its predicted display time, or nullopt when no more will come;
     // where the frame loop's clock paces (headless, a window) paced() is false.

@@ -4,10 +4,11 @@
 
 namespace vergence::runtime {
 
-Result<std::unique_ptr<HeadlessDisplay>> HeadlessDisplay::create(stereo::Extent eye_size, stereo::OutputMode mode) {
+Result<std::unique_ptr<HeadlessDisplay>> HeadlessDisplay::create(stereo::Extent eye_size, stereo::OutputMode mode,
+                                                                 bool single_pass) {
     auto context = create_headless_context();
     if (!context) return context.error();
-    auto output = StereoOutput::create(eye_size, mode);
+    auto output = StereoOutput::create(eye_size, mode, single_pass);
     if (!output) return output.error();
     return std::unique_ptr<HeadlessDisplay>(new HeadlessDisplay(std::move(*context), std::move(*output)));
 }

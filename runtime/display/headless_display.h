@@ -14,10 +14,13 @@ namespace vergence::runtime {
 class HeadlessDisplay final : public Display {
 public:
     // `eye_size`: each eye's image; `mode`: the output mode to start with.
-    static Result<std::unique_ptr<HeadlessDisplay>> create(stereo::Extent eye_size, stereo::OutputMode mode);
+    // `single_pass`: both eyes in one pass where the context can (StereoOutput).
+    static Result<std::unique_ptr<HeadlessDisplay>> create(stereo::Extent eye_size, stereo::OutputMode mode,
+                                                           bool single_pass = false);
     ~HeadlessDisplay() override;
 
     std::string description() const override { return context_->description(); }
+    bool single_pass() const override { return output_.single_pass(); }
     void begin_frame(Time) override {}
     void set_output_mode(stereo::OutputMode mode) override { output_.set_mode(mode); }
     std::span<const View> views(const ViewRequest& request) override { return output_.views(request.eyes); }

@@ -39,7 +39,7 @@ Result<std::unique_ptr<MultiScreenDisplay>> MultiScreenDisplay::create(const Mul
     }
     d->contexts_.front()->make_current();  // every screen's outputs live in the first context
     for (const ScreenOutputOptions& s : options.screens) {
-        auto out = StereoOutput::create(s.eye_size, s.mode);
+        auto out = StereoOutput::create(s.eye_size, s.mode, options.single_pass);
         if (!out) return out.error();
         d->screens_.push_back(std::unique_ptr<Screen>(new Screen{s, std::move(*out), nullptr, nullptr, {}, 0, 0}));
     }
@@ -65,6 +65,8 @@ std::string MultiScreenDisplay::description() const {
 }
 
 std::string MultiScreenDisplay::screen_name(std::size_t screen) const { return screens_.at(screen)->options.name; }
+
+bool MultiScreenDisplay::single_pass() const { return screens_.front()->output.single_pass(); }
 
 void MultiScreenDisplay::begin_frame(Time) { contexts_.front()->poll_events(); }
 

@@ -37,6 +37,7 @@ struct MultiScreenDisplayOptions {
     bool capture = true;  // windows: read every screen's frame back (frame_image)
     std::string title = "Vergence";  // windows: "<title>: <screen>"
     std::function<void(Key)> on_key;  // windows: keys typed in any of them
+    bool single_pass = false;  // each screen's two eyes in one pass where the context can
 };
 
 class MultiScreenDisplay final : public Display {
@@ -45,6 +46,7 @@ public:
     ~MultiScreenDisplay() override;
 
     std::string description() const override;
+    bool single_pass() const override;
     void begin_frame(Time) override;
     // Each screen's mode is its own (the display file's); the run's mode does not change it.
     void set_output_mode(stereo::OutputMode) override {}

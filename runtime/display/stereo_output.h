@@ -4,6 +4,7 @@
 // Needs a current OpenGL 3.3 core context for its whole life.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -15,7 +16,9 @@ namespace vergence::runtime {
 
 class StereoOutput {
 public:
-    static Result<StereoOutput> create(stereo::Extent eye_size, stereo::OutputMode mode);
+    // `single_pass`: draw both eyes in one pass where the context can (layered_stereo_supported).
+    static Result<StereoOutput> create(stereo::Extent eye_size, stereo::OutputMode mode, bool single_pass = false);
+    bool single_pass() const { return single_pass_; }
 
     void set_mode(stereo::OutputMode mode) { mode_ = mode; }
     stereo::OutputMode mode() const { return mode_; }
@@ -36,14 +39,21 @@ public:
     const Image& view_image(std::size_t i);
 
 private:
-    StereoOutput(std::unique_ptr<Compositor> compositor, stereo::Extent eye_size, stereo::OutputMode mode);
+    StereoOutput(std::unique_ptr<Compositor> compositor, stereo::Extent eye_size, stereo::OutputMode mode,
+                 bool single_pass);
     RenderTarget& eye_target(std::unique_ptr<RenderTarget>& target);
+    // The image a view was drawn into (a layered target's layer).
+    static const RenderTarget* image(const View& v) {
+        return v.target ? &v.target->layer(std::max(v.layer, 0)) : nullptr;
+    }
+    const RenderTarget* eye_image(bool right) const;
 
     std::unique_ptr<Compositor> compositor_;
     stereo::Extent eye_size_;
     stereo::OutputMode mode_;
+    bool single_pass_ = false;
     std::vector<View> views_;
-    std::unique_ptr<RenderTarget> left_, right_, eye_output_;
+    std::unique_ptr<RenderTarget> left_, right_, both_, eye_output_;  // both_: single-pass, layered
     Image eye_image_;
 };
 

@@ -9,7 +9,7 @@ Result<std::unique_ptr<WindowDisplay>> WindowDisplay::create(const WindowDisplay
     wo.quad_buffer = options.mode == stereo::OutputMode::quad_buffer;
     auto context = create_window_context(wo);
     if (!context) return context.error();
-    auto output = StereoOutput::create(options.eye_size, options.mode);
+    auto output = StereoOutput::create(options.eye_size, options.mode, options.single_pass);
     if (!output) return output.error();
     return std::unique_ptr<WindowDisplay>(new WindowDisplay(std::move(*context), std::move(*output), options.capture));
 }

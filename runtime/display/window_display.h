@@ -16,6 +16,7 @@ struct WindowDisplayOptions {
     stereo::Extent eye_size{960, 540};
     stereo::OutputMode mode = stereo::OutputMode::anaglyph;
     bool capture = false;  // read every frame back (frame_image)
+    bool single_pass = false;  // both eyes in one pass where the context can
 };
 
 class WindowDisplay final : public Display {
@@ -24,6 +25,7 @@ public:
     ~WindowDisplay() override;
 
     std::string description() const override { return context_->description(); }
+    bool single_pass() const override { return output_.single_pass(); }
     void begin_frame(Time) override { context_->poll_events(); }
     void set_output_mode(stereo::OutputMode mode) override { output_.set_mode(mode); }
     std::span<const View> views(const ViewRequest& request) override { return output_.views(request.eyes); }

@@ -45,9 +45,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create() {
     return r;
 }
 
-Status Renderer::prepare(const Scene& scene, std::span<const DrawItem> items) {
+Status Renderer::prepare(const Scene& scene, std::span<const DrawItem> items, bool stereo) {
     for (const DrawItem& item : items)
-        if (auto p = program_for(scene_shader_variant(scene, *item.shape)); !p) return p.error();
+        if (auto p = program_for(scene_shader_variant(scene, *item.shape) | (stereo ? kStereoBit : 0u)); !p)
+            return p.error();
     return {};
 }
 
@@ -181,11 +182,17 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
     return meshes_.emplace(mesh.get(), std::move(g)).first->second;
 }
 
-void Renderer::set_frame_uniforms(Program& p, const Scene& scene, const EyeCamera& eye) {
+void Renderer::set_frame_uniforms(Program& p, const Scene& scene, std::span<const EyeCamera> eyes) {
     const Uniforms& u = p.u;
-    const glm::mat4 vp(eye.projection * eye.view_from_world);
-    glUniformMatrix4fv(u.view_projection, 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform3fv(u.eye, 1, glm::value_ptr(glm::vec3(eye.eye_world)));
+    glm::mat4 vp[2];
+    glm::vec3 eye[2];
+    const auto n = static_cast<GLsizei>(std::min<std::size_t>(eyes.size(), 2));
+    for (GLsizei i = 0; i < n; ++i) {
+        vp[i] = glm::mat4(eyes[i].projection * eyes[i].view_from_world);
+        eye[i] = glm::vec3(eyes[i].eye_world);
+    }
+    glUniformMatrix4fv(u.view_projection, n, GL_FALSE, glm::value_ptr(vp[0]));
+    glUniform3fv(u.eye, n, glm::value_ptr(eye[0]));
     glUniform3fv(u.ambient_light, 1, glm::value_ptr(scene.ambient_light));
 
     std::array<glm::vec3, kMaxDirectionalLights> dir{}, dcol{};
@@ -217,41 +224,58 @@ void Renderer::set_frame_uniforms(Program& p, const Scene& scene, const EyeCamer
 
 DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items, const EyeCamera& eye,
                             const RenderTarget& target) {
+    return draw(scene, items, std::span(&eye, 1), target);
+}
+
+DrawCounts Renderer::render_stereo(const Scene& scene, std::span<const DrawItem> items, const EyeCamera (&eyes)[2],
+                                   const RenderTarget& layered) {
+    return draw(scene, items, eyes, layered);
+}
+
+DrawCounts Renderer::draw(const Scene& scene, std::span<const DrawItem> items, std::span<const EyeCamera> eyes,
+                          const RenderTarget& target) {
+    const bool stereo = eyes.size() == 2;
     glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
     glViewport(0, 0, target.size().width, target.size().height);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_BLEND);
     glClearColor(scene.background.r, scene.background.g, scene.background.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);  // every layer of a layered target
     ++serial_;
     Program* current = nullptr;
 
-    const auto planes = frustum_planes(eye.projection * eye.view_from_world);
+    std::array<std::array<Plane, 6>, 2> planes;
+    for (std::size_t e = 0; e < eyes.size(); ++e)
+        planes[e] = frustum_planes(eyes[e].projection * eyes[e].view_from_world);
+    // Sorted from the eye, or from the point between two.
+    const glm::dvec3 origin = stereo ? (eyes[0].eye_world + eyes[1].eye_world) * 0.5 : eyes[0].eye_world;
     DrawCounts counts;
     // Opaque shapes front to back, so that llvmpipe's early depth test skips the shading of
     // hidden fragments; then blended shapes back to front (by their bounding spheres'
-    // centres), depth-tested against the opaque ones but not writing depth.
+    // centres), depth-tested against the opaque ones but not writing depth. A shape one eye
+    // of two sees is drawn for both (the other eye clips it away).
     visible_.clear();
     for (const DrawItem& item : items) {
-        if (outside(planes, item.bounds.sphere)) {
-            ++counts.culled;
-            continue;
-        }
-        const glm::dvec3 d = item.bounds.sphere.centre - eye.eye_world;
-        visible_.push_back({glm::dot(d, d), &item});
+        int seen = 0;
+        for (std::size_t e = 0; e < eyes.size(); ++e) seen += outside(planes[e], item.bounds.sphere) ? 0 : 1;
+        counts.culled += static_cast<int>(eyes.size()) - seen;
+        if (seen == 0) continue;
+        const glm::dvec3 d = item.bounds.sphere.centre - origin;
+        visible_.push_back({glm::dot(d, d), &item, seen});
     }
-    std::sort(visible_.begin(), visible_.end(), [](const auto& a, const auto& b) {
-        const bool ba = a.second->shape->material().blend != Material::Blend::opaque,
-                   bb = b.second->shape->material().blend != Material::Blend::opaque;
+    std::sort(visible_.begin(), visible_.end(), [](const Visible& a, const Visible& b) {
+        const bool ba = a.item->shape->material().blend != Material::Blend::opaque,
+                   bb = b.item->shape->material().blend != Material::Blend::opaque;
         if (ba != bb) return bb;
-        return ba ? a.first > b.first : a.first < b.first;
+        return ba ? a.distance2 > b.distance2 : a.distance2 < b.distance2;
     });
 
     bool culling_faces = false;
     Material::Blend blending = Material::Blend::opaque;
     glDisable(GL_CULL_FACE);
-    for (const auto& [_, item] : visible_) {
+    for (const Visible& v : visible_) {
+        const DrawItem* item = v.item;
         const GpuMesh& g = upload(item->shape->mesh());
         const Material& m = item->shape->material();
         if (m.blend != blending) {
@@ -266,12 +290,12 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
             if (culling_faces) glEnable(GL_CULL_FACE);
             else glDisable(GL_CULL_FACE);
         }
-        auto program = program_for(scene_shader_variant(scene, *item->shape));
+        auto program = program_for(scene_shader_variant(scene, *item->shape) | (stereo ? kStereoBit : 0u));
         if (!program) throw std::runtime_error(program.error().message);  // a bug in our source
         if (*program != current) {
             current = *program;
             glUseProgram(current->program.id());
-            if (current->frame_serial != serial_) set_frame_uniforms(*current, scene, eye);
+            if (current->frame_serial != serial_) set_frame_uniforms(*current, scene, eyes);
         }
         const Uniforms& u = current->u;
         const glm::mat4 model(item->world);
@@ -294,9 +318,11 @@ DrawCounts Renderer::render(const Scene& scene, std::span<const DrawItem> items,
             glUniform1i(u.base_color, 0);
         }
         glBindVertexArray(g.vao);
-        glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
-        ++counts.drawn;
-        counts.triangles += g.index_count / 3;
+        if (stereo) glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, 2);
+        else glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+        ++counts.draw_calls;
+        counts.drawn += v.eyes;
+        counts.triangles += static_cast<std::int64_t>(g.index_count / 3) * v.eyes;
     }
     glBindVertexArray(0);
     glDisable(GL_BLEND);

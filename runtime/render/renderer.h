@@ -33,8 +33,9 @@ struct EyeCamera {
 };
 
 struct DrawCounts {
-    int drawn = 0, culled = 0;
-    std::int64_t triangles = 0;  // in the shapes drawn
+    int drawn = 0, culled = 0;  // per eye: a shape both eyes see counts twice
+    std::int64_t triangles = 0;  // in the shapes drawn, per eye
+    int draw_calls = 0;  // glDrawElements calls: single-pass stereo makes one for both eyes
 };
 
 class Renderer {
@@ -42,12 +43,18 @@ public:
     static Result<std::unique_ptr<Renderer>> create();
     ~Renderer();
 
-    // Compiles the programs the scene's shapes need, so that the first frame does not wait
-    // for them. Optional: render() compiles what it lacks.
-    Status prepare(const Scene& scene, std::span<const DrawItem> items);
+    // Compiles the programs the scene's shapes need (`stereo`: their single-pass variants), so
+    // that the first frame does not wait for them. Optional: render() compiles what it lacks.
+    Status prepare(const Scene& scene, std::span<const DrawItem> items, bool stereo = false);
 
     DrawCounts render(const Scene& scene, std::span<const DrawItem> items, const EyeCamera& eye,
                       const RenderTarget& target);
+    // Both eyes in one pass into a layered target (RenderTarget::layered): each shape either eye
+    // sees is drawn once, instanced twice, instance i with eye i's view-projection into layer i;
+    // the same pixels as two render() calls into two targets. Shapes are sorted from the point
+    // between the eyes, for both.
+    DrawCounts render_stereo(const Scene& scene, std::span<const DrawItem> items, const EyeCamera (&eyes)[2],
+                             const RenderTarget& layered);
 
 private:
     struct GpuMesh {
@@ -78,13 +85,21 @@ private:
     GLuint texture(const std::shared_ptr<const TextureImage>& image);
     // The program for a variant key, compiled on first use.
     Result<Program*> program_for(std::uint32_t key);
-    void set_frame_uniforms(Program& p, const Scene& scene, const EyeCamera& eye);
+    void set_frame_uniforms(Program& p, const Scene& scene, std::span<const EyeCamera> eyes);
+    // One eye (render) or both (render_stereo) into the target.
+    DrawCounts draw(const Scene& scene, std::span<const DrawItem> items, std::span<const EyeCamera> eyes,
+                    const RenderTarget& target);
 
     std::unordered_map<std::uint32_t, std::unique_ptr<Program>> programs_;
     std::uint64_t serial_ = 0;
     std::unordered_map<const Mesh*, GpuMesh> meshes_;
     std::unordered_map<const TextureImage*, GpuTexture> textures_;
-    std::vector<std::pair<double, const DrawItem*>> visible_;  // reused each eye
+    struct Visible {
+        double distance2;  // from the sort origin
+        const DrawItem* item;
+        int eyes;  // how many of the eyes see it
+    };
+    std::vector<Visible> visible_;  // reused each pass
 };
 
 }  // namespace vergence::runtime

@@ -21,7 +21,13 @@ uniform mat4 u_joints[64];
 #endif
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
+#if STEREO
+uniform mat4 u_view_projection[2];
+uniform vec3 u_eye[2];
+flat out vec3 v_eye;
+#else
 uniform mat4 u_view_projection;
+#endif
 out vec3 v_world;
 out vec3 v_normal;
 out vec4 v_color;
@@ -39,7 +45,14 @@ void main() {
     v_world = w.xyz;
     v_color = a_color;
     v_uv = a_uv;
+#if STEREO
+    // Single-pass stereo: instance i is eye i, drawn into layer i.
+    gl_Position = u_view_projection[gl_InstanceID] * w;
+    v_eye = u_eye[gl_InstanceID];
+    gl_Layer = gl_InstanceID;
+#else
     gl_Position = u_view_projection * w;
+#endif
 }
 )";
 
@@ -53,7 +66,13 @@ in vec2 v_uv;
 #if TEXTURED
 uniform sampler2D u_base_color;
 #endif
+#if STEREO
+flat in vec3 v_eye;  // this instance's eye
+#define EYE v_eye
+#else
 uniform vec3 u_eye;
+#define EYE u_eye
+#endif
 uniform vec3 u_ambient_light;
 uniform vec3 u_directional_dir[4];
 uniform vec3 u_directional_color[4];
@@ -83,7 +102,7 @@ vec3 blinn_phong(vec3 n, vec3 l, vec3 v, vec3 kd, vec3 light) {
 void main() {
     vec3 n = normalize(v_normal);
     if (!gl_FrontFacing) n = -n;
-    vec3 to_eye = u_eye - v_world;
+    vec3 to_eye = EYE - v_world;
     float dist = length(to_eye);
     vec3 v = to_eye / max(dist, 1e-9);
 #if VERTEX_COLOR
@@ -146,8 +165,13 @@ std::uint32_t scene_shader_variant(const Scene& scene, const Shape& shape) {
 }
 
 std::string scene_vertex_shader(std::uint32_t key) {
-    return "#version 330 core\n#define SKINNED " + std::to_string(key >> 10 & 1) + "\n#define TEXTURED " +
-           std::to_string(key >> 11 & 1) + "\n" + kVertexShader;
+    const bool stereo = key & kStereoBit;
+    return std::string("#version 330 core\n") +
+           (stereo ? "#extension GL_ARB_shader_viewport_layer_array : enable\n"
+                     "#extension GL_AMD_vertex_shader_layer : enable\n"
+                   : "") +
+           "#define SKINNED " + std::to_string(key >> 10 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) +
+           "\n#define STEREO " + (stereo ? "1" : "0") + "\n" + kVertexShader;
 }
 
 std::string scene_fragment_shader(std::uint32_t key) {
@@ -155,7 +179,7 @@ std::string scene_fragment_shader(std::uint32_t key) {
            std::to_string(key >> 3 & 7) + "\n#define FOG " + std::to_string(key >> 6 & 3) + "\n#define SPECULAR " +
            std::to_string(key >> 8 & 1) + "\n#define VERTEX_COLOR " + std::to_string(key >> 9 & 1) +
            "\n#define TEXTURED " + std::to_string(key >> 11 & 1) + "\n#define UNLIT " + std::to_string(key >> 12 & 1) +
-           "\n" + kFragmentShader;
+           "\n#define STEREO " + std::to_string(key >> 13 & 1) + "\n" + kFragmentShader;
 }
 
 bool scene_shader_skinned(const Shape& shape) {

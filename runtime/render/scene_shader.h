@@ -18,8 +18,10 @@
 namespace vergence::runtime {
 
 // A variant: 3 bits each for the light counts, 2 for the fog mode, 1 each for specular,
-// vertex colour, skinning, a texture and unlit.
-inline constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11, kUnlitBit = 1u << 12;
+// vertex colour, skinning, a texture, unlit, and single-pass stereo (kStereoBit: u_view_projection
+// and u_eye are arrays of two, one per eye; instance i draws eye i into layer i).
+inline constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11, kUnlitBit = 1u << 12,
+                               kStereoBit = 1u << 13;
 inline constexpr std::size_t kMaxGpuJoints = 64;
 // The variant with everything, compiled at start-up so that a shader error shows at once.
 inline constexpr std::uint32_t kRichestSceneShader =
