@@ -25,6 +25,7 @@ struct SceneChoice {
     std::string model, clip;  // demo gltf: the glTF file and its animation
     std::string skinning = "lbs";  // demo gltf: lbs (on the GPU) or dqs (on the CPU)
     std::size_t particles = 0;  // demo sparkler: about this many sparks alive (0: the scene's default)
+    bool particle_quads = false;  // demo sparkler: quads built on the CPU, not instanced sprites
     NumericFlags numbers;
 };
 
@@ -38,6 +39,9 @@ void add_scene_options(CLI::App& d, SceneChoice& c) {
                       "demo gltf: lbs (linear blend, on the GPU) or dqs (dual quaternion, on the CPU)")
              ->check(CLI::IsMember({"lbs", "dqs"})));
     c.numbers.whole(d, "--particles", c.particles, 1, 10'000'000, "demo sparkler: about N sparks alive (default 2000)");
+    d.add_flag("--particle-quads", c.particle_quads,
+               "demo sparkler: draw the sparks as quads built on the CPU each frame instead of instanced sprites "
+               "(the earlier path, for comparison)");
 }
 
 // What the flags say of the scene, checked before anything opens; the error to print.
@@ -50,6 +54,7 @@ std::optional<std::string> scene_problem(const SceneChoice& c, const sims::DemoI
     if (c.scene == "gltf" && c.model.empty()) return "demo gltf needs --model FILE (a .gltf or .glb)";
     if (c.scene != "gltf" && (!c.model.empty() || !c.clip.empty())) return "--model and --clip are for demo gltf";
     if (c.particles && c.scene != "sparkler") return "--particles is for demo sparkler";
+    if (c.particle_quads && c.scene != "sparkler") return "--particle-quads is for demo sparkler";
     return std::nullopt;
 }
 
@@ -62,10 +67,11 @@ Result<std::unique_ptr<Application>> demo_application(const SceneChoice& c) {
         if (!s) return s.error();
         return std::unique_ptr<Application>(sims::demo_app(c.scene, std::move(*s)));
     }
-    if (c.particles) {
-        const std::size_t n = c.particles;
-        return std::unique_ptr<Application>(
-            std::make_unique<sims::DemoApp>(c.scene, [n] { return sims::build_sparkler_with(n); }));
+    if (c.particles || c.particle_quads) {
+        const std::size_t n = c.particles ? c.particles : sims::kSparklerParticles;
+        const bool instanced = !c.particle_quads;
+        return std::unique_ptr<Application>(std::make_unique<sims::DemoApp>(
+            c.scene, [n, instanced] { return sims::build_sparkler_with(n, instanced); }));
     }
     return std::unique_ptr<Application>(std::make_unique<sims::DemoApp>(c.scene, info->build));
 }

@@ -137,6 +137,7 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
         all.culled += frame_recs_[i].culled;
         all.triangles += frame_recs_[i].triangles;
         all.draw_calls += frame_recs_[i].draw_calls;
+        all.upload_bytes += frame_recs_[i].upload_bytes;
         all.hash = (all.hash ^ frame_recs_[i].hash) * 0x100000001b3ULL;
     }
     summary_.add(all);
@@ -291,6 +292,7 @@ void AppClient::render(const devices::PoseSample& head, std::int64_t index, std:
         rec.culled += counts.culled;
         rec.triangles += counts.triangles;
         rec.draw_calls += counts.draw_calls;
+        rec.upload_bytes += counts.upload_bytes;
     }
     display_->compose();
     clock.cpu_submitted = thread_cpu_time();

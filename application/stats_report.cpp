@@ -104,7 +104,8 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
                     {"drawn", f.drawn},
                     {"culled", f.culled},
                     {"triangles", f.triangles},
-                    {"draw_calls", f.draw_calls}};
+                    {"draw_calls", f.draw_calls},
+                    {"upload_bytes", f.upload_bytes}};
     };
     j["over_budget_frames"] = over_budget;
     j["frame_hashes"] = hashes;

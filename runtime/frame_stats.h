@@ -38,6 +38,7 @@ struct FrameRecord {
     int drawn = 0, culled = 0;  // shapes drawn and culled, summed over the eyes
     std::int64_t triangles = 0;  // triangles submitted, summed over the eyes
     int draw_calls = 0;  // draw calls made (single-pass stereo: one for both eyes)
+    std::int64_t upload_bytes = 0;  // vertex, index and sprite data sent to the GL
 };
 
 struct Percentiles {

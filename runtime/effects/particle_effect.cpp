@@ -24,12 +24,22 @@ private:
 
 class ParticleQuads final : public ViewBehavior {
 public:
-    ParticleQuads(std::shared_ptr<ParticleSystem> s, Shape* shape, std::shared_ptr<Mesh> mesh)
-        : system_(std::move(s)), shape_(shape), mesh_(std::move(mesh)) {}
+    ParticleQuads(std::shared_ptr<ParticleSystem> s, Shape* shape, std::shared_ptr<Mesh> mesh, bool instanced)
+        : system_(std::move(s)), shape_(shape), mesh_(std::move(mesh)), instanced_(instanced) {}
     void update_view(const Viewer& v) override {
         const glm::dmat4 inv = glm::inverse(world_matrix(*shape_));
         const glm::dvec3 right = glm::normalize(glm::dvec3(inv * glm::dvec4(v.right, 0.0)));
         const glm::dvec3 up = glm::normalize(glm::dvec3(inv * glm::dvec4(v.up, 0.0)));
+        if (instanced_) {
+            Aabb b;
+            build_particle_sprites(*system_, right, up, *mesh_, b);
+            ++mesh_->revision;
+            // The sphere around the box: the quads' corners lie in it.
+            const BoundingSphere sphere =
+                b.empty() ? BoundingSphere{} : BoundingSphere{b.centre(), glm::length(b.max - b.min) / 2};
+            shape_->set_local_bounds(b, sphere);
+            return;
+        }
         build_particle_quads(*system_, right, up, *mesh_);
         ++mesh_->revision;
         shape_->set_local_bounds(mesh_->bounds(), mesh_->bounding_sphere());
@@ -39,6 +49,7 @@ private:
     std::shared_ptr<ParticleSystem> system_;
     Shape* shape_;
     std::shared_ptr<Mesh> mesh_;
+    bool instanced_;
 };
 
 // A soft round dot: white, opacity a Gaussian of the distance from the centre.
@@ -88,6 +99,41 @@ void build_particle_quads(const ParticleSystem& system, const glm::dvec3& right,
     }
 }
 
+void build_particle_sprites(const ParticleSystem& system, const glm::dvec3& right, const glm::dvec3& up, Mesh& out,
+                            Aabb& bounds) {
+    const ParticleArrays& p = system.particles();
+    const std::size_t n = p.x.size();
+    const glm::vec3 r(right), u(up), normal(glm::normalize(glm::cross(right, up)));
+    // The quad: its corners' x and y say how far along right and up; the same corners, uv and
+    // triangles as build_particle_quads.
+    static constexpr glm::vec2 kCorner[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    out.vertices.resize(4);
+    for (int k = 0; k < 4; ++k) {
+        Vertex& v = out.vertices[k];
+        v.position = glm::vec3(kCorner[k], 0.0f);
+        v.normal = normal;
+        v.color = glm::vec4(1.0f);
+        v.uv = (kCorner[k] + 1.0f) * 0.5f;
+    }
+    out.indices = {0, 1, 2, 0, 2, 3};
+    Sprites& s = out.sprites ? *out.sprites : out.sprites.emplace();
+    s.right = r;
+    s.up = u;
+    s.centre_size.resize(n);
+    s.color.resize(n);
+    // A quad's extent along each axis: its half size times |right| + |up| there.
+    const glm::dvec3 reach = glm::abs(right) + glm::abs(up);
+    bounds = Aabb{};
+    for (std::size_t i = 0; i < n; ++i) {
+        s.centre_size[i] = glm::vec4(p.x[i], p.y[i], p.z[i], p.size[i]);
+        s.color[i] = system.color(i);
+        const glm::dvec3 c(p.x[i], p.y[i], p.z[i]);
+        const glm::dvec3 e = reach * (p.size[i] * 0.5);
+        bounds.add(c - e);
+        bounds.add(c + e);
+    }
+}
+
 ParticleSystem* add_particles(Scene& scene, Group& parent, const std::string& name, const EmitterParams& params,
                               std::uint64_t seed, const ParticleLook& look) {
     auto system = std::make_shared<ParticleSystem>(params, seed);
@@ -101,7 +147,7 @@ ParticleSystem* add_particles(Scene& scene, Group& parent, const std::string& na
     Shape* shape = parent.add(std::make_unique<Shape>(name, mesh, m));
     shape->set_layers(0);
     scene.add_behavior(std::make_unique<ParticleStepper>(system));
-    scene.add_view_behavior(std::make_unique<ParticleQuads>(system, shape, mesh));
+    scene.add_view_behavior(std::make_unique<ParticleQuads>(system, shape, mesh, look.instanced));
     return system.get();
 }
 

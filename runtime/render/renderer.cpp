@@ -80,7 +80,9 @@ Result<Renderer::Program*> Renderer::program_for(std::uint32_t key) {
             u("u_fog_params"),
             u("u_joints"),
             u("u_base_color"),
-            u("u_opacity")};
+            u("u_opacity"),
+            u("u_sprite_right"),
+            u("u_sprite_up")};
     return programs_.emplace(key, std::move(p)).first->second.get();
 }
 
@@ -90,6 +92,7 @@ Renderer::~Renderer() {
         glDeleteBuffers(1, &m.vbo);
         glDeleteBuffers(1, &m.ibo);
         glDeleteBuffers(1, &m.skin_vbo);
+        glDeleteBuffers(1, &m.sprite_vbo);
     }
     for (auto& [_, t] : textures_) glDeleteTextures(1, &t.id);
 }
@@ -113,11 +116,39 @@ GLuint Renderer::texture(const std::shared_ptr<const TextureImage>& image) {
     return textures_.emplace(image.get(), std::move(t)).first->second.id;
 }
 
-const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mesh) {
+void Renderer::upload_sprites(GpuMesh& g, const Sprites& s, std::int64_t& bytes) {
+    const std::size_t n = std::min(s.centre_size.size(), s.color.size());
+    constexpr std::size_t kStride = 2 * sizeof(glm::vec4);
+    glBindBuffer(GL_ARRAY_BUFFER, g.sprite_vbo);
+    if (n > g.sprite_capacity) {
+        g.sprite_capacity = std::max(n, g.sprite_capacity * 3 / 2);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.sprite_capacity * kStride), nullptr, GL_DYNAMIC_DRAW);
+    }
+    // Interleaved in place: centre and size, then colour, per sprite.
+    if (n > 0) {
+        auto* dst = static_cast<glm::vec4*>(glMapBufferRange(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(n * kStride),
+                                                             GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_RANGE_BIT));
+        if (dst) {
+            for (std::size_t i = 0; i < n; ++i) {
+                dst[2 * i] = s.centre_size[i];
+                dst[2 * i + 1] = s.color[i];
+            }
+            glUnmapBuffer(GL_ARRAY_BUFFER);
+        }
+    }
+    g.sprites = static_cast<GLsizei>(n);
+    bytes += static_cast<std::int64_t>(n * kStride);
+}
+
+const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mesh, std::int64_t& bytes) {
     auto it = meshes_.find(mesh.get());
     if (it != meshes_.end()) {
         GpuMesh& g = it->second;
-        if (g.revision != mesh->revision) {
+        if (g.revision != mesh->revision && mesh->sprites) {
+            upload_sprites(g, *mesh->sprites, bytes);  // the quad stays
+            g.revision = mesh->revision;
+        } else if (g.revision != mesh->revision) {
+            bytes += static_cast<std::int64_t>(mesh->vertices.size() * sizeof(Vertex));
             // A deforming mesh: new vertices; a particle mesh: new triangles too.
             glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
             glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh->vertices.size() * sizeof(Vertex)),
@@ -130,6 +161,7 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
                              mesh->indices.data(), GL_DYNAMIC_DRAW);
                 glBindVertexArray(0);
                 g.index_count = static_cast<GLsizei>(mesh->indices.size());
+                bytes += static_cast<std::int64_t>(mesh->indices.size() * sizeof(std::uint32_t));
             }
             g.revision = mesh->revision;
         }
@@ -158,6 +190,19 @@ const Renderer::GpuMesh& Renderer::upload(const std::shared_ptr<const Mesh>& mes
     glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, color)));
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(Vertex, uv)));
+    bytes += static_cast<std::int64_t>(mesh->vertices.size() * sizeof(Vertex) +
+                                       mesh->indices.size() * sizeof(std::uint32_t));
+    if (mesh->sprites) {
+        // Per sprite (instance): centre and size at 6, colour at 7; the divisor is set per draw
+        // (1, or 2 for both eyes in one pass).
+        glGenBuffers(1, &g.sprite_vbo);
+        upload_sprites(g, *mesh->sprites, bytes);
+        const auto sprite_stride = static_cast<GLsizei>(2 * sizeof(glm::vec4));
+        glEnableVertexAttribArray(6);
+        glVertexAttribPointer(6, 4, GL_FLOAT, GL_FALSE, sprite_stride, nullptr);
+        glEnableVertexAttribArray(7);
+        glVertexAttribPointer(7, 4, GL_FLOAT, GL_FALSE, sprite_stride, reinterpret_cast<void*>(sizeof(glm::vec4)));
+    }
     if (!mesh->joints.empty() && mesh->joints.size() == mesh->vertices.size() &&
         mesh->weights.size() == mesh->vertices.size()) {
         // Joints (four unsigned shorts) and weights (four floats) side by side per vertex.
@@ -276,7 +321,7 @@ DrawCounts Renderer::draw(const Scene& scene, std::span<const DrawItem> items, s
     glDisable(GL_CULL_FACE);
     for (const Visible& v : visible_) {
         const DrawItem* item = v.item;
-        const GpuMesh& g = upload(item->shape->mesh());
+        const GpuMesh& g = upload(item->shape->mesh(), counts.upload_bytes);
         const Material& m = item->shape->material();
         if (m.blend != blending) {
             blending = m.blend;
@@ -284,7 +329,8 @@ DrawCounts Renderer::draw(const Scene& scene, std::span<const DrawItem> items, s
             glDepthMask(GL_FALSE);
             glBlendFunc(GL_SRC_ALPHA, blending == Material::Blend::additive ? GL_ONE : GL_ONE_MINUS_SRC_ALPHA);
         }
-        if (g.index_count == 0) continue;
+        const Sprites* sprites = item->shape->mesh()->sprites ? &*item->shape->mesh()->sprites : nullptr;
+        if (g.index_count == 0 || (sprites && g.sprites == 0)) continue;  // nothing to draw
         if (m.two_sided == culling_faces) {
             culling_faces = !m.two_sided;
             if (culling_faces) glEnable(GL_CULL_FACE);
@@ -318,11 +364,22 @@ DrawCounts Renderer::draw(const Scene& scene, std::span<const DrawItem> items, s
             glUniform1i(u.base_color, 0);
         }
         glBindVertexArray(g.vao);
-        if (stereo) glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, 2);
-        else glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+        if (sprites) {
+            // Every sprite an instance (each read by both eyes' instances in one pass).
+            glUniform3fv(u.sprite_right, 1, glm::value_ptr(sprites->right));
+            glUniform3fv(u.sprite_up, 1, glm::value_ptr(sprites->up));
+            glVertexAttribDivisor(6, stereo ? 2 : 1);
+            glVertexAttribDivisor(7, stereo ? 2 : 1);
+            glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr,
+                                    g.sprites * (stereo ? 2 : 1));
+        } else if (stereo) {
+            glDrawElementsInstanced(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr, 2);
+        } else {
+            glDrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+        }
         ++counts.draw_calls;
         counts.drawn += v.eyes;
-        counts.triangles += static_cast<std::int64_t>(g.index_count / 3) * v.eyes;
+        counts.triangles += static_cast<std::int64_t>(g.index_count / 3) * (sprites ? g.sprites : 1) * v.eyes;
     }
     glBindVertexArray(0);
     glDisable(GL_BLEND);

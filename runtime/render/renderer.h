@@ -36,6 +36,7 @@ struct DrawCounts {
     int drawn = 0, culled = 0;  // per eye: a shape both eyes see counts twice
     std::int64_t triangles = 0;  // in the shapes drawn, per eye
     int draw_calls = 0;  // glDrawElements calls: single-pass stereo makes one for both eyes
+    std::int64_t upload_bytes = 0;  // vertex, index and sprite data sent to the GL for this pass
 };
 
 class Renderer {
@@ -60,6 +61,9 @@ private:
     struct GpuMesh {
         std::shared_ptr<const Mesh> mesh;  // kept alive while uploaded
         GLuint vao = 0, vbo = 0, ibo = 0, skin_vbo = 0;
+        GLuint sprite_vbo = 0;  // instanced sprites: centre and size, colour, per sprite
+        std::size_t sprite_capacity = 0;  // sprites the buffer holds
+        GLsizei sprites = 0;  // sprites uploaded
         GLsizei index_count = 0;
         std::uint64_t revision = 0;  // of the vertices uploaded
     };
@@ -74,6 +78,7 @@ private:
         GLint ambient, diffuse, specular, emissive, shininess;
         GLint fog_color, fog_params;
         GLint joints, base_color, opacity;
+        GLint sprite_right, sprite_up;
     };
     struct Program {
         GlProgram program;
@@ -81,7 +86,9 @@ private:
         std::uint64_t frame_serial = 0;  // the eye pass whose uniforms it holds
     };
     Renderer() = default;
-    const GpuMesh& upload(const std::shared_ptr<const Mesh>& mesh);
+    const GpuMesh& upload(const std::shared_ptr<const Mesh>& mesh, std::int64_t& bytes);
+    // A sprite mesh's sprites into its buffer: in place while they fit.
+    void upload_sprites(GpuMesh& g, const Sprites& s, std::int64_t& bytes);
     GLuint texture(const std::shared_ptr<const TextureImage>& image);
     // The program for a variant key, compiled on first use.
     Result<Program*> program_for(std::uint32_t key);

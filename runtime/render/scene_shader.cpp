@@ -19,6 +19,12 @@ layout(location = 4) in uvec4 a_joints;
 layout(location = 5) in vec4 a_weights;
 uniform mat4 u_joints[64];
 #endif
+#if SPRITES
+layout(location = 6) in vec4 a_centre_size;
+layout(location = 7) in vec4 a_sprite_color;
+uniform vec3 u_sprite_right;
+uniform vec3 u_sprite_up;
+#endif
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
 #if STEREO
@@ -38,18 +44,30 @@ void main() {
                 a_weights.z * u_joints[a_joints.z] + a_weights.w * u_joints[a_joints.w];
     vec4 w = u_model * (skin * vec4(a_position, 1.0));
     v_normal = u_normal_matrix * (mat3(skin) * a_normal);
+#elif SPRITES
+    // The sprite's corner: its centre, along the view plane's axes by half its size.
+    vec3 corner = a_centre_size.xyz + (u_sprite_right * a_position.x + u_sprite_up * a_position.y) *
+                  (a_centre_size.w * 0.5);
+    vec4 w = u_model * vec4(corner, 1.0);
+    v_normal = u_normal_matrix * a_normal;
 #else
     vec4 w = u_model * vec4(a_position, 1.0);
     v_normal = u_normal_matrix * a_normal;
 #endif
     v_world = w.xyz;
+#if SPRITES
+    v_color = a_sprite_color;
+#else
     v_color = a_color;
+#endif
     v_uv = a_uv;
 #if STEREO
-    // Single-pass stereo: instance i is eye i, drawn into layer i.
-    gl_Position = u_view_projection[gl_InstanceID] * w;
-    v_eye = u_eye[gl_InstanceID];
-    gl_Layer = gl_InstanceID;
+    // Single-pass stereo: an even instance is the left eye's, an odd one the right's, drawn into
+    // that eye's layer (sprites come in pairs, each sprite's attributes read by both).
+    int eye = gl_InstanceID & 1;
+    gl_Position = u_view_projection[eye] * w;
+    v_eye = u_eye[eye];
+    gl_Layer = eye;
 #else
     gl_Position = u_view_projection * w;
 #endif
@@ -161,7 +179,7 @@ std::uint32_t scene_shader_variant(const Scene& scene, const Shape& shape) {
     const bool specular = m.specular != glm::vec3(0.0f);
     return nd | np << 3 | static_cast<std::uint32_t>(scene.fog.mode) << 6 | (specular ? 1u : 0u) << 8 |
            (m.vertex_color ? 1u : 0u) << 9 | (scene_shader_skinned(shape) ? kSkinnedBit : 0u) |
-           (m.texture ? kTexturedBit : 0u) | (m.unlit ? kUnlitBit : 0u);
+           (m.texture ? kTexturedBit : 0u) | (m.unlit ? kUnlitBit : 0u) | (shape.mesh()->sprites ? kSpritesBit : 0u);
 }
 
 std::string scene_vertex_shader(std::uint32_t key) {
@@ -171,7 +189,8 @@ std::string scene_vertex_shader(std::uint32_t key) {
                      "#extension GL_AMD_vertex_shader_layer : enable\n"
                    : "") +
            "#define SKINNED " + std::to_string(key >> 10 & 1) + "\n#define TEXTURED " + std::to_string(key >> 11 & 1) +
-           "\n#define STEREO " + (stereo ? "1" : "0") + "\n" + kVertexShader;
+           "\n#define STEREO " + (stereo ? "1" : "0") + "\n#define SPRITES " + std::to_string(key >> 14 & 1) + "\n" +
+           kVertexShader;
 }
 
 std::string scene_fragment_shader(std::uint32_t key) {

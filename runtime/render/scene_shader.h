@@ -21,7 +21,10 @@ namespace vergence::runtime {
 // vertex colour, skinning, a texture, unlit, and single-pass stereo (kStereoBit: u_view_projection
 // and u_eye are arrays of two, one per eye; instance i draws eye i into layer i).
 inline constexpr std::uint32_t kSkinnedBit = 1u << 10, kTexturedBit = 1u << 11, kUnlitBit = 1u << 12,
-                               kStereoBit = 1u << 13;
+                               kStereoBit = 1u << 13,
+                               // Instanced sprites (Mesh::sprites): each instance's centre and size at
+    // location 6, colour at 7 (as a vertex colour); u_sprite_right, u_sprite_up.
+    kSpritesBit = 1u << 14;
 inline constexpr std::size_t kMaxGpuJoints = 64;
 // The variant with everything, compiled at start-up so that a shader error shows at once.
 inline constexpr std::uint32_t kRichestSceneShader =

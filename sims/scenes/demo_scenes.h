@@ -42,7 +42,8 @@ DemoScene build_collision();
 DemoScene build_pick();
 inline constexpr std::size_t kSparklerParticles = 2000;
 DemoScene build_sparkler();  // about kSparklerParticles sparks alive
-DemoScene build_sparkler_with(std::size_t particles);
+// `instanced` false: the sparks as quads built on the CPU each frame (for comparison).
+DemoScene build_sparkler_with(std::size_t particles, bool instanced = true);
 // The sparkler's emitter for about `particles` alive (at the origin).
 runtime::EmitterParams sparkler_emitter(std::size_t particles);
 DemoScene build_lod();

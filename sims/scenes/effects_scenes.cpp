@@ -39,7 +39,7 @@ runtime::EmitterParams sparkler_emitter(std::size_t particles) {
     return e;
 }
 
-DemoScene build_sparkler_with(std::size_t particles) {
+DemoScene build_sparkler_with(std::size_t particles, bool instanced) {
     auto scene = std::make_unique<runtime::Scene>();
     scene->background = {0.015f, 0.015f, 0.03f};
     scene->ambient_light = glm::vec3(0.15f);
@@ -56,7 +56,9 @@ DemoScene build_sparkler_with(std::size_t particles) {
     // The tip of the leaning stick: (0, 0.7) turned 0.15 rad about z from its middle.
     e.position = {static_cast<float>(-0.7 * std::sin(0.15)), static_cast<float>(-0.1 + 0.7 * std::cos(0.15)), -0.3f};
     scene->point_lights[0].position = e.position;
-    runtime::add_particles(*scene, *tip, "sparks", e, 1983);
+    runtime::ParticleLook look;
+    look.instanced = instanced;
+    runtime::add_particles(*scene, *tip, "sparks", e, 1983, look);
     // Its crackle, fading by OpenAL's clamped inverse distance from 2 units.
     runtime::SceneSound crackle;
     crackle.sound.name = "crackle";

@@ -1,5 +1,6 @@
 // The frame benchmark of docs/PERFORMANCE.md: the helicopter demo headless, stereo
-// (anaglyph) and mono, alternating in one run so both see the same machine. Reports median
+// (anaglyph) in one pass and in two (--two-pass), and mono, alternating in one run so all see
+// the same machine. Reports median
 // and p99 of the CPU time (update, culling, draw submission: main-thread CPU time), the GPU
 // time (waiting for llvmpipe until glFinish returns), their total, and the read-back; and
 // the stereo/mono ratio of the medians. The first frames of each run (shader compilation)
@@ -62,13 +63,26 @@ int main(int argc, char** argv) {
     }
     std::map<std::string, Series> series;
     std::string context;
+    // Stereo drawn in one pass (the default where the GL can) and in two (--two-pass), and mono.
+    const std::string kModes[] = {"anaglyph", "anaglyph-two-pass", "mono"};
     for (int r = 0; r < rounds; ++r)
-        for (const std::string mode : {"anaglyph", "mono"}) {
+        for (const std::string& mode : kModes) {
             const std::string dir = test::scratch_dir("frame_bench_" + mode);
-            const auto p =
-                test::run_process({test::vergence_binary(), "demo", "helicopter", "--headless", "--stereo", mode,
-                                   "--size", size, "--frames", std::to_string(frames), "--no-frames", "--out", dir},
-                                  {{"mesa_glthread", glthread == "on" ? "true" : "false"}});
+            std::vector<std::string> cmd = {test::vergence_binary(),
+                                            "demo",
+                                            "helicopter",
+                                            "--headless",
+                                            "--stereo",
+                                            mode == "mono" ? "mono" : "anaglyph",
+                                            "--size",
+                                            size,
+                                            "--frames",
+                                            std::to_string(frames),
+                                            "--no-frames",
+                                            "--out",
+                                            dir};
+            if (mode == "anaglyph-two-pass") cmd.push_back("--two-pass");
+            const auto p = test::run_process(cmd, {{"mesa_glthread", glthread == "on" ? "true" : "false"}});
             if (p.exit_code != 0) {
                 std::fprintf(stderr, "vergence failed: %s\n", p.err.c_str());
                 return 1;
@@ -87,7 +101,7 @@ int main(int argc, char** argv) {
         "| mode | CPU median | CPU p99 | GPU median | GPU p99 | CPU+GPU median | CPU+GPU p99 | read-back median |\n");
     std::printf("|---|---|---|---|---|---|---|---|\n");
     std::map<std::string, runtime::Percentiles> total, with_output;
-    for (const std::string mode : {"anaglyph", "mono"}) {
+    for (const std::string& mode : kModes) {
         const Series& s = series[mode];
         const auto cpu = runtime::percentiles(s.cpu), gpu = runtime::percentiles(s.gpu);
         total[mode] = runtime::percentiles(s.total);
@@ -96,8 +110,12 @@ int main(int argc, char** argv) {
                     cpu.median, cpu.p99, gpu.median, gpu.p99, total[mode].median, total[mode].p99,
                     runtime::percentiles(s.output).median);
     }
-    std::printf("\nstereo/mono, median CPU+GPU: %.3f\n", total["anaglyph"].median / total["mono"].median);
-    std::printf("stereo/mono, median CPU+GPU+read-back: %.3f\n",
-                with_output["anaglyph"].median / with_output["mono"].median);
+    for (const std::string stereo : {"anaglyph", "anaglyph-two-pass"}) {
+        std::printf("\n%s/mono, median CPU+GPU: %.3f\n", stereo.c_str(), total[stereo].median / total["mono"].median);
+        std::printf("%s/mono, median CPU+GPU+read-back: %.3f\n", stereo.c_str(),
+                    with_output[stereo].median / with_output["mono"].median);
+    }
+    std::printf("\none pass/two passes, median CPU+GPU: %.3f\n",
+                total["anaglyph"].median / total["anaglyph-two-pass"].median);
     return 0;
 }

@@ -84,3 +84,39 @@ TEST(SinglePass, OneEyeModesAreOnePassAnyway) {
 
 }  // namespace
 }  // namespace vergence::test
+
+namespace vergence::test {
+namespace {
+
+// The sparkler's sparks as instanced sprites draw what the quads built on the CPU drew, and
+// send 32 bytes a spark each frame (its centre and size, its colour: two vec4) where the quads
+// sent 4 vertices of 48 bytes (position, normal, colour, uv) and, when the count changed, 6
+// indices of 4 bytes. Sparks per frame: the triangles drawn beside the stick's (the first
+// frame's, before any spark) over 2 per spark and 2 eyes.
+TEST(InstancedParticles, SamePixelsAndThirtyTwoBytesASpark) {
+    const std::vector<std::string> sparkler = {"sparkler", "--particles", "3000", "--tracker", "sim:wobble"};
+    std::vector<std::string> quads = sparkler;
+    quads.push_back("--particle-quads");
+    const json a = run_demo(scratch_dir("particles_sprites"), sparkler);
+    const json b = run_demo(scratch_dir("particles_quads"), quads);
+    EXPECT_EQ(a["frame_hashes"], b["frame_hashes"]);
+    long previous = 0;
+    const long stick = a["per_frame"][0]["triangles"].get<long>();
+    for (std::size_t i = 0; i < a["per_frame"].size(); ++i) {
+        const json &fa = a["per_frame"][i], &fb = b["per_frame"][i];
+        ASSERT_EQ(fa["triangles"], fb["triangles"]);
+        EXPECT_EQ(fa["drawn"], fb["drawn"]);
+        const long sparks = (fa["triangles"].get<long>() - stick) / 4;
+        // The first frame uploads the stick and the quad too.
+        if (i > 0) {
+            EXPECT_EQ(fa["upload_bytes"].get<long>(), 32 * sparks) << "frame " << i;
+            EXPECT_EQ(fb["upload_bytes"].get<long>(), 192 * sparks + (sparks != previous ? 24 * sparks : 0))
+                << "frame " << i;
+        }
+        previous = sparks;
+    }
+    EXPECT_GT(previous, 100);
+}
+
+}  // namespace
+}  // namespace vergence::test
