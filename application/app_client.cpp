@@ -92,7 +92,9 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
 
     if (display_) display_->begin_frame(timing.display_time);
     app_.frame(ctx_, {timing.index, timing.display_time - epoch_});
-    const devices::PoseSample head = latch_head(timing.display_time);
+    const Time latched = devices_.hub->clock().now();
+    devices::PoseSample head = latch_head(timing.display_time);
+    rec.latch_to_display_ms = to_millis(timing.display_time - latched);
     device_outputs_.feed(devices_, head.pose);
     // A headset's eyes are the runtime's views of this frame; a screen's, the rig's: every
     // screen's of the room, from the one head pose.
@@ -106,6 +108,20 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
     ctx_.scene().collect(items_);
     frame_recs_.assign(screens_.size(), rec);
     check_parallax(head, frame_recs_);
+
+    // --late-latch: the devices read once more and the head latched again just before the draw;
+    // what the frame drew from (the scene's view, the parallax) stays the first latch's.
+    if (o_.late_latch && display_) {
+        {
+            const StopSignalsBlocked blocked;
+            devices_.hub->update(devices_.hub->clock().now());
+        }
+        const Time relatched = devices_.hub->clock().now();
+        head = latch_head(timing.display_time);
+        for (std::size_t d = 0; d < screens_.size(); ++d)
+            drawn_eyes_[d] = rig_.eyes(head.pose.position, head.pose.orientation, screens_[d]);
+        for (runtime::FrameRecord& r : frame_recs_) r.latch_to_display_ms = to_millis(timing.display_time - relatched);
+    }
 
     clock.finished = stopwatch_.now();
     clock.cpu_submitted = thread_cpu_time();

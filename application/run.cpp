@@ -262,6 +262,7 @@ Result<Drawing> open_display(const RunOptions& o, const std::string& name, bool 
         wo.mode = o.mode;
         wo.capture = capture;
         wo.single_pass = o.single_pass;
+        wo.vsync = o.vsync;
         auto w = runtime::WindowDisplay::create(wo);
         if (!w) return w.error();
         d.display = std::move(*w);

@@ -127,6 +127,12 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
     not_xr(d.add_flag("--auto-parallax", o.auto_parallax, "Scale the eye separation to fit the parallax budget"),
            kRuntimeEyes);
     d.add_flag("--save-eyes", o.save_eyes, "Also write each eye's image (left_N.png, right_N.png)");
+    d.add_flag("--late-latch", o.late_latch,
+               "Latch the head pose again just before the draw (the devices read once more), not only "
+               "at the frame's start: the pose drawn is nearer its display time");
+    d.add_flag("--vsync", o.vsync,
+               "In a window, swap at the display's vertical blank (swap interval 1; the loop still paces to its "
+               "display slots)");
     d.add_flag("--two-pass", f.two_pass,
                "Draw each eye in a pass of its own (by default both eyes are drawn in one pass, each object "
                "instanced twice into a two-layer target, where the OpenGL context can: the same pixels)");
@@ -144,6 +150,9 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
         for (const auto& [option, why] : f.not_with_xr)
             if (option->count() > 0) return Error{option->get_name() + " does not go with --xr: " + why};
     if (auto s = apply_display_file(o, f); !s) return s;
+    if (o.late_latch && o.cluster)
+        return Error{"--late-latch does not go with --cluster: the ranks update from the frame's start"};
+    if (o.late_latch && o.xr) return Error{"--late-latch does not go with --xr: the runtime predicts the pose"};
     auto m = parse_mode(f.mode);
     if (!m) return m.error();
     o.mode = *m;

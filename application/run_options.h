@@ -52,6 +52,8 @@ struct RunOptions {
     bool write_frames = true;
     bool render = true;  // false: no OpenGL; the loop, devices and rig still run
     bool single_pass = true;  // both eyes in one pass where the GL can (--two-pass: each its own)
+    bool late_latch = false;  // latch the head again just before the draw (the devices drained again)
+    bool vsync = false;  // a window swaps at the display's vertical blank (swap interval 1)
     std::string controller;  // sim:SCRIPT, hid, hid:/dev/hidrawN
     std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres); vrpn:, dtrack:
     std::string tracker_transform;  // TX,TY,TZ,QX,QY,QZ,QW: network trackers' space in tracking space

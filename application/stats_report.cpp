@@ -105,7 +105,8 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
                     {"culled", f.culled},
                     {"triangles", f.triangles},
                     {"draw_calls", f.draw_calls},
-                    {"upload_bytes", f.upload_bytes}};
+                    {"upload_bytes", f.upload_bytes},
+                    {"latch_to_display_ms", f.latch_to_display_ms}};
     };
     j["over_budget_frames"] = over_budget;
     j["frame_hashes"] = hashes;

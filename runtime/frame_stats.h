@@ -39,6 +39,8 @@ struct FrameRecord {
     std::int64_t triangles = 0;  // triangles submitted, summed over the eyes
     int draw_calls = 0;  // draw calls made (single-pass stereo: one for both eyes)
     std::int64_t upload_bytes = 0;  // vertex, index and sprite data sent to the GL
+    // From the head pose's latch (on the run's clock) to the frame's predicted display time.
+    double latch_to_display_ms = 0;
 };
 
 struct Percentiles {

@@ -68,7 +68,7 @@ vergence_test(integration_render
   LIBS vergence_runtime LABELS render)
 # Demo frames checked for what they show (the pick scene's colours at projected positions).
 vergence_test(integration_demo_frames SOURCES integration/demo_frames_test.cpp integration/demo_hashes_test.cpp
-          integration/single_pass_test.cpp
+          integration/single_pass_test.cpp integration/latch_test.cpp
   LIBS vergence_runtime nlohmann_json::nlohmann_json LABELS render)
 # Multi-screen displays on one machine (--display): folders per screen, the seam of two walls.
 vergence_test(integration_display SOURCES integration/display_test.cpp

@@ -7,6 +7,7 @@ namespace vergence::runtime {
 Result<std::unique_ptr<WindowDisplay>> WindowDisplay::create(const WindowDisplayOptions& options) {
     WindowOptions wo = options.window;
     wo.quad_buffer = options.mode == stereo::OutputMode::quad_buffer;
+    wo.vsync = options.vsync;
     auto context = create_window_context(wo);
     if (!context) return context.error();
     auto output = StereoOutput::create(options.eye_size, options.mode, options.single_pass);

@@ -17,6 +17,7 @@ struct WindowDisplayOptions {
     stereo::OutputMode mode = stereo::OutputMode::anaglyph;
     bool capture = false;  // read every frame back (frame_image)
     bool single_pass = false;  // both eyes in one pass where the context can
+    bool vsync = false;  // swap interval 1
 };
 
 class WindowDisplay final : public Display {

@@ -62,6 +62,7 @@ struct WindowOptions {
     std::optional<int> monitor;  // the monitor it opens on (GLFW's order; 0 the primary)
     bool fullscreen = false;  // fullscreen on that monitor (the primary when none is named)
     const GlContext* share = nullptr;  // a window context whose objects (textures) it shares
+    bool vsync = false;  // swap interval 1: swaps wait for the vertical blank
 };
 
 // True when a display server is reachable ($DISPLAY set).

@@ -136,7 +136,7 @@ Result<std::unique_ptr<GlContext>> create_window_context(const WindowOptions& op
         glfwSetWindowPos(w, x, y);
     }
     glfwMakeContextCurrent(w);
-    glfwSwapInterval(0);  // the frame loop paces frames itself
+    glfwSwapInterval(options.vsync ? 1 : 0);  // without vsync the frame loop paces frames itself
     return std::unique_ptr<GlContext>(std::make_unique<GlfwContext>(w, options.on_key, options.quad_buffer));
 }
 
