@@ -33,3 +33,7 @@ target_link_libraries(cluster_bench PRIVATE vergence_application vergence_test_s
                       vergence_warnings)
 target_compile_definitions(cluster_bench PRIVATE VERGENCE_MPIRUN="${VERGENCE_MPIRUN}")
 add_dependencies(cluster_bench vergence)
+add_executable(latch_bench latch_bench.cpp)
+target_link_libraries(latch_bench PRIVATE vergence_runtime vergence_test_support nlohmann_json::nlohmann_json
+                      vergence_warnings)
+add_dependencies(latch_bench vergence)
