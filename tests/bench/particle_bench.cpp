@@ -5,8 +5,10 @@
 //    v += g dt), in the same run: particle updates per second, median of 7.
 // 2. A whole step at steady state (the update, deaths, births) with 100,000 alive.
 // 3. `vergence demo sparkler --particles N` headless in anaglyph stereo at 960x540 for 10,000
-//    and 100,000 particles: frame time, update (the fixed steps) and the CPU and GPU shares of
-//    the render (docs/FORMATS.md), medians and p99 over the frames after the first 30.
+//    and 100,000 particles, the sparks as instanced sprites and as CPU-built quads
+//    (--particle-quads): frame time, update (the fixed steps), the CPU and GPU shares of the
+//    render (docs/FORMATS.md) and the bytes uploaded, medians and p99 over the frames after the
+//    first 30.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -81,29 +83,47 @@ void steady_step(std::size_t n) {
                 rate / 1e6);
 }
 
-void sparkler_frames(std::size_t n, int frames) {
+// One sparkler run: its sparks as instanced sprites, or (`quads`) as quads built on the CPU.
+void sparkler_frames(std::size_t n, int frames, bool quads) {
     const std::string dir = test::scratch_dir("particle_bench_" + std::to_string(n));
-    const auto p =
-        test::run_process({test::vergence_binary(), "demo", "sparkler", "--particles", std::to_string(n), "--headless",
-                           "--size", "960x540", "--frames", std::to_string(frames), "--no-frames", "--out", dir});
+    std::vector<std::string> cmd = {test::vergence_binary(),
+                                    "demo",
+                                    "sparkler",
+                                    "--particles",
+                                    std::to_string(n),
+                                    "--headless",
+                                    "--size",
+                                    "960x540",
+                                    "--frames",
+                                    std::to_string(frames),
+                                    "--no-frames",
+                                    "--out",
+                                    dir};
+    if (quads) cmd.push_back("--particle-quads");
+    const auto p = test::run_process(cmd);
     if (p.exit_code != 0) {
         std::fprintf(stderr, "vergence failed: %s\n", p.err.c_str());
         std::exit(1);
     }
     std::ifstream in(dir + "/stats.json");
     const auto j = nlohmann::json::parse(in);
-    std::vector<double> frame, update, cpu, gpu;
+    std::vector<double> frame, update, cpu, gpu, upload;
     for (std::size_t i = 30; i < j["per_frame"].size(); ++i) {
         const auto& f = j["per_frame"][i];
         frame.push_back(f["frame_ms"].get<double>());
         update.push_back(f["update_ms"].get<double>());
         cpu.push_back(f["render_cpu_ms"].get<double>());
         gpu.push_back(f["gpu_ms"].get<double>());
+        upload.push_back(f["upload_bytes"].get<double>());
     }
     const auto fr = runtime::percentiles(frame);
-    std::printf("| %zu | %.2f ms | %.2f ms | %.2f ms | %.2f ms | %.2f ms | %ld |\n", n, fr.median, fr.p99,
-                runtime::percentiles(update).median, runtime::percentiles(cpu).median, runtime::percentiles(gpu).median,
-                j["per_frame"].back()["triangles"].get<long>() / 4);
+    // Sparks in the last frame: its triangles beside the stick's (the first frame's), 2 a spark and 2 eyes.
+    const long stick = j["per_frame"][0]["triangles"].get<long>();
+    std::printf("| %zu | %s | %.2f ms | %.2f ms | %.2f ms | %.2f ms | %.2f ms | %.2f MB | %ld |\n", n,
+                quads ? "quads (CPU)" : "instanced sprites", fr.median, fr.p99, runtime::percentiles(update).median,
+                runtime::percentiles(cpu).median, runtime::percentiles(gpu).median,
+                runtime::percentiles(upload).median / 1e6,
+                (j["per_frame"].back()["triangles"].get<long>() - stick) / 4);
 }
 
 }  // namespace
@@ -116,9 +136,11 @@ int main(int argc, char** argv) {
     steady_step(100'000);
     std::printf("\nsparkler, 960x540 per eye, anaglyph, %d frames (first 30 left out)\n\n", frames);
     std::printf(
-        "| particles | frame median | frame p99 | update median | render CPU median | GPU median | quads in the last "
-        "frame |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
-    for (std::size_t n : {10'000u, 100'000u}) sparkler_frames(n, frames);
+        "| particles | drawn as | frame median | frame p99 | update median | render CPU median | GPU median | upload "
+        "median | sparks in the last frame |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    // Instanced sprites against the quads of before, alternating.
+    for (std::size_t n : {10'000u, 100'000u})
+        for (const bool quads : {false, true}) sparkler_frames(n, frames, quads);
     return 0;
 }
