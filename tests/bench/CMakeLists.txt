@@ -37,3 +37,7 @@ add_executable(latch_bench latch_bench.cpp)
 target_link_libraries(latch_bench PRIVATE vergence_runtime vergence_test_support nlohmann_json::nlohmann_json
                       vergence_warnings)
 add_dependencies(latch_bench vergence)
+add_executable(hand_loop_bench hand_loop_bench.cpp)
+target_link_libraries(hand_loop_bench PRIVATE vergence_sims_scenes vergence_test_support nlohmann_json::nlohmann_json
+                      vergence_warnings)
+add_dependencies(hand_loop_bench vergence)
