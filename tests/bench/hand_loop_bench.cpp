@@ -14,8 +14,12 @@
 //
 // 1. The picture: the hand loop's frame 0 against Vergence's frame_00000.png, pixel by pixel.
 // 2. Rounds, alternating: `vergence demo helicopter ... --no-frames` (stats.json frame_ms:
-//    update, render, compose, glFinish, read-back, hash) and the hand loop, at each size;
-//    medians and p99 after the first frames of each run, and Vergence over the hand loop.
+//    update, render, compose, glFinish, read-back, hash), the same with the scene held still
+//    (`--rate 1000 --update-rate 1`: no fixed update in its 1000 first frames, every frame
+//    the hand loop's picture) and the hand loop, at each size;
+//    medians and p99 after the first frames of each run, and Vergence over the hand loop; and
+//    the CPU time of every thread per frame (getrusage: Vergence's from a run of N frames less
+//    a run of the warm-up frames alone).
 // 3. The hand loop stage by stage, with a glFinish after each stage (eyes, compose), and the
 //    frame hash Vergence computes (XXH3 of the read-back) timed on the hand loop's frame.
 //
@@ -24,6 +28,7 @@
 // --only runs one side's timed frames alone, nothing else (for perf); --size may be given
 // several times (default 1280x720 and 320x180 per eye).
 #include <malloc.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
@@ -396,12 +401,16 @@ HandFrame HandLoop::staged_frame() {
 
 std::string size_name(stereo::Extent s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
-// `vergence demo helicopter` headless, anaglyph, the head still; its stats.json.
-nlohmann::json run_vergence(stereo::Extent size, int frames, bool write_frames, const std::string& dir) {
+// `vergence demo helicopter` headless, anaglyph, the head still; its stats.json. A still scene
+// runs one fixed update a second of its virtual time and 1000 frames a second, so that no
+// update comes in its first 1000 frames: the rotors and the helicopter stay as built, as the
+// hand loop draws them.
+nlohmann::json run_vergence(stereo::Extent size, int frames, bool write_frames, bool still, const std::string& dir) {
     std::vector<std::string> argv = {
         test::vergence_binary(), "demo",     "helicopter",           "--headless", "--stereo",  "anaglyph", "--size",
         size_name(size),         "--frames", std::to_string(frames), "--tracker",  "sim:still", "--out",    dir};
     if (!write_frames) argv.push_back("--no-frames");
+    if (still) argv.insert(argv.end(), {"--rate", "1000", "--update-rate", "1"});
     const auto p = test::run_process(argv);
     if (p.exit_code != 0) {
         std::fprintf(stderr, "hand_loop_bench: vergence failed: %s\n", p.err.c_str());
@@ -415,7 +424,7 @@ nlohmann::json run_vergence(stereo::Extent size, int frames, bool write_frames, 
 // that differ at all.
 void compare_pictures(HandLoop& hand, stereo::Extent size) {
     const std::string dir = test::scratch_dir("hand_loop_bench_picture_" + size_name(size));
-    const auto stats = run_vergence(size, 1, true, dir);
+    const auto stats = run_vergence(size, 1, true, false, dir);
     auto theirs = runtime::read_png(dir + "/frame_00000.png");
     if (!theirs) {
         std::fprintf(stderr, "hand_loop_bench: %s\n", theirs.error().message.c_str());
@@ -448,10 +457,23 @@ void compare_pictures(HandLoop& hand, stereo::Extent size) {
 
 struct VergenceSeries {
     std::vector<double> frame, cpu, gpu, output, interval;  // stats.json's, cpu with the update
+    double all_threads_cpu_ms = 0;  // every thread's CPU time over the frames counted
+    std::size_t counted = 0;
 };
 struct HandSeries {
     std::vector<double> frame, cpu, eyes, compose, finish, readback;
+    double all_threads_cpu_ms = 0;
 };
+
+double cpu_ms(const rusage& u) {
+    return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+// User and system time of every thread, this process's or its waited-for children's, ms.
+double process_cpu_ms(int who) {
+    rusage u{};
+    getrusage(who, &u);
+    return cpu_ms(u);
+}
 
 double median(const std::vector<double>& v) { return v.empty() ? 0.0 : runtime::percentiles(v).median; }
 double p99(const std::vector<double>& v) { return v.empty() ? 0.0 : runtime::percentiles(v).p99; }
@@ -498,8 +520,10 @@ std::optional<Options> parse_options(int argc, char** argv) {
         std::fprintf(stderr, "hand_loop_bench: --only %s: expected hand or vergence\n", o.only.c_str());
         return std::nullopt;
     }
-    if (o.warmup < 0 || o.warmup >= o.frames || o.rounds < 1) {
-        std::fprintf(stderr, "hand_loop_bench: --frames %d --warmup %d --rounds %d: need 0 <= W < N and R >= 1\n",
+    if (o.warmup < 0 || o.warmup >= o.frames || o.frames > 1000 || o.rounds < 1) {
+        std::fprintf(stderr,
+                     "hand_loop_bench: --frames %d --warmup %d --rounds %d: need 0 <= W < N <= 1000 (the still "
+                     "run's scene holds still for 1000 frames) and R >= 1\n",
                      o.frames, o.warmup, o.rounds);
         return std::nullopt;
     }
@@ -507,8 +531,24 @@ std::optional<Options> parse_options(int argc, char** argv) {
     return o;
 }
 
-void add_vergence_run(const nlohmann::json& stats, int warmup, VergenceSeries& v) {
+// One run of `frames` and one of `warmup` frames: the difference of their CPU times (every
+// thread's, the start-up cancelled) is the CPU time of the frames counted.
+// A still run's frames must all be its first: no fixed step, one hash.
+void add_vergence_run(stereo::Extent size, int frames, int warmup, bool still, VergenceSeries& v) {
+    const std::string dir = test::scratch_dir("hand_loop_bench_" + size_name(size));
+    const double c0 = process_cpu_ms(RUSAGE_CHILDREN);
+    if (warmup > 0) run_vergence(size, warmup, false, still, dir);
+    const double c1 = process_cpu_ms(RUSAGE_CHILDREN);
+    const nlohmann::json stats = run_vergence(size, frames, false, still, dir);
+    v.all_threads_cpu_ms += process_cpu_ms(RUSAGE_CHILDREN) - c1 - (c1 - c0);
+    v.counted += static_cast<std::size_t>(frames - warmup);
     const auto& pf = stats["per_frame"];
+    if (still)
+        for (const auto& f : pf)
+            if (f["fixed_steps"].get<int>() != 0 || f["hash"] != pf[0]["hash"]) {
+                std::fprintf(stderr, "hand_loop_bench: the still run's frame %d moved\n", f["index"].get<int>());
+                std::exit(1);
+            }
     for (std::size_t i = static_cast<std::size_t>(warmup); i < pf.size(); ++i) {
         v.frame.push_back(pf[i]["frame_ms"].get<double>());
         v.cpu.push_back(pf[i]["update_ms"].get<double>() + pf[i]["render_cpu_ms"].get<double>());
@@ -519,7 +559,9 @@ void add_vergence_run(const nlohmann::json& stats, int warmup, VergenceSeries& v
 }
 
 void add_hand_run(HandLoop& h, int frames, int warmup, HandSeries& v) {
+    double c0 = 0;
     for (int i = 0; i < frames; ++i) {
+        if (i == warmup) c0 = process_cpu_ms(RUSAGE_SELF);
         const HandFrame f = h.frame();
         if (i < warmup) continue;
         v.frame.push_back(f.frame_ms);
@@ -529,43 +571,57 @@ void add_hand_run(HandLoop& h, int frames, int warmup, HandSeries& v) {
         v.finish.push_back(f.finish_ms);
         v.readback.push_back(f.readback_ms);
     }
+    v.all_threads_cpu_ms += process_cpu_ms(RUSAGE_SELF) - c0;
 }
 
 // Both sides in the columns of frame_bench: CPU is the thread's own time (Vergence: update
 // and render CPU; the hand loop: its submission), "to glFinish" the rest of the wall time
-// until glFinish returned, read-back what follows (Vergence's output_ms: with the hash).
+// until glFinish returned, read-back what follows (Vergence's output_ms: with the hash). The
+// CPU of every thread (the frame loop's, Mesa's GL thread, llvmpipe's rasterizer threads) per
+// frame counted is what other load on the machine changes least.
 void print_frames(const Options& o, std::map<std::string, VergenceSeries>& vergence,
-                  std::map<std::string, HandSeries>& hand) {
+                  std::map<std::string, VergenceSeries>& still, std::map<std::string, HandSeries>& hand) {
     std::printf(
         "\nhelicopter, anaglyph, sim:still, %d rounds x %d frames per side and size (first %d of each run left "
         "out)\n\n",
         o.rounds, o.frames, o.warmup);
-    std::printf("| per eye | side | frame median | frame p99 | CPU median | to glFinish median | read-back median |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| per eye | side | frame median | frame p99 | CPU median | to glFinish median | read-back median | CPU of "
+        "every thread per frame |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
     for (const stereo::Extent s : o.sizes) {
         const std::string name = size_name(s);
-        if (o.only != "hand") {
-            const VergenceSeries& v = vergence[name];
-            std::printf("| %s | Vergence | %.2f ms | %.2f ms | %.3f ms | %.2f ms | %.2f ms |\n", name.c_str(),
-                        median(v.frame), p99(v.frame), median(v.cpu), median(v.gpu), median(v.output));
+        for (const auto& [side, series] : {std::pair{"Vergence", &vergence}, std::pair{"Vergence, still", &still}}) {
+            if (o.only == "hand") break;
+            const VergenceSeries& v = (*series)[name];
+            std::printf("| %s | %s | %.2f ms | %.2f ms | %.3f ms | %.2f ms | %.2f ms | %.2f ms |\n", name.c_str(), side,
+                        median(v.frame), p99(v.frame), median(v.cpu), median(v.gpu), median(v.output),
+                        v.all_threads_cpu_ms / static_cast<double>(v.counted));
         }
         if (o.only != "vergence") {
             const HandSeries& v = hand[name];
             std::vector<double> to_finish(v.frame.size());
             for (std::size_t i = 0; i < v.frame.size(); ++i) to_finish[i] = v.frame[i] - v.readback[i] - v.cpu[i];
-            std::printf("| %s | hand loop | %.2f ms | %.2f ms | %.3f ms | %.2f ms | %.2f ms |\n", name.c_str(),
-                        median(v.frame), p99(v.frame), median(v.cpu), median(to_finish), median(v.readback));
+            std::printf("| %s | hand loop | %.2f ms | %.2f ms | %.3f ms | %.2f ms | %.2f ms | %.2f ms |\n",
+                        name.c_str(), median(v.frame), p99(v.frame), median(v.cpu), median(to_finish),
+                        median(v.readback), v.all_threads_cpu_ms / static_cast<double>(v.frame.size()));
         }
     }
     if (!o.only.empty()) return;
     std::printf("\n");
     for (const stereo::Extent s : o.sizes) {
         const std::string name = size_name(s);
-        std::printf(
-            "%s per eye: Vergence / hand loop, median frame %.3f, p99 %.3f; Vergence's frame interval median "
-            "%.2f ms\n",
-            name.c_str(), median(vergence[name].frame) / median(hand[name].frame),
-            p99(vergence[name].frame) / p99(hand[name].frame), median(vergence[name].interval));
+        const HandSeries& h = hand[name];
+        for (const auto& [side, series] : {std::pair{"Vergence", &vergence}, std::pair{"Vergence, still", &still}}) {
+            const VergenceSeries& v = (*series)[name];
+            std::printf(
+                "%s per eye: %s / hand loop, median frame %.3f, p99 %.3f, CPU of every thread %.3f; its frame "
+                "interval median %.2f ms\n",
+                name.c_str(), side, median(v.frame) / median(h.frame), p99(v.frame) / p99(h.frame),
+                (v.all_threads_cpu_ms / static_cast<double>(v.counted)) /
+                    (h.all_threads_cpu_ms / static_cast<double>(h.frame.size())),
+                median(v.interval));
+        }
     }
 }
 
@@ -639,17 +695,18 @@ int main(int argc, char** argv) {
         if (o.compare_only) return 0;
     }
 
-    std::map<std::string, VergenceSeries> vergence;
+    std::map<std::string, VergenceSeries> vergence, still;
     std::map<std::string, HandSeries> hand;
     for (int r = 0; r < o.rounds; ++r)
         for (const stereo::Extent s : o.sizes) {
             const std::string name = size_name(s);
-            if (o.only != "hand")
-                add_vergence_run(run_vergence(s, o.frames, false, test::scratch_dir("hand_loop_bench_" + name)),
-                                 o.warmup, vergence[name]);
+            if (o.only != "hand") {
+                add_vergence_run(s, o.frames, o.warmup, false, vergence[name]);
+                add_vergence_run(s, o.frames, o.warmup, true, still[name]);
+            }
             if (o.only != "vergence") add_hand_run(*hands[name], o.frames, o.warmup, hand[name]);
         }
-    print_frames(o, vergence, hand);
+    print_frames(o, vergence, still, hand);
     if (o.only.empty()) print_stages(o, hands, hand);
     return 0;
 }
