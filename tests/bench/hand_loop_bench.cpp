@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -85,6 +86,9 @@ public:
     const runtime::Image& image() const { return image_; }
     std::size_t draws_per_frame() const { return eyes_[0].draws.size() + eyes_[1].draws.size(); }
     std::int64_t triangles_per_frame() const;
+    // glUseProgram calls between draws in a frame (both eyes), and the variants compiled.
+    int program_switches_per_frame() const;
+    std::size_t programs() const { return programs_.size(); }
 
 private:
     struct Program {
@@ -316,6 +320,18 @@ std::int64_t HandLoop::triangles_per_frame() const {
     return t;
 }
 
+int HandLoop::program_switches_per_frame() const {
+    int n = 0;
+    for (const Eye& e : eyes_) {
+        const Program* current = &std::prev(programs_.end())->second;  // the last one draw_eye binds
+        for (const Draw& d : e.draws) {
+            n += d.program != current;
+            current = d.program;
+        }
+    }
+    return n;
+}
+
 void HandLoop::draw_eye(const Eye& e) const {
     const stereo::Extent size = e.target->size();
     glBindFramebuffer(GL_FRAMEBUFFER, e.target->framebuffer());
@@ -448,11 +464,13 @@ void compare_pictures(HandLoop& hand, stereo::Extent size) {
     const auto& f0 = stats["per_frame"][0];
     std::printf(
         "%s per eye: hand loop frame 0 against Vergence's frame_00000.png: largest channel difference %d, "
-        "%zu of %zu pixels differ; hashes %s and %s; draws %zu and %d, triangles %lld and %lld\n",
+        "%zu of %zu pixels differ; hashes %s and %s; draws %zu and %d, triangles %lld and %lld; the hand loop's "
+        "%zu programs, %d switches between draws a frame\n",
         size_name(size).c_str(), largest, differ, ours.rgba.size() / 4,
         runtime::hash_hex(runtime::image_hash(ours)).c_str(), f0["hash"].get<std::string>().c_str(),
         hand.draws_per_frame(), f0["drawn"].get<int>(), static_cast<long long>(hand.triangles_per_frame()),
-        static_cast<long long>(f0["triangles"].get<std::int64_t>()));
+        static_cast<long long>(f0["triangles"].get<std::int64_t>()), hand.programs(),
+        hand.program_switches_per_frame());
 }
 
 struct VergenceSeries {
