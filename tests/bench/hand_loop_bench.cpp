@@ -477,11 +477,23 @@ struct VergenceSeries {
     std::vector<double> frame, cpu, gpu, output, interval;  // stats.json's, cpu with the update
     double all_threads_cpu_ms = 0;  // every thread's CPU time over the frames counted
     std::size_t counted = 0;
+    std::vector<double> run_medians;  // each run's median frame, in the order run
 };
 struct HandSeries {
     std::vector<double> frame, cpu, eyes, compose, finish, readback;
     double all_threads_cpu_ms = 0;
+    std::vector<double> run_medians;
 };
+
+std::string joined(const std::vector<double>& v) {
+    std::string out;
+    char buf[32];
+    for (const double x : v) {
+        std::snprintf(buf, sizeof buf, "%s%.2f", out.empty() ? "" : " ", x);
+        out += buf;
+    }
+    return out;
+}
 
 double cpu_ms(const rusage& u) {
     return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
@@ -574,6 +586,7 @@ void add_vergence_run(stereo::Extent size, int frames, int warmup, bool still, V
         v.output.push_back(pf[i]["output_ms"].get<double>());
         v.interval.push_back(pf[i]["interval_ms"].get<double>());
     }
+    v.run_medians.push_back(median(std::vector<double>(v.frame.end() - (frames - warmup), v.frame.end())));
 }
 
 void add_hand_run(HandLoop& h, int frames, int warmup, HandSeries& v) {
@@ -590,6 +603,7 @@ void add_hand_run(HandLoop& h, int frames, int warmup, HandSeries& v) {
         v.readback.push_back(f.readback_ms);
     }
     v.all_threads_cpu_ms += process_cpu_ms(RUSAGE_SELF) - c0;
+    v.run_medians.push_back(median(std::vector<double>(v.frame.end() - (frames - warmup), v.frame.end())));
 }
 
 // Both sides in the columns of frame_bench: CPU is the thread's own time (Vergence: update
@@ -640,6 +654,9 @@ void print_frames(const Options& o, std::map<std::string, VergenceSeries>& verge
                     (h.all_threads_cpu_ms / static_cast<double>(h.frame.size())),
                 median(v.interval));
         }
+        std::printf("%s per eye, each run's median frame (ms): Vergence %s; still %s; hand loop %s\n", name.c_str(),
+                    joined(vergence[name].run_medians).c_str(), joined(still[name].run_medians).c_str(),
+                    joined(h.run_medians).c_str());
     }
 }
 
@@ -715,14 +732,17 @@ int main(int argc, char** argv) {
 
     std::map<std::string, VergenceSeries> vergence, still;
     std::map<std::string, HandSeries> hand;
+    // Odd rounds run the sides in the reverse order, so that neither comes always first after
+    // the other size's runs.
     for (int r = 0; r < o.rounds; ++r)
         for (const stereo::Extent s : o.sizes) {
             const std::string name = size_name(s);
-            if (o.only != "hand") {
-                add_vergence_run(s, o.frames, o.warmup, false, vergence[name]);
-                add_vergence_run(s, o.frames, o.warmup, true, still[name]);
+            for (int k = 0; k < 3; ++k) {
+                const int side = r % 2 == 0 ? k : 2 - k;
+                if (side == 0 && o.only != "hand") add_vergence_run(s, o.frames, o.warmup, false, vergence[name]);
+                if (side == 1 && o.only != "hand") add_vergence_run(s, o.frames, o.warmup, true, still[name]);
+                if (side == 2 && o.only != "vergence") add_hand_run(*hands[name], o.frames, o.warmup, hand[name]);
             }
-            if (o.only != "vergence") add_hand_run(*hands[name], o.frames, o.warmup, hand[name]);
         }
     print_frames(o, vergence, still, hand);
     if (o.only.empty()) print_stages(o, hands, hand);
