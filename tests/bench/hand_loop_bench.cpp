@@ -36,6 +36,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -83,6 +84,13 @@ public:
     HandFrame frame();
     // Eyes, glFinish; compose, glFinish; read-back: each stage's wall time on its own.
     HandFrame staged_frame();
+    // Both eyes drawn and finished, then `pass` (a draw into the composed frame's target)
+    // timed to its glFinish; ms.
+    double timed_pass(const std::function<void()>& pass);
+    GLuint eye_texture(int i) const { return eyes_[i].target->texture(); }
+    const runtime::RenderTarget& frame_target() const { return *frame_; }
+    void compose();  // the eyes into the frame's target by runtime::Compositor
+    void read_back() { runtime::read_pixels(frame_->framebuffer(), frame_->size(), image_, GL_COLOR_ATTACHMENT0); }
     const runtime::Image& image() const { return image_; }
     std::size_t draws_per_frame() const { return eyes_[0].draws.size() + eyes_[1].draws.size(); }
     std::int64_t triangles_per_frame() const;
@@ -118,7 +126,6 @@ private:
     Program& program_for(std::uint32_t variant);
     const Vao& vao_for(const runtime::Mesh& mesh);
     void draw_eye(const Eye& e) const;
-    void compose();
 
     sims::DemoScene demo_;
     std::vector<runtime::DrawItem> items_;
@@ -415,6 +422,105 @@ HandFrame HandLoop::staged_frame() {
     return f;
 }
 
+double HandLoop::timed_pass(const std::function<void()>& pass) {
+    const SteadyClock clock;
+    draw_eye(eyes_[0]);
+    draw_eye(eyes_[1]);
+    glFinish();
+    const Time t0 = clock.now();
+    pass();
+    glFinish();
+    return ms_since(t0, clock);
+}
+
+// The compose pass taken apart: the anaglyph layout of runtime/render/compositor.cpp copied
+// (its output checked equal to the Compositor's), then without its sRGB encoding, one eye's
+// texel alone, and a constant colour (the cost of a full-screen pass writing RGBA8).
+class ComposeVariants {
+public:
+    static constexpr int kCount = 4;
+    static constexpr const char* kNames[kCount] = {"copy of the compositor's anaglyph", "without the sRGB encoding",
+                                                   "one eye's texel, no arithmetic", "a constant colour"};
+    ComposeVariants();
+    ~ComposeVariants() { glDeleteVertexArrays(1, &vao_); }
+    void draw(int variant, GLuint left, GLuint right, const runtime::RenderTarget& out) const;
+
+private:
+    runtime::GlProgram programs_[kCount];
+    GLuint vao_ = 0;
+};
+
+constexpr const char* kVariantVertexShader = R"(#version 330 core
+void main() {
+    vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+constexpr const char* kVariantFragmentShader = R"(
+uniform sampler2D u_left;
+uniform sampler2D u_right;
+uniform mat3 u_left_m;
+uniform mat3 u_right_m;
+out vec4 frag_color;
+vec3 encode_srgb(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+#if VARIANT == 0
+    vec3 c = u_left_m * texelFetch(u_left, px, 0).rgb + u_right_m * texelFetch(u_right, px, 0).rgb;
+    frag_color = vec4(encode_srgb(c), 1.0);
+#elif VARIANT == 1
+    vec3 c = u_left_m * texelFetch(u_left, px, 0).rgb + u_right_m * texelFetch(u_right, px, 0).rgb;
+    frag_color = vec4(clamp(c, 0.0, 1.0), 1.0);
+#elif VARIANT == 2
+    frag_color = vec4(texelFetch(u_left, px, 0).rgb, 1.0);
+#else
+    frag_color = vec4(0.5, 0.25, 0.125, 1.0);
+#endif
+}
+)";
+
+ComposeVariants::ComposeVariants() {
+    for (int v = 0; v < kCount; ++v) {
+        const std::string fs =
+            "#version 330 core\n#define VARIANT " + std::to_string(v) + "\n" + kVariantFragmentShader;
+        auto p = runtime::GlProgram::build("compose variant", kVariantVertexShader, fs.c_str());
+        if (!p) {
+            std::fprintf(stderr, "hand_loop_bench: %s\n", p.error().message.c_str());
+            std::exit(1);
+        }
+        programs_[v] = std::move(*p);
+        const GLuint id = programs_[v].id();
+        glUseProgram(id);
+        glUniform1i(glGetUniformLocation(id, "u_left"), 0);
+        glUniform1i(glGetUniformLocation(id, "u_right"), 1);
+        glUniformMatrix3fv(glGetUniformLocation(id, "u_left_m"), 1, GL_TRUE, stereo::kDuboisRedCyanLeft.data());
+        glUniformMatrix3fv(glGetUniformLocation(id, "u_right_m"), 1, GL_TRUE, stereo::kDuboisRedCyanRight.data());
+    }
+    glUseProgram(0);
+    glGenVertexArrays(1, &vao_);
+}
+
+// The same state as Compositor::compose sets.
+void ComposeVariants::draw(int variant, GLuint left, GLuint right, const runtime::RenderTarget& out) const {
+    glBindFramebuffer(GL_FRAMEBUFFER, out.framebuffer());
+    glViewport(0, 0, out.size().width, out.size().height);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glUseProgram(programs_[variant].id());
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, left);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, right);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glActiveTexture(GL_TEXTURE0);
+}
+
 std::string size_name(stereo::Extent s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 // `vergence demo helicopter` headless, anaglyph, the head still; its stats.json. A still scene
@@ -660,6 +766,39 @@ void print_frames(const Options& o, std::map<std::string, VergenceSeries>& verge
     }
 }
 
+// Each variant's pass after the eyes, timed to its glFinish, alternating with the Compositor's
+// own pass, median of at most 60.
+void print_compose_variants(const Options& o, std::map<std::string, std::unique_ptr<HandLoop>>& hands) {
+    const ComposeVariants variants;
+    std::printf("\nthe compose pass taken apart (median wall time of the pass and its glFinish)\n\n");
+    std::printf("| per eye | runtime::Compositor |");
+    for (const char* name : ComposeVariants::kNames) std::printf(" %s |", name);
+    std::printf("\n|---|---|---|---|---|---|\n");
+    for (const stereo::Extent s : o.sizes) {
+        HandLoop& h = *hands[size_name(s)];
+        const runtime::RenderTarget& out = h.frame_target();
+        // The copy must draw what the Compositor draws.
+        h.frame();
+        const std::vector<std::uint8_t> composed = h.image().rgba;
+        variants.draw(0, h.eye_texture(0), h.eye_texture(1), out);
+        h.read_back();
+        if (h.image().rgba != composed) {
+            std::fprintf(stderr, "hand_loop_bench: the copy of the compositor's anaglyph draws another picture\n");
+            std::exit(1);
+        }
+        std::vector<double> times[ComposeVariants::kCount + 1];
+        for (int i = 0; i < std::min(o.frames, 60); ++i) {
+            times[0].push_back(h.timed_pass([&] { h.compose(); }));
+            for (int v = 0; v < ComposeVariants::kCount; ++v)
+                times[v + 1].push_back(
+                    h.timed_pass([&] { variants.draw(v, h.eye_texture(0), h.eye_texture(1), out); }));
+        }
+        std::printf("| %s |", size_name(s).c_str());
+        for (const auto& t : times) std::printf(" %.2f ms |", median(t));
+        std::printf("\n");
+    }
+}
+
 // The hand loop's timed frames split at their calls, then frames with a glFinish after the
 // eyes and after the compose pass (each stage's own cost), and XXH3 of the read-back frame
 // (Vergence hashes every frame; the hand loop does not).
@@ -695,6 +834,7 @@ void print_stages(const Options& o, std::map<std::string, std::unique_ptr<HandLo
         std::printf("| %s | %.2f ms | %.2f ms | %.2f ms | %.3f ms |\n", size_name(s).c_str(), median(eyes),
                     median(compose), median(readback), median(hash));
     }
+    print_compose_variants(o, hands);
 }
 
 }  // namespace
