@@ -22,6 +22,8 @@
 //    a run of the warm-up frames alone).
 // 3. The hand loop stage by stage, with a glFinish after each stage (eyes, compose), and the
 //    frame hash Vergence computes (XXH3 of the read-back) timed on the hand loop's frame.
+// 4. The compose pass taken apart: a copy of the compositor's anaglyph (checked to draw the
+//    same), without its sRGB encoding, one texel, a constant colour.
 //
 //   hand_loop_bench [--frames 200] [--rounds 3] [--warmup 10] [--size WxH]...
 //                   [--only hand|vergence] [--compare-only]
