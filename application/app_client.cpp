@@ -126,9 +126,10 @@ void AppClient::frame(const runtime::FrameTiming& timing) {
     clock.finished = stopwatch_.now();
     clock.cpu_submitted = thread_cpu_time();
     // A frame the runtime says not to render is submitted empty (and a replay of it draws
-    // nothing either).
-    if (display_ && (!xr_ || xr_->frame().should_render)) render(head, timing.index, frame_recs_, clock);
-    else if (display_) display_->present();
+    // nothing either). A frame --render-every skips does no GL work and presents nothing.
+    const bool draw = display_ && timing.index % o_.render_every == 0;
+    if (draw && (!xr_ || xr_->frame().should_render)) render(head, timing.index, frame_recs_, clock);
+    else if (draw) display_->present();
     const Time end = stopwatch_.now();
 
     // CPU: this thread's own time (llvmpipe's threads and waits for them excluded);

@@ -367,6 +367,7 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
     ri.update_rate_hz = o.update_rate_hz;
     ri.ipd_mm = o.ipd_mm;
     ri.auto_parallax = o.auto_parallax;
+    ri.render_every = o.render_every;
     ri.fixed_steps = loop.fixed_steps;
     ri.dropped_steps = loop.dropped_steps;
     ri.late_frames = loop.late_frames;

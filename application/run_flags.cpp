@@ -137,6 +137,9 @@ void add_run_options(CLI::App& d, RunOptions& o, RunFlags& f, const std::string&
                "Draw each eye in a pass of its own (by default both eyes are drawn in one pass, each object "
                "instanced twice into a two-layer target, where the OpenGL context can: the same pixels)");
     d.add_flag("--no-frames", f.no_frames, "Do not write PNG frames (hashes and stats.json still are)");
+    f.numbers.whole(d, "--render-every", o.render_every, 1, kMaxFrames,
+                    "Draw only every Nth frame (frames 0, N, 2N, ...); the others run the devices, the loop and the "
+                    "rig but draw nothing (frame hash 0, no PNG)");
     not_xr(d.add_flag("--no-render", f.no_render,
                       "Run the devices, the frame loop and the rig without drawing (no OpenGL; frame hashes are 0)"),
            "a headset needs frames");
@@ -149,6 +152,11 @@ Status finish_run_options(RunOptions& o, const RunFlags& f, bool update_rate_typ
     if (o.xr)
         for (const auto& [option, why] : f.not_with_xr)
             if (option->count() > 0) return Error{option->get_name() + " does not go with --xr: " + why};
+    // Refused only beyond 1, so that a script may give --render-every 1 to any run.
+    if (o.render_every > 1 && (o.xr || f.no_render))
+        return Error{"--render-every " + std::to_string(o.render_every) + " does not go with " +
+                     (o.xr ? "--xr: a headset needs a frame drawn for every display period"
+                           : "--no-render: nothing is drawn anyway (every frame's hash is 0)")};
     if (auto s = apply_display_file(o, f); !s) return s;
     if (o.late_latch && o.cluster)
         return Error{"--late-latch does not go with --cluster: the ranks update from the frame's start"};

@@ -54,6 +54,9 @@ struct RunOptions {
     bool single_pass = true;  // both eyes in one pass where the GL can (--two-pass: each its own)
     bool late_latch = false;  // latch the head again just before the draw (the devices drained again)
     bool vsync = false;  // a window swaps at the display's vertical blank (swap interval 1)
+    // Draw only the frames whose index is a multiple of this; the others run everything but
+    // the drawing (no GL work, no PNG, hash 0), so the update is the same as at 1.
+    std::int64_t render_every = 1;
     std::string controller;  // sim:SCRIPT, hid, hid:/dev/hidrawN
     std::string hand;  // sim:FILE: a tracked hand controller's path (TUM, tracking metres); vrpn:, dtrack:
     std::string tracker_transform;  // TX,TY,TZ,QX,QY,QZ,QW: network trackers' space in tracking space

@@ -58,6 +58,7 @@ Status write_stats_json(const std::string& path, const RunInfo& info, const std:
     j["update_rate_hz"] = info.update_rate_hz;
     j["ipd_mm"] = info.ipd_mm;
     j["auto_parallax"] = info.auto_parallax;
+    if (info.render_every > 1) j["render_every"] = info.render_every;
     j["frames"] = frames.size();
     j["fixed_steps"] = info.fixed_steps;
     j["dropped_steps"] = info.dropped_steps;
@@ -208,6 +209,10 @@ void print_summary(const RunInfo& info, const FrameSummary& frames) {
                 static_cast<long long>(frames.frames()), info.scene.c_str(), info.mode.c_str(), info.eye_width,
                 info.eye_height, info.frame_width, info.frame_height, info.clock.c_str());
     std::printf("  context: %s\n", info.context.c_str());
+    if (info.render_every > 1)
+        std::printf("  drawn:  1 frame in %lld (frames 0, %lld, %lld, ...); the others ran undrawn (hash 0)\n",
+                    static_cast<long long>(info.render_every), static_cast<long long>(info.render_every),
+                    static_cast<long long>(2 * info.render_every));
     std::printf("  %-16s %9s %9s %9s  (ms)%s\n", "", "median", "p95", "p99",
                 frames.held() < static_cast<std::size_t>(frames.frames()) ? " of a uniform sample of frames" : "");
     for (std::size_t m = 0; m < FrameSummary::kMetrics; ++m) {

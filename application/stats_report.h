@@ -31,6 +31,7 @@ struct RunInfo {
     double display_rate_hz = 0, update_rate_hz = 0;
     double ipd_mm = 0;
     bool auto_parallax = false;
+    std::int64_t render_every = 1;  // only frames 0, N, 2N, ... were drawn
     std::int64_t fixed_steps = 0, dropped_steps = 0, late_frames = 0, dropped_slots = 0;
     std::int64_t frames_written = 0;
     std::string stopped_by;  // "SIGINT" or "SIGTERM" when a signal ended the run early
