@@ -16,10 +16,12 @@ namespace vergence::application {
 
 using nlohmann::json;
 
-Status write_expected(const std::string& path, const std::vector<FrameOutput>& frames) {
+Status write_expected(const std::string& path, const std::vector<FrameOutput>& frames,
+                      std::optional<stereo::Extent> eye_size) {
     json j;
     j["format"] = "vergence-expected";
     j["version"] = 1;
+    if (eye_size) j["eye_size"] = {eye_size->width, eye_size->height};
     j["frames"] = json::array();
     for (const FrameOutput& f : frames)
         j["frames"].push_back(
@@ -52,7 +54,7 @@ Status check_expected_output(const std::string& path) {
     return check_output_file(path, path + ".part");
 }
 
-Result<std::vector<FrameOutput>> read_expected(const std::string& path) {
+Result<ExpectedOutputs> read_expected(const std::string& path) {
     auto text = read_input_file(path);
     if (!text) return text.error();
     auto parsed = devices::record::parse_json(*text, path);
@@ -65,7 +67,17 @@ Result<std::vector<FrameOutput>> read_expected(const std::string& path) {
     if (const std::int64_t v = top.whole("version", 1, 1); top.error() || v != 1)
         return top.error() ? *top.error() : Error{path + ": no \"version\": 1" + what};
     if (!j.contains("frames") || !j["frames"].is_array()) return Error{path + ": no \"frames\" list" + what};
-    std::vector<FrameOutput> out;
+    ExpectedOutputs file;
+    if (j.contains("eye_size")) {
+        const json& e = j["eye_size"];
+        auto side = [](const json& v) {
+            return v.is_number_integer() && v.get<std::int64_t>() >= 1 && v.get<std::int64_t>() <= 65536;
+        };
+        if (!e.is_array() || e.size() != 2 || !side(e[0]) || !side(e[1]))
+            return Error{path + ": \"eye_size\" is " + e.dump() + "; expected [WIDTH, HEIGHT], whole pixels"};
+        file.eye_size = stereo::Extent{e[0].get<int>(), e[1].get<int>()};
+    }
+    std::vector<FrameOutput>& out = file.frames;
     for (const json& f : j["frames"]) {
         const std::string which = path + ": frame " + std::to_string(out.size()) + ": ";
         if (!f.is_object()) return Error{which + "is not an object" + what};
@@ -99,7 +111,19 @@ Result<std::vector<FrameOutput>> read_expected(const std::string& path) {
         }
         out.push_back(std::move(o));
     }
-    return out;
+    return file;
+}
+
+Status check_expected_size(const std::string& path, const ExpectedOutputs& expected, stereo::Extent eye_size) {
+    if (!expected.eye_size || *expected.eye_size == eye_size) return {};
+    const stereo::Extent e = *expected.eye_size;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  ": its frame hashes were drawn at %dx%d per eye and this run draws %dx%d; hashes compare only at "
+                  "the size they were written at: replay with --size %dx%d (or with --no-render, which checks all "
+                  "but the hashes)",
+                  e.width, e.height, eye_size.width, eye_size.height, e.width, e.height);
+    return Error{path + buf};
 }
 
 namespace {
@@ -113,7 +137,7 @@ std::string num(double v) {
 }  // namespace
 
 std::optional<std::string> first_difference(const std::vector<FrameOutput>& expected,
-                                            const std::vector<FrameOutput>& actual) {
+                                            const std::vector<FrameOutput>& actual, const std::string& hash_note) {
     const std::size_t n = std::min(expected.size(), actual.size());
     for (std::size_t i = 0; i < n; ++i) {
         const FrameOutput &e = expected[i], &a = actual[i];
@@ -138,13 +162,20 @@ std::optional<std::string> first_difference(const std::vector<FrameOutput>& expe
         }
         for (const auto& [name, v] : a.channels)
             if (!e.channels.contains(name)) return at + "channel " + name + " was not expected";
-        // A run without rendering (--no-render) has no pixels to compare: hash 0.
-        if (a.hash != 0 && e.hash != a.hash)
-            return at + "frame hash " + runtime::hash_hex(a.hash) + ", expected " + runtime::hash_hex(e.hash);
+        // A frame either run did not draw (--no-render, --render-every) has no pixels to compare: hash 0.
+        if (a.hash != 0 && e.hash != 0 && e.hash != a.hash)
+            return at + "frame hash " + runtime::hash_hex(a.hash) + ", expected " + runtime::hash_hex(e.hash) +
+                   hash_note;
     }
     if (expected.size() != actual.size())
         return "the run has " + std::to_string(actual.size()) + " frames, expected " + std::to_string(expected.size());
     return std::nullopt;
+}
+
+std::size_t hashes_compared(const std::vector<FrameOutput>& expected, const std::vector<FrameOutput>& actual) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < std::min(expected.size(), actual.size()); ++i) n += expected[i].hash && actual[i].hash;
+    return n;
 }
 
 }  // namespace vergence::application

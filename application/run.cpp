@@ -94,7 +94,7 @@ std::vector<std::size_t> node_screens(const RunOptions& o, int node) {
 // before the first frame takes back the folders the run made and leaves what was in them
 // before as it was.
 struct RunFiles {
-    std::vector<FrameOutput> expected;  // --check
+    ExpectedOutputs expected;  // --check
     std::optional<SessionFolder> session;
     std::vector<SessionFolder::File> session_files;
     std::optional<OutputDir> out;
@@ -145,6 +145,10 @@ Status check_run_files(const RunOptions& o, RunFiles& f) {
     if (!o.check_expected.empty()) {
         auto e = read_expected(o.check_expected);
         if (!e) return Error{"--check: " + e.error().message};
+        // A headset's replay draws at the recorded views' size, which no flag changes.
+        if (o.render && !o.xr)
+            if (auto s = check_expected_size(o.check_expected, *e, o.size); !s)
+                return Error{"--check: " + s.error().message};
         f.expected = std::move(*e);
     }
     if (!o.write_expected.empty())
@@ -341,7 +345,7 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
                const RunClocks& clocks, const runtime::Display* display, const XrPacer* xr, RunFiles& files,
                int stop_signal, const ClusterMaster* master, std::optional<std::string> cluster_costs) {
     const std::optional<OutputDir>& out = files.out;
-    std::vector<FrameOutput>& expected = files.expected;
+    std::vector<FrameOutput>& expected = files.expected.frames;
     auto fail_after_run = [&](const std::string& message) {
         files.abandon_out();
         return fail(message);
@@ -403,7 +407,9 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
     if (!o.audio.empty())
         if (auto s = client.finish_audio(); !s) return fail_after_run(s.error().message);
     if (!o.write_expected.empty())
-        if (auto s = write_expected(o.write_expected, client.outputs()); !s) return fail_after_run(s.error().message);
+        if (auto s = write_expected(o.write_expected, client.outputs(), o.render ? std::optional(eye) : std::nullopt);
+            !s)
+            return fail_after_run(s.error().message);
     // A cluster's workers write their screens' stats.json; the master prints the summary.
     if (files.cluster && !files.cluster->master()) return 0;
     print_summary(ri, client.summary());
@@ -417,12 +423,24 @@ int finish_run(const RunOptions& o, const std::string& name, const LoopCounts& l
         // A stopped replay is checked as far as it ran.
         const std::vector<FrameOutput>& actual = client.outputs();
         if (stop_signal && expected.size() > actual.size()) expected.resize(actual.size());
-        if (auto diff = first_difference(expected, actual)) {
+        // A file from before expected.json kept its size cannot say why every hash differs.
+        std::string note;
+        if (o.render && !files.expected.eye_size)
+            note = " (" + o.check_expected +
+                   " does not say the eye size its hashes were drawn at; hashes compare only at that size, and this "
+                   "run draws " +
+                   std::to_string(eye.width) + "x" + std::to_string(eye.height) + ")";
+        if (auto diff = first_difference(expected, actual, note)) {
             std::fprintf(stderr, "%s: replay check failed against %s: %s\n", program_name(), o.check_expected.c_str(),
                          diff->c_str());
             return 1;
         }
-        std::printf("  check: all %zu frames equal %s%s\n", actual.size(), o.check_expected.c_str(),
+        // Hashes are compared where both runs drew the frame (--no-render, --render-every).
+        const std::size_t hashed = hashes_compared(expected, actual);
+        std::string hashes;
+        if (hashed == 0) hashes = "; no frame hashes: no frame was drawn by both runs";
+        else if (hashed < actual.size()) hashes = "; frame hashes at the " + std::to_string(hashed) + " both runs drew";
+        std::printf("  check: all %zu frames equal %s%s%s\n", actual.size(), o.check_expected.c_str(), hashes.c_str(),
                     stop_signal ? " (as far as the stopped run went)" : "");
     }
     return 0;
