@@ -90,6 +90,7 @@ add_test(NAME module_includes
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_module_includes.cmake)
 vergence_test(integration_devices
   SOURCES integration/record_replay_test.cpp integration/candump_peer_test.cpp integration/hid_replay_test.cpp
+          integration/replay_render_test.cpp
   LIBS vergence_sims_devices nlohmann_json::nlohmann_json LABELS replay)
 vergence_test(integration_session_end SOURCES integration/session_end_test.cpp LIBS nlohmann_json::nlohmann_json LABELS replay)
 # One X server at a time: xvfb-run instances started together trip over each other.
