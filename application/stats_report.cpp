@@ -227,16 +227,19 @@ void print_summary(const RunInfo& info, const FrameSummary& frames) {
         "eye separation %.1f mm%s; over budget in %lld frames\n",
         frames.near_mm, frames.near_deg, frames.far_mm, frames.far_deg, frames.eye_separation_mm,
         info.auto_parallax ? " (auto)" : "", static_cast<long long>(frames.over_budget));
+    // With --render-every N the frames written are 0, N, 2N, ...
+    const long long last_written = (info.frames_written - 1) * info.render_every;
+    const std::string every = info.render_every > 1 ? " (1 in " + std::to_string(info.render_every) + ")" : "";
     for (const std::string& dir : info.screen_dirs) {
         if (info.frames_written > 0)
-            std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png\n", dir.c_str(), 0,
-                        static_cast<long long>(info.frames_written - 1));
+            std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png%s\n", dir.c_str(), 0, last_written,
+                        every.c_str());
         std::printf("  stats:  %s/stats.json\n", dir.c_str());
     }
     if (!info.output_dir.empty() && info.screen_dirs.empty()) {
         if (info.frames_written > 0)
-            std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png\n", info.output_dir.c_str(), 0,
-                        static_cast<long long>(info.frames_written - 1));
+            std::printf("  frames: %s/frame_%05d.png .. frame_%05lld.png%s\n", info.output_dir.c_str(), 0, last_written,
+                        every.c_str());
         std::printf("  stats:  %s/stats.json\n", info.output_dir.c_str());
     }
 }

@@ -206,8 +206,7 @@ TEST_F(ReplayRender, RenderEveryCatchesADrawnFrameThatDiffersAndNotASkippedOne) 
 // The demo takes it too: the drawn frames are the every-frame run's, the others hash 0.
 TEST(RenderEvery, TheDemoDrawsEveryNthFrame) {
     const std::string dir = scratch_dir("render_every_demo");
-    const std::vector<std::string> run = {"demo",  "sparkler", "--headless", "--size",
-                                          "32x18", "--frames", "10",         "--no-frames"};
+    const std::vector<std::string> run = {"demo", "sparkler", "--headless", "--size", "32x18", "--frames", "10"};
     auto with = [&](std::vector<std::string> extra, const std::string& out) {
         std::vector<std::string> args = run;
         args.insert(args.end(), extra.begin(), extra.end());
@@ -218,6 +217,9 @@ TEST(RenderEvery, TheDemoDrawsEveryNthFrame) {
     const auto r = with({"--render-every", "3"}, "r3");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("drawn:  1 frame in 3 (frames 0, 3, 6, ...)"), std::string::npos) << r.out;
+    // Frames 0, 3, 6 and 9 are written.
+    EXPECT_NE(r.out.find("frames: " + dir + "/r3/frame_00000.png .. frame_00009.png (1 in 3)\n"), std::string::npos)
+        << r.out;
     const json a = load(dir + "/every/stats.json"), b = load(dir + "/r3/stats.json");
     for (int i = 0; i < 10; ++i)
         EXPECT_EQ(b["frame_hashes"][i], i % 3 == 0 ? a["frame_hashes"][i] : json(kUndrawn)) << i;
