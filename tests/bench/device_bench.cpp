@@ -2,8 +2,9 @@
 //   ring       SPSC ring throughput, one producer and one consumer thread (samples/s)
 //   staleness  with a simulated 1 kHz tracker on its own reader thread and the frame loop at
 //              90 Hz on the real clock, the age of the newest sample each frame latched
-//   replay     a 60 s recorded session replayed --max-speed headless at 320x180: session
-//              time / wall time, rendering and with --no-render
+//   replay     a 60 s recorded session replayed --max-speed headless: session time / wall
+//              time and ms a frame, every frame at 320x180 and at 32x18, --render-every 4
+//              and 10 at 320x180, --render-every 4 at 32x18, and --no-render
 //   device_bench [ring|staleness|replay]...   (all three by default)
 #include <algorithm>
 #include <chrono>
@@ -12,6 +13,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "devices/hub.h"
 #include "devices/pose_driver.h"
@@ -110,6 +113,12 @@ double wall_of(const std::vector<std::string>& args) {
     return wall;
 }
 
+// A stats.json summary's mean of one metric (ms).
+double summary_mean(const std::string& stats, const char* metric) {
+    std::ifstream in(stats);
+    return nlohmann::json::parse(in)["summary"][metric]["mean"].get<double>();
+}
+
 void replay() {
     const std::string dir = test::scratch_dir("replay_bench");
     const std::string script = dir + "/pad.txt";
@@ -126,17 +135,45 @@ void replay() {
     const std::string v = test::vergence_binary();
     wall_of({v, "record", "--out", dir + "/session", "--duration", "60", "--", "demo", "helicopter", "--controller",
              "sim:" + script, "--size", "320x180", "--no-frames", "--out", dir + "/rec"});
-    std::vector<double> rendered, bare;
-    for (int run = 0; run < 3; ++run) {
-        rendered.push_back(60.0 / wall_of({v, "replay", dir + "/session", "--max-speed", "--headless", "--size",
-                                           "320x180", "--no-frames", "--out", dir + "/r"}));
-        bare.push_back(60.0 /
-                       wall_of({v, "replay", dir + "/session", "--max-speed", "--no-render", "--out", dir + "/n"}));
-    }
+    // The ways a replay test can pay for its pixels, each --max-speed headless anaglyph, the
+    // process's start (GL context, scene, shaders) included.
+    struct Mode {
+        const char* name;
+        std::vector<std::string> flags;
+        std::vector<double> walls;
+    };
+    std::vector<Mode> modes = {
+        {"every frame, 320x180", {"--headless", "--size", "320x180"}, {}},
+        {"every frame, 32x18", {"--headless", "--size", "32x18"}, {}},
+        {"--render-every 4, 320x180", {"--headless", "--size", "320x180", "--render-every", "4"}, {}},
+        {"--render-every 10, 320x180", {"--headless", "--size", "320x180", "--render-every", "10"}, {}},
+        {"--render-every 4, 32x18", {"--headless", "--size", "32x18", "--render-every", "4"}, {}},
+        {"--no-render", {"--no-render"}, {}}};
+    for (int run = 0; run < 3; ++run)
+        for (std::size_t m = 0; m < modes.size(); ++m) {
+            std::vector<std::string> args = {
+                v, "replay", dir + "/session", "--max-speed", "--no-frames", "--out", dir + "/m" + std::to_string(m)};
+            args.insert(args.end(), modes[m].flags.begin(), modes[m].flags.end());
+            modes[m].walls.push_back(wall_of(args));
+        }
+    std::ifstream in(dir + "/m0/stats.json");
+    const double frames = nlohmann::json::parse(in)["frames"].get<double>();
     std::printf(
-        "replay: 60 s session (1 kHz head, gamepad), --max-speed: rendering 320x180 stereo %.1fx real "
-        "time, --no-render %.0fx (median of 3 runs)\n",
-        runtime::percentiles(rendered).median, runtime::percentiles(bare).median);
+        "replay: 60 s session (1 kHz head, gamepad, %.0f frames at 90 Hz), --max-speed headless anaglyph, "
+        "median of 3 runs:\n",
+        frames);
+    for (const Mode& m : modes) {
+        const double wall = runtime::percentiles(m.walls).median;
+        std::printf("  %-28s %6.1fx real time  %6.3f ms a frame\n", m.name, 60.0 / wall, wall * 1000 / frames);
+    }
+    // Where a frame's time goes, from each mode's last stats.json (means over every frame, ms).
+    std::printf("  means a frame (ms):            update  render CPU  GPU (glFinish)  read-back+hash   frame\n");
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+        const std::string stats = dir + "/m" + std::to_string(m) + "/stats.json";
+        std::printf("  %-28s %8.3f %11.3f %15.3f %15.3f %7.3f\n", modes[m].name, summary_mean(stats, "update_ms"),
+                    summary_mean(stats, "render_cpu_ms"), summary_mean(stats, "gpu_ms"),
+                    summary_mean(stats, "output_ms"), summary_mean(stats, "frame_ms"));
+    }
 }
 
 }  // namespace
