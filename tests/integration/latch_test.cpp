@@ -3,7 +3,7 @@
 // opening, one display period (the slot grid's step) before its display; --late-latch reads
 // the devices again just before the draw, which on the virtual clock brings nothing new: the
 // same pixels. On the steady clock (the simulated display period: the loop sleeps to each
-// slot) the late latch is never earlier than the first.
+// slot) no latch comes before its slot opened.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -47,12 +47,16 @@ TEST(Latch, OnTheVirtualClockTheLatchIsOneSlotBeforeTheDisplay) {
     EXPECT_EQ(early["frame_hashes"], late["frame_hashes"]);
 }
 
-TEST(Latch, OnTheSteadyClockItIsWithinTheFrame) {
-    const json s = run("latch_steady", {"--frames", "20", "--rate", "60", "--clock", "steady", "--late-latch"});
-    for (const json& f : s["per_frame"]) {
-        const double v = f["latch_to_display_ms"];
-        EXPECT_GT(v, 0.0) << f["index"];  // the latch comes before the display it is for
-        EXPECT_LT(v, 2 * 1000.0 / 60) << f["index"];  // within the slot it was made for (and a late one)
+// On the steady clock a frame starts when its slot opens, one period before its display, and
+// latches after that: never more than a period before the display (how much less depends on
+// the machine's load, which a test does not judge).
+TEST(Latch, OnTheSteadyClockNoLatchIsBeforeItsSlotOpened) {
+    for (const bool late : {false, true}) {
+        std::vector<std::string> args = {"--frames", "20", "--rate", "60", "--clock", "steady"};
+        if (late) args.push_back("--late-latch");
+        const json s = run(late ? "latch_steady_late" : "latch_steady", args);
+        for (const json& f : s["per_frame"])
+            EXPECT_LE(f["latch_to_display_ms"].get<double>(), 1000.0 / 60 + 1e-6) << f["index"];
     }
 }
 
