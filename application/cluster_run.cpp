@@ -65,13 +65,17 @@ void ClusterMaster::fixed_update(std::int64_t step, Time t, double dt_s) {
 void ClusterMaster::frame(const runtime::FrameTiming& timing) {
     next_.timing = timing;
     bytes_ = encode_cluster_frame(next_);
-    last_bytes_ = bytes_.size();
-    max_bytes_ = std::max(max_bytes_, last_bytes_);
     timed_broadcast(cluster_, bytes_, costs_);
     client_.frame(timing);
 }
 
 bool ClusterMaster::running() const { return client_.running(); }
+
+std::size_t ClusterMaster::max_bytes() const {
+    std::size_t most = 0;
+    for (const ClusterFrameCost& c : costs_.frames) most = std::max(most, c.bytes);
+    return most;
+}
 
 void ClusterMaster::end(LoopCounts counts, bool failed) {
     recorder_.reset();

@@ -59,9 +59,8 @@ public:
     void release_hub() { recorder_.reset(); }
     // The run is over: every rank is told, with the loop's counts, and whether it failed.
     void end(LoopCounts counts, bool failed);
-    // The last frame message's size, and the largest (bytes).
-    std::size_t last_bytes() const { return last_bytes_; }
-    std::size_t max_bytes() const { return max_bytes_; }
+    // The largest frame message sent (bytes), from the costs it kept.
+    std::size_t max_bytes() const;
 
 private:
     AppClient& client_;
@@ -71,7 +70,6 @@ private:
     std::vector<runtime::Key> typed_;
     ClusterCosts& costs_;
     std::vector<std::uint8_t> bytes_;
-    std::size_t last_bytes_ = 0, max_bytes_ = 0;
 };
 
 // A worker's run: the master's frames as they come, each updated and drawn as the master's

@@ -15,8 +15,6 @@
 namespace vergence::runtime {
 namespace {
 
-bool gpu_skinned(const Shape& shape) { return scene_shader_skinned(shape); }
-
 using Plane = glm::dvec4;
 
 // Frustum planes of a view-projection matrix, pointing inwards (Gribb and Hartmann, "Fast
@@ -354,7 +352,7 @@ DrawCounts Renderer::draw(const Scene& scene, std::span<const DrawItem> items, s
         glUniform3fv(u.emissive, 1, glm::value_ptr(m.emissive));
         glUniform1f(u.shininess, m.shininess);
         glUniform1f(u.opacity, m.opacity);
-        if (gpu_skinned(*item->shape)) {
+        if (scene_shader_skinned(*item->shape)) {
             const auto& joints = *item->shape->joints();
             glUniformMatrix4fv(u.joints, static_cast<GLsizei>(joints.size()), GL_FALSE, glm::value_ptr(joints[0]));
         }
